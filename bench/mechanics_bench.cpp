@@ -1,0 +1,54 @@
+// Benchmarks for the performance targets (docs/performance.md): fields on 101×101 grids
+// and one exact gait integration of 1000 steps on a nonlinear law.
+#include <benchmark/benchmark.h>
+
+#include "undulate/mechanics/connection.hpp"
+#include "undulate/mechanics/displacement.hpp"
+#include "undulate/mechanics/field.hpp"
+
+namespace undulate::mechanics {
+namespace {
+
+void field_101(benchmark::State& state, const char* preset) {
+  const Model model = load_model(preset, {});
+  const FieldGrid grid{model.field.r1, model.field.r2, 101, 101};
+  for (auto _ : state) {
+    const Field field = compute_field(model, grid, ConnectionOptions{});
+    benchmark::DoNotOptimize(field.points.data());
+  }
+}
+BENCHMARK_CAPTURE(field_101, purcell_viscous, "purcell-viscous")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(field_101, serpenoid_viscous, "serpenoid-viscous")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(field_101, serpenoid_granular, "serpenoid-granular")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void connection_evaluation(benchmark::State& state, const char* preset) {
+  const Model model = load_model(preset, {});
+  MechanicsWorkspace ws;
+  const Eigen::Vector2d r(1.0, 0.5);
+  for (auto _ : state) benchmark::DoNotOptimize(local_connection(model, r, ws).data());
+}
+BENCHMARK_CAPTURE(connection_evaluation, purcell_viscous, "purcell-viscous")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(connection_evaluation, serpenoid_viscous, "serpenoid-viscous")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(connection_evaluation, serpenoid_granular, "serpenoid-granular")->Unit(benchmark::kMicrosecond);
+
+void exact_gait_1000_steps(benchmark::State& state, const char* preset) {
+  const Model model = load_model(preset, {});
+  const FourierGait gait = parse_gait("circle:r=5,direction=cw");
+  MechanicsWorkspace ws;
+  const LieIntegrationOptions options{LieScheme::magnus4, 1000};
+  for (auto _ : state) {
+    Twist previous;
+    auto velocity = [&](double phi) {
+      previous = body_velocity(model, gait.shape(phi), gait.velocity(phi), ws, &previous);
+      return previous;
+    };
+    benchmark::DoNotOptimize(integrate_body_velocity(velocity, 0.0, 2 * M_PI, options).x());
+  }
+}
+BENCHMARK_CAPTURE(exact_gait_1000_steps, serpenoid_granular, "serpenoid-granular")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(exact_gait_1000_steps, serpenoid_coulomb, "serpenoid-coulomb")->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace undulate::mechanics
+
+BENCHMARK_MAIN();

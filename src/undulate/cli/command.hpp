@@ -1,0 +1,50 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "undulate/io/results.hpp"
+
+namespace undulate::cli {
+
+/// Settings shared by every subcommand.
+struct GlobalOptions {
+  bool quiet = false;
+  /// The command line as typed, recorded in results.
+  std::string command_line;
+};
+
+/// A subcommand: `attach` adds its options to `app` and returns the action to run after parsing.
+struct Command {
+  std::string name;
+  std::string description;
+  std::function<std::function<void()>(CLI::App& app, const GlobalOptions& global)> attach;
+};
+
+/// Every subcommand, registered in one place (command.cpp).
+const std::vector<Command>& commands();
+
+/// Builds the application; `action` receives the selected subcommand's action.
+void build_app(CLI::App& app, GlobalOptions& global, std::function<void()>& action);
+
+/// Runs undulate with argv; returns the exit code (0 ok, 1 computation failed, 2 bad input/usage).
+int run(int argc, char** argv);
+
+/// Options every model-taking subcommand shares: MODEL, --set, --out.
+struct ModelArguments {
+  std::string model;
+  std::vector<std::string> overrides;
+  std::string out;
+};
+void add_model_arguments(CLI::App& app, ModelArguments& arguments, const std::string& default_out);
+
+// Subcommand factories (one file each).
+Command field_command();
+Command gait_command();
+Command presets_command();
+Command demo_command();
+
+}  // namespace undulate::cli

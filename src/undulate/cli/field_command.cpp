@@ -1,0 +1,48 @@
+#include <memory>
+#include <optional>
+
+#include "undulate/cli/command.hpp"
+#include "undulate/cli/figures.hpp"
+#include "undulate/cli/mechanics_output.hpp"
+#include "undulate/core/error.hpp"
+#include "undulate/mechanics/report.hpp"
+
+namespace undulate::cli {
+
+Command field_command() {
+  return {"field", "connection A(r) and height function H(r) on a shape-space grid",
+          [](CLI::App& app, const GlobalOptions& global) {
+            struct Arguments {
+              ModelArguments model;
+              std::optional<int> grid;
+              std::string gait;
+              bool figures = false;
+            };
+            auto args = std::make_shared<Arguments>();
+            add_model_arguments(app, args->model, "results/field");
+            app.add_option("--grid", args->grid, "grid points per axis (default: the model's)")
+                ->check(CLI::Range(2, 2001));
+            app.add_option("--gait", args->gait, "a gait SPEC to draw on the figures");
+            app.add_flag("--figures", args->figures,
+                         "draw the vector field and height function (PNG, matplotlib)");
+            return [args, &global] {
+              io::RunInfo run{global.command_line, {}};
+              const auto model =
+                  mechanics::load_model(args->model.model, args->model.overrides, &run.parameters);
+              const auto grid = default_grid(model, args->grid);
+              run.parameters["grid"] = {{"r1", grid.r1}, {"r2", grid.r2}, {"points", grid.points1}};
+              const std::filesystem::path out = args->model.out;
+              std::vector<std::string> plot_args = {out.string()};
+              if (!args->gait.empty()) {
+                const auto gait = mechanics::parse_gait(args->gait);
+                io::write_csv(out / "gait_loop.csv", mechanics::loop_columns(model),
+                              mechanics::loop_rows(gait, 200), run);
+                plot_args.push_back((out / "gait_loop.csv").string());
+              }
+              run_field(model, grid, out, run, global);
+              if (args->figures) run_plot_script("plot_field.py", plot_args);
+            };
+          }};
+}
+
+}  // namespace undulate::cli

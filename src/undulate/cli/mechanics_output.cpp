@@ -1,0 +1,47 @@
+#include "undulate/cli/mechanics_output.hpp"
+
+#include "undulate/io/atomic_file.hpp"
+#include "undulate/io/progress.hpp"
+#include "undulate/mechanics/report.hpp"
+
+namespace undulate::cli {
+
+mechanics::FieldGrid default_grid(const mechanics::Model& model, std::optional<int> points) {
+  const int n = points.value_or(model.field.points);
+  return {model.field.r1, model.field.r2, n, n};
+}
+
+mechanics::Field run_field(const mechanics::Model& model, const mechanics::FieldGrid& grid,
+                           const std::filesystem::path& out, const io::RunInfo& run,
+                           const GlobalOptions& global) {
+  io::ensure_folder(out);
+  io::Progress progress("field " + model.name, static_cast<std::size_t>(grid.size()),
+                        !global.quiet);
+  const mechanics::Field field =
+      mechanics::compute_field(model, grid, mechanics::ConnectionOptions{},
+                               [&progress] { progress.advance(); });
+  progress.finish();
+  nlohmann::json document = io::provenance(run);
+  document.update(mechanics::field_summary(model, field));
+  io::write_csv(out / "field.csv", mechanics::field_columns(model), mechanics::field_rows(field),
+                run);
+  io::write_json(out / "field.json", document);
+  return field;
+}
+
+nlohmann::json run_gait(const mechanics::Model& model, const mechanics::FourierGait& gait,
+                        const mechanics::GaitOptions& options, const std::filesystem::path& out,
+                        const io::RunInfo& run) {
+  io::ensure_folder(out);
+  mechanics::MechanicsWorkspace workspace;
+  const auto result = mechanics::gait_displacement(model, gait, options, workspace);
+  nlohmann::json document = io::provenance(run);
+  const nlohmann::json summary = mechanics::gait_summary(model, gait, options, result);
+  document.update(summary);
+  io::write_csv(out / "gait_loop.csv", mechanics::loop_columns(model),
+                mechanics::loop_rows(gait, 200), run);
+  io::write_json(out / "gait.json", document);
+  return summary;
+}
+
+}  // namespace undulate::cli

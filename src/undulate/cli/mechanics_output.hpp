@@ -1,0 +1,25 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+
+#include "undulate/cli/command.hpp"
+#include "undulate/mechanics/displacement.hpp"
+#include "undulate/mechanics/field.hpp"
+
+namespace undulate::cli {
+
+/// Computes a field with a progress bar and writes DIR/field.json and DIR/field.csv.
+mechanics::Field run_field(const mechanics::Model& model, const mechanics::FieldGrid& grid,
+                           const std::filesystem::path& out, const io::RunInfo& run,
+                           const GlobalOptions& global);
+
+/// Evaluates a gait and writes DIR/gait.json and DIR/gait_loop.csv; returns the summary JSON.
+nlohmann::json run_gait(const mechanics::Model& model, const mechanics::FourierGait& gait,
+                        const mechanics::GaitOptions& options, const std::filesystem::path& out,
+                        const io::RunInfo& run);
+
+/// The model's default grid with `points` per axis when given.
+mechanics::FieldGrid default_grid(const mechanics::Model& model, std::optional<int> points);
+
+}  // namespace undulate::cli

@@ -1,0 +1,15 @@
+#include "undulate/core/error.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace undulate {
+
+void assertion_failed(const char* condition, const char* file, int line,
+                      const std::string& message) {
+  std::fprintf(stderr, "undulate: internal error: %s (%s) at %s:%d\n", message.c_str(), condition,
+               file, line);
+  std::abort();
+}
+
+}  // namespace undulate

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace undulate {
+
+/// Bad user input: a malformed file, an unknown key, an impossible parameter.
+/// The message is one line naming the file, the line or frame, and the field. CLI exit code 2.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A computation that could not be completed, e.g. a solve that did not converge. CLI exit code 1.
+class ComputationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+[[noreturn]] void assertion_failed(const char* condition, const char* file, int line,
+                                   const std::string& message);
+
+}  // namespace undulate
+
+/// Internal invariant check; active in every build type (never compiled out by NDEBUG).
+#define UNDULATE_ASSERT(condition, message)                                   \
+  do {                                                                        \
+    if (!(condition)) {                                                       \
+      ::undulate::assertion_failed(#condition, __FILE__, __LINE__, (message)); \
+    }                                                                         \
+  } while (false)

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace undulate::io {
+
+/// A CSV file read as text: a header row and data rows, with the file's line number of each row
+/// kept for messages. Lines starting with '#' and blank lines are skipped.
+struct CsvDocument {
+  std::string path;
+  std::vector<std::string> header;
+  int header_line = 0;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<int> lines;
+
+  /// Index of a named column; InputError "PATH:LINE: missing column 'NAME'" when absent.
+  std::size_t column(const std::string& name) const;
+  /// The cell as a finite number; InputError "PATH:LINE: column 'NAME': ..." otherwise.
+  double number(std::size_t row, std::size_t column) const;
+};
+
+/// Reads a comma-separated file (quoted fields allowed). InputError when it cannot be opened, has
+/// no header, or a row's width differs from the header's.
+CsvDocument read_csv(const std::string& path);
+
+/// Parses a whole string as a finite double; false when it is not one.
+bool parse_double(const std::string& text, double& value);
+
+}  // namespace undulate::io

@@ -1,0 +1,55 @@
+#include "undulate/io/results.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include "undulate/core/error.hpp"
+#include "undulate/core/version.hpp"
+#include "undulate/io/atomic_file.hpp"
+
+namespace undulate::io {
+
+nlohmann::json provenance(const RunInfo& run) {
+  return {{"undulate_version", kVersion},
+          {"command_line", run.command_line},
+          {"parameters", run.parameters}};
+}
+
+void write_json(const std::filesystem::path& target, const nlohmann::json& document) {
+  write_file_atomically(target, document.dump(2) + "\n");
+}
+
+std::string format_double(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  UNDULATE_ASSERT(result.ec == std::errc(), "to_chars failed");
+  return std::string(buffer, result.ptr);
+}
+
+nlohmann::json describe_columns(const std::vector<Column>& columns) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& c : columns) list.push_back({{"name", c.name}, {"unit", c.unit}});
+  return list;
+}
+
+void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
+               const std::vector<std::vector<double>>& rows, const RunInfo& run) {
+  AtomicFile file(target);
+  std::ostream& out = file.stream();
+  out << "# undulate " << kVersion << "\n# command: " << run.command_line << "\n# units:";
+  for (const auto& c : columns) out << ' ' << c.name << '[' << c.unit << ']';
+  out << '\n';
+  for (std::size_t j = 0; j < columns.size(); ++j) out << (j ? "," : "") << columns[j].name;
+  out << '\n';
+  for (const auto& row : rows) {
+    UNDULATE_ASSERT(row.size() == columns.size(), "CSV row width differs from the header");
+    for (std::size_t j = 0; j < row.size(); ++j) out << (j ? "," : "") << format_double(row[j]);
+    out << '\n';
+  }
+  file.commit();
+}
+
+}  // namespace undulate::io

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace undulate::io {
+
+/// What produced a result: recorded in every JSON and CSV file undulate writes.
+struct RunInfo {
+  std::string command_line;
+  /// The full resolved parameters (every value used, defaults included).
+  nlohmann::json parameters = nlohmann::json::object();
+};
+
+/// A named column and its unit ("BL", "rad", "1" for dimensionless, …).
+struct Column {
+  std::string name;
+  std::string unit;
+};
+
+/// {"undulate_version", "command_line", "parameters"}: the header of every JSON result.
+nlohmann::json provenance(const RunInfo& run);
+
+/// Writes JSON (2-space indent, keys in insertion-independent sorted order) atomically.
+void write_json(const std::filesystem::path& target, const nlohmann::json& document);
+
+/// Writes a numeric table as CSV atomically. The first lines are comments ("# ") giving the
+/// version, the command line and each column's unit; then the header row and one row per record.
+/// Numbers are written in shortest round-trip form, so output is deterministic.
+void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
+               const std::vector<std::vector<double>>& rows, const RunInfo& run);
+
+/// The columns and units as JSON, for the JSON file that describes a CSV.
+nlohmann::json describe_columns(const std::vector<Column>& columns);
+
+/// Shortest round-trip decimal form of a double ("nan" and "inf" spelled out).
+std::string format_double(double value);
+
+}  // namespace undulate::io

@@ -1,0 +1,181 @@
+#include "undulate/mechanics/body.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "undulate/core/error.hpp"
+
+namespace undulate::mechanics {
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+}
+
+double CurvatureMode::value(double s) const {
+  switch (kind) {
+    case Kind::sine: return std::sin(kTwoPi * parameter * s);
+    case Kind::cosine: return std::cos(kTwoPi * parameter * s);
+    case Kind::power: return std::pow(s, parameter);
+  }
+  return 0.0;
+}
+
+double CurvatureMode::integral(double s) const {
+  const double w = kTwoPi * parameter;
+  switch (kind) {
+    case Kind::sine: return w == 0.0 ? 0.0 : (1.0 - std::cos(w * s)) / w;
+    case Kind::cosine: return w == 0.0 ? s : std::sin(w * s) / w;
+    case Kind::power: return std::pow(s, parameter + 1.0) / (parameter + 1.0);
+  }
+  return 0.0;
+}
+
+std::vector<CurvatureMode> serpenoid_modes(double spatial_frequency) {
+  return {{CurvatureMode::Kind::sine, spatial_frequency},
+          {CurvatureMode::Kind::cosine, spatial_frequency}};
+}
+
+void gauss_legendre(int points, std::vector<double>& nodes, std::vector<double>& weights) {
+  UNDULATE_ASSERT(points >= 1, "Gauss-Legendre needs at least one point");
+  const auto n = static_cast<std::size_t>(points);
+  nodes.assign(n, 0.5);
+  weights.assign(n, 1.0);
+  if (points == 1) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    // Newton on the Legendre polynomial P_n; P_n' = n (x P_n − P_{n−1}) / (x² − 1).
+    double x = std::cos(std::numbers::pi * (static_cast<double>(i) + 0.75) / (points + 0.5));
+    double derivative = 1.0;
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      double previous = 1.0;
+      double current = x;
+      for (int k = 2; k <= points; ++k) {
+        const double next = ((2.0 * k - 1.0) * x * current - (k - 1.0) * previous) / k;
+        previous = current;
+        current = next;
+      }
+      derivative = points * (x * current - previous) / (x * x - 1.0);
+      const double step = current / derivative;
+      x -= step;
+      if (std::abs(step) < 1e-16) break;
+    }
+    nodes[i] = 0.5 * (1.0 - x);
+    weights[i] = 1.0 / ((1.0 - x * x) * derivative * derivative);
+  }
+}
+
+Body::Body(Eigen::MatrixXd heading_map, Eigen::VectorXd segment_length, BodyFrame frame,
+           int points_per_segment)
+    : heading_map_(std::move(heading_map)),
+      segment_length_(std::move(segment_length)),
+      frame_(frame) {
+  gauss_legendre(points_per_segment, node_, weight_);
+}
+
+Body Body::curvature_backbone(std::vector<CurvatureMode> modes, int elements, BodyFrame frame,
+                              int points_per_element) {
+  UNDULATE_ASSERT(elements >= 2 && !modes.empty(), "backbone needs elements and modes");
+  const int m = static_cast<int>(modes.size());
+  Eigen::MatrixXd map(elements, m);
+  for (int k = 0; k < elements; ++k) {
+    const double s = (k + 0.5) / elements;
+    for (int j = 0; j < m; ++j) map(k, j) = modes[static_cast<std::size_t>(j)].integral(s);
+  }
+  return Body(std::move(map), Eigen::VectorXd::Constant(elements, 1.0 / elements), frame,
+              points_per_element);
+}
+
+Body Body::link_chain(const std::vector<double>& lengths, const Eigen::MatrixXd& joint_basis,
+                      BodyFrame frame, int points_per_link) {
+  const int n = static_cast<int>(lengths.size());
+  UNDULATE_ASSERT(n >= 2 && joint_basis.rows() == n - 1, "joint basis must have n-1 rows");
+  Eigen::VectorXd length(n);
+  double total = 0.0;
+  for (double l : lengths) total += l;
+  for (int k = 0; k < n; ++k) length(k) = lengths[static_cast<std::size_t>(k)] / total;
+  Eigen::MatrixXd map = Eigen::MatrixXd::Zero(n, joint_basis.cols());
+  for (int k = 1; k < n; ++k) map.row(k) = map.row(k - 1) + joint_basis.row(k - 1);
+  return Body(std::move(map), std::move(length), frame, points_per_link);
+}
+
+void Body::evaluate(const Eigen::VectorXd& r, BodyState& state) const {
+  UNDULATE_ASSERT(r.size() == shape_dim(), "shape has the wrong dimension");
+  const int n = segment_count();
+  const int q_count = static_cast<int>(node_.size());
+  const int m = shape_dim();
+  const int points = point_count();
+  state.position.resize(2, points);
+  state.tangent.resize(2, points);
+  state.length.resize(points);
+  state.position_jacobian.resize(2 * points, m);
+
+  const Eigen::VectorXd heading = heading_map_ * r;
+  Eigen::Vector2d head_end = Eigen::Vector2d::Zero();
+  Eigen::MatrixXd head_end_jacobian = Eigen::MatrixXd::Zero(2, m);
+  Eigen::VectorXd point_heading(points);
+
+  // Frame origin o, heading φ and their derivatives, accumulated in the chain's raw frame.
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  Eigen::MatrixXd origin_jacobian = Eigen::MatrixXd::Zero(2, m);
+  double frame_heading = 0.0;
+  Eigen::RowVectorXd frame_heading_jacobian = Eigen::RowVectorXd::Zero(m);
+  double arc = 0.0;
+  bool frame_found = frame_.kind == BodyFrame::Kind::com_mean;
+
+  for (int k = 0; k < n; ++k) {
+    const double c = std::cos(heading(k));
+    const double s = std::sin(heading(k));
+    const Eigen::Vector2d tangent(c, s);
+    const Eigen::Vector2d normal(-s, c);
+    const double length = segment_length_(k);
+    const auto dheading = heading_map_.row(k);
+    for (int q = 0; q < q_count; ++q) {
+      const int index = k * q_count + q;
+      const double u = length * node_[static_cast<std::size_t>(q)];
+      state.position.col(index) = head_end - u * tangent;
+      state.tangent.col(index) = tangent;
+      state.length(index) = length * weight_[static_cast<std::size_t>(q)];
+      state.position_jacobian.middleRows(2 * index, 2) = head_end_jacobian - u * normal * dheading;
+      point_heading(index) = heading(k);
+    }
+    if (!frame_found && (frame_.s <= arc + length || k == n - 1)) {
+      const double u = frame_.s - arc;
+      origin = head_end - u * tangent;
+      origin_jacobian = head_end_jacobian - u * normal * dheading;
+      frame_heading = heading(k);
+      frame_heading_jacobian = dheading;
+      frame_found = true;
+    }
+    head_end -= length * tangent;
+    head_end_jacobian -= length * normal * dheading;
+    arc += length;
+  }
+
+  if (frame_.kind == BodyFrame::Kind::com_mean) {
+    const double total = state.length.sum();
+    origin = state.position * state.length / total;
+    frame_heading = point_heading.dot(state.length) / total;
+    for (int index = 0; index < points; ++index) {
+      const int k = index / q_count;
+      const double w = state.length(index) / total;
+      origin_jacobian += w * state.position_jacobian.middleRows(2 * index, 2);
+      frame_heading_jacobian += w * heading_map_.row(k);
+    }
+  }
+
+  // p_b = R(−φ)(p − o); ∂p_b/∂r = R(−φ)(∂p/∂r − ∂o/∂r) − J p_b ∂φ/∂r, J the 90° rotation.
+  const double c = std::cos(frame_heading);
+  const double s = std::sin(frame_heading);
+  Eigen::Matrix2d world_R_body_inverse;
+  world_R_body_inverse << c, s, -s, c;
+  for (int index = 0; index < points; ++index) {
+    const Eigen::Vector2d p = world_R_body_inverse * (state.position.col(index) - origin);
+    state.position.col(index) = p;
+    state.tangent.col(index) = world_R_body_inverse * state.tangent.col(index);
+    auto jac = state.position_jacobian.middleRows(2 * index, 2);
+    jac -= origin_jacobian;
+    jac = world_R_body_inverse * jac;
+    jac.row(0) += p.y() * frame_heading_jacobian;
+    jac.row(1) -= p.x() * frame_heading_jacobian;
+  }
+}
+
+}  // namespace undulate::mechanics

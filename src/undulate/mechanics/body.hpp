@@ -1,0 +1,90 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace undulate::mechanics {
+
+/// One curvature basis function b(s), s ∈ [0, 1] (science.md §2.1), with a closed-form integral.
+struct CurvatureMode {
+  enum class Kind { sine, cosine, power };
+  Kind kind = Kind::sine;
+  /// sine/cosine: spatial frequency ξ in waves per BL (b = sin 2πξs or cos 2πξs);
+  /// power: the exponent p (b = s^p, p ≥ 0).
+  double parameter = 1.0;
+
+  double value(double s) const;
+  /// ∫₀ˢ b(u) du.
+  double integral(double s) const;
+};
+
+/// The paper's serpenoid basis: b₁ = sin 2πξs, b₂ = cos 2πξs (paper eq. 1).
+std::vector<CurvatureMode> serpenoid_modes(double spatial_frequency);
+
+/// Where the body frame sits (science.md §2.1–2.2).
+struct BodyFrame {
+  enum class Kind {
+    /// Origin at the centre of mass (uniform line density), x along the mean heading.
+    com_mean,
+    /// Origin at the material point at arc length `s`, x along its heading. A link's centre is
+    /// the material point at that link's midpoint.
+    material_point,
+  };
+  Kind kind = Kind::com_mean;
+  double s = 0.5;
+};
+
+/// Contact points of a body at one shape, all in the body frame. Point q stands for `length[q]`
+/// BL of body; velocities are v_q = (ξx − ξθ p_y, ξy + ξθ p_x) + (∂p_q/∂r) ṙ.
+struct BodyState {
+  Eigen::Matrix2Xd position;
+  /// Unit tangent toward the head.
+  Eigen::Matrix2Xd tangent;
+  Eigen::VectorXd length;
+  /// Rows 2q, 2q+1: ∂p_q/∂r (2 × m per point).
+  Eigen::MatrixXd position_jacobian;
+
+  int size() const { return static_cast<int>(length.size()); }
+};
+
+/// A planar body as a chain of straight segments, numbered from the head, whose headings are linear
+/// in the shape r: θ_k(r) = (D r)_k. A continuous curvature backbone is N equal segments with
+/// D_kj = ∫₀^{s_k} b_j at segment midpoints; a link chain has θ_k = Σ_{j<k} α_j with α = B r.
+/// Each segment carries Gauss–Legendre points for the force integrals (2 points integrate the
+/// viscous drag of a rigid link exactly). Immutable; evaluate() is thread-safe.
+class Body {
+ public:
+  /// Continuous backbone of total length 1 BL with κ(s) = Σ r_j b_j(s) (science.md §2.1).
+  static Body curvature_backbone(std::vector<CurvatureMode> modes, int elements, BodyFrame frame,
+                                 int points_per_element = 1);
+  /// n rigid links, head first, lengths normalised to sum 1 BL; joint angles α = B r with B of size
+  /// (n − 1) × m (science.md §2.2).
+  static Body link_chain(const std::vector<double>& lengths, const Eigen::MatrixXd& joint_basis,
+                         BodyFrame frame, int points_per_link);
+
+  int shape_dim() const { return static_cast<int>(heading_map_.cols()); }
+  int segment_count() const { return static_cast<int>(segment_length_.size()); }
+  int point_count() const { return segment_count() * static_cast<int>(node_.size()); }
+  const Eigen::VectorXd& segment_lengths() const { return segment_length_; }
+  const BodyFrame& frame() const { return frame_; }
+
+  /// Fills `state` with the contact points at shape r (allocates only on the first call).
+  void evaluate(const Eigen::VectorXd& r, BodyState& state) const;
+
+ private:
+  Body(Eigen::MatrixXd heading_map, Eigen::VectorXd segment_length, BodyFrame frame,
+       int points_per_segment);
+
+  Eigen::MatrixXd heading_map_;
+  Eigen::VectorXd segment_length_;
+  BodyFrame frame_;
+  std::vector<double> node_;
+  std::vector<double> weight_;
+};
+
+/// Gauss–Legendre nodes and weights on [0, 1] (weights sum to 1).
+void gauss_legendre(int points, std::vector<double>& nodes, std::vector<double>& weights);
+
+}  // namespace undulate::mechanics

@@ -1,0 +1,132 @@
+#include "undulate/mechanics/connection.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "undulate/core/error.hpp"
+
+namespace undulate::mechanics {
+namespace {
+
+std::string format_vector(const Eigen::VectorXd& v) {
+  std::ostringstream out;
+  out.precision(6);
+  out << '(';
+  for (int i = 0; i < v.size(); ++i) out << (i ? ", " : "") << v(i);
+  out << ')';
+  return out.str();
+}
+
+Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
+                     MechanicsWorkspace& workspace, const Twist* initial_guess) {
+  SolverSummary summary;
+  const Twist xi = solve_body_velocity(model.law, workspace.state, r_dot, model.solver, summary,
+                                       initial_guess);
+  workspace.stats.add(summary);
+  if (!summary.converged) {
+    std::ostringstream message;
+    message << "force balance did not converge at shape r = " << format_vector(r)
+            << " with shape velocity " << format_vector(r_dot) << ": " << describe(summary.reason)
+            << " after " << summary.iterations << " iterations (relative residual "
+            << summary.residual << ")";
+    throw ComputationError(message.str());
+  }
+  return xi;
+}
+
+// Column j of A at the shape already evaluated into workspace.state.
+Eigen::Vector3d connection_column(const Model& model, const Eigen::VectorXd& r, int j,
+                                  MechanicsWorkspace& workspace, const Eigen::Vector3d* hint) {
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(r.size());
+  e(j) = 1.0;
+  const Twist guess = hint != nullptr ? Twist::from_vector(*hint) : Twist{};
+  const Twist forward = solve_at_state(model, r, e, workspace, hint != nullptr ? &guess : nullptr);
+  const Twist backward_guess = -forward;
+  const Twist backward = solve_at_state(model, r, -e, workspace, &backward_guess);
+  return 0.5 * (forward - backward).vector();
+}
+
+Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& r,
+                                     MechanicsWorkspace& workspace,
+                                     const Eigen::Matrix3Xd* hint) {
+  if (const auto* viscous = std::get_if<ViscousLaw>(&model.law)) {
+    SolverSummary summary;
+    summary.converged = true;
+    summary.reason = StopReason::linear_solve;
+    workspace.stats.add(summary);
+    return viscous_connection(*viscous, workspace.state);
+  }
+  Eigen::Matrix3Xd a(3, r.size());
+  for (int j = 0; j < r.size(); ++j) {
+    const Eigen::Vector3d column_hint = hint != nullptr ? Eigen::Vector3d(hint->col(j)) : Eigen::Vector3d();
+    a.col(j) = connection_column(model, r, j, workspace, hint != nullptr ? &column_hint : nullptr);
+  }
+  return a;
+}
+
+}  // namespace
+
+Twist body_velocity(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
+                    MechanicsWorkspace& workspace, const Twist* initial_guess) {
+  model.body.evaluate(r, workspace.state);
+  return solve_at_state(model, r, r_dot, workspace, initial_guess);
+}
+
+Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
+                                  MechanicsWorkspace& workspace, const Eigen::Matrix3Xd* hint) {
+  model.body.evaluate(r, workspace.state);
+  return connection_at_state(model, r, workspace, hint);
+}
+
+HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
+                               const Eigen::Matrix3Xd& connection_at_r,
+                               const ConnectionOptions& options, MechanicsWorkspace& workspace) {
+  UNDULATE_ASSERT(connection_at_r.cols() == 2, "the height function needs a 2-D shape space");
+  const double h = options.derivative_step;
+  // ∂A_column/∂r_axis by central differences, warm-started from A(r).
+  auto derivative = [&](int column, int axis) {
+    Eigen::Vector3d sides[2];
+    for (int side = 0; side < 2; ++side) {
+      Eigen::VectorXd shifted = r;
+      shifted(axis) += side == 0 ? h : -h;
+      if (std::holds_alternative<ViscousLaw>(model.law)) {
+        sides[side] = local_connection(model, shifted, workspace).col(column);
+      } else {
+        model.body.evaluate(shifted, workspace.state);
+        const Eigen::Vector3d hint = connection_at_r.col(column);
+        sides[side] = connection_column(model, shifted, column, workspace, &hint);
+      }
+    }
+    return Eigen::Vector3d((sides[0] - sides[1]) / (2.0 * h));
+  };
+  HeightFunction out;
+  out.exterior_derivative = derivative(1, 0) - derivative(0, 1);
+  out.bracket = bracket(Twist::from_vector(connection_at_r.col(0)),
+                        Twist::from_vector(connection_at_r.col(1)))
+                    .vector();
+  out.total = out.exterior_derivative + out.bracket;
+  return out;
+}
+
+double linearity_error(const Model& model, const Eigen::VectorXd& r,
+                       const Eigen::Matrix3Xd& connection_at_r, const ConnectionOptions& options,
+                       MechanicsWorkspace& workspace) {
+  if (!is_rate_independent(model.law) || options.linearity_directions <= 0) return 0.0;
+  UNDULATE_ASSERT(r.size() == 2, "the linearity diagnostic samples 2-D shape directions");
+  model.body.evaluate(r, workspace.state);
+  double worst = 0.0;
+  for (int k = 0; k < options.linearity_directions; ++k) {
+    // Directions between the axes, where superposition of the columns is actually tested.
+    const double angle = (k + 0.5) * 2.0 * std::numbers::pi / options.linearity_directions;
+    const Eigen::VectorXd u = Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    const Eigen::Vector3d linear = connection_at_r * u;
+    const Twist guess = Twist::from_vector(linear);
+    const Eigen::Vector3d exact = solve_at_state(model, r, u, workspace, &guess).vector();
+    const double norm = exact.norm();
+    if (norm > 0.0) worst = std::max(worst, (exact - linear).norm() / norm);
+  }
+  return worst;
+}
+
+}  // namespace undulate::mechanics

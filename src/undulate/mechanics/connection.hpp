@@ -1,0 +1,54 @@
+#pragma once
+
+#include <Eigen/Core>
+
+#include "undulate/mechanics/model.hpp"
+#include "undulate/mechanics/solver.hpp"
+
+namespace undulate::mechanics {
+
+/// Options for the connection, its derivatives and the linearity diagnostic.
+struct ConnectionOptions {
+  /// Step h of the central differences A(r ± h e_i) used for dA (shape units).
+  double derivative_step = 1e-4;
+  /// Directions sampled by the linearity diagnostic (0 turns it off).
+  int linearity_directions = 4;
+};
+
+/// Scratch space reused across evaluations on one thread (Pinocchio-style model/data split).
+struct MechanicsWorkspace {
+  BodyState state;
+  SolverStats stats;
+};
+
+/// Body velocity ξ(r, ṙ) at shape r; ComputationError naming r and ṙ if the solve fails.
+Twist body_velocity(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
+                    MechanicsWorkspace& workspace, const Twist* initial_guess = nullptr);
+
+/// Local connection A(r), 3 × m, with ξ ≈ A(r) ṙ: A_j = ½[ξ(r, e_j) − ξ(r, −e_j)] (science.md §4;
+/// exact for linear laws, where A = −K⁻¹C). Note GSP writes ξ = −Aṙ: undulate's A is −A_GSP.
+/// `hint`, a nearby connection, warm-starts the nonlinear solves.
+Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
+                                  MechanicsWorkspace& workspace,
+                                  const Eigen::Matrix3Xd* hint = nullptr);
+
+/// Height function (constraint curvature) at a 2-D shape, science.md §1:
+/// H = dA + [A₁, A₂], dA = ∂A₂/∂r₁ − ∂A₁/∂r₂, by central differences of A (not of a grid).
+struct HeightFunction {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  Eigen::Vector3d exterior_derivative = Eigen::Vector3d::Zero();
+  Eigen::Vector3d bracket = Eigen::Vector3d::Zero();
+};
+
+/// H at r given A(r) (m must be 2).
+HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
+                               const Eigen::Matrix3Xd& connection_at_r,
+                               const ConnectionOptions& options, MechanicsWorkspace& workspace);
+
+/// max over sampled unit directions u of |ξ(r, u) − A(r)u| / |ξ(r, u)| (science.md §4); 0 for
+/// linear laws.
+double linearity_error(const Model& model, const Eigen::VectorXd& r,
+                       const Eigen::Matrix3Xd& connection_at_r, const ConnectionOptions& options,
+                       MechanicsWorkspace& workspace);
+
+}  // namespace undulate::mechanics

@@ -1,0 +1,100 @@
+#include "undulate/mechanics/displacement.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "undulate/core/error.hpp"
+
+namespace undulate::mechanics {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+Pose integrate_exact(const Model& model, const FourierGait& gait,
+                     const LieIntegrationOptions& integration, MechanicsWorkspace& workspace) {
+  Twist previous;
+  double previous_speed = 0.0;
+  auto velocity = [&](double phi) {
+    const Eigen::VectorXd r_dot = gait.velocity(phi);
+    const double speed = r_dot.norm();
+    const bool warm = previous_speed > 0.0 && speed > 0.0;
+    const Twist guess = previous * (warm ? speed / previous_speed : 0.0);
+    previous = body_velocity(model, gait.shape(phi), r_dot, workspace, warm ? &guess : nullptr);
+    previous_speed = speed;
+    return previous;
+  };
+  return integrate_body_velocity(velocity, 0.0, kTwoPi, integration);
+}
+
+Pose integrate_linear(const Model& model, const FourierGait& gait,
+                      const LieIntegrationOptions& integration, MechanicsWorkspace& workspace) {
+  Eigen::Matrix3Xd previous;
+  auto velocity = [&](double phi) {
+    const Eigen::Matrix3Xd a = local_connection(model, gait.shape(phi), workspace,
+                                                previous.size() ? &previous : nullptr);
+    previous = a;
+    return Twist::from_vector(a * gait.velocity(phi));
+  };
+  return integrate_body_velocity(velocity, 0.0, kTwoPi, integration);
+}
+
+}  // namespace
+
+Eigen::Vector3d stokes_estimate(const Model& model, const FourierGait& gait,
+                                const GaitOptions& options, MechanicsWorkspace& workspace) {
+  UNDULATE_ASSERT(gait.shape_dim() == 2, "the Stokes estimate needs a 2-D shape space");
+  std::vector<double> nodes;
+  std::vector<double> weights;
+  gauss_legendre(options.stokes_radial, nodes, weights);
+  const Eigen::Vector2d centre = gait.offset();
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  Eigen::Matrix3Xd hint;
+  const double dphi = kTwoPi / options.stokes_angular;
+  for (int i = 0; i < options.stokes_angular; ++i) {
+    const double phi = i * dphi;
+    const Eigen::Vector2d edge = gait.shape(phi) - centre;
+    const Eigen::Vector2d tangent = gait.velocity(phi);
+    // Cone map (ρ, φ) ↦ c + ρ(r(φ) − c): area element ρ (r − c) × r' dρ dφ, signed.
+    const double cross = edge.x() * tangent.y() - edge.y() * tangent.x();
+    for (std::size_t k = 0; k < nodes.size(); ++k) {
+      const double rho = nodes[k];
+      const Eigen::Vector2d r = centre + rho * edge;
+      const Eigen::Matrix3Xd a = local_connection(model, r, workspace, hint.size() ? &hint : nullptr);
+      hint = a;
+      const HeightFunction h = height_function(model, r, a, options.connection, workspace);
+      total += h.total * (weights[k] * rho * cross * dphi);
+    }
+  }
+  return total;
+}
+
+GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
+                                   const GaitOptions& options, MechanicsWorkspace& workspace) {
+  if (gait.shape_dim() != model.body.shape_dim()) {
+    throw InputError("gait " + gait.description() + ": has " + std::to_string(gait.shape_dim()) +
+                     " shape coordinates, the model " + std::to_string(model.body.shape_dim()));
+  }
+  const SolverStats before = workspace.stats;
+  workspace.stats = SolverStats{};
+  GaitDisplacement out;
+  out.exact = integrate_exact(model, gait, options.integration, workspace);
+  if (options.estimate_error) {
+    LieIntegrationOptions coarse = options.integration;
+    coarse.steps = std::max(1, coarse.steps / 2);
+    const Pose half = integrate_exact(model, gait, coarse, workspace);
+    const double factor = std::pow(2.0, order(coarse.scheme)) - 1.0;
+    out.exact_error_estimate =
+        std::max({std::abs(out.exact.x() - half.x()), std::abs(out.exact.y() - half.y()),
+                  std::abs(wrap_angle(out.exact.theta() - half.theta()))}) /
+        factor;
+  }
+  out.linear = is_rate_independent(model.law)
+                   ? integrate_linear(model, gait, options.integration, workspace)
+                   : out.exact;
+  if (gait.shape_dim() == 2) out.stokes = stokes_estimate(model, gait, options, workspace);
+  out.stats = workspace.stats;
+  workspace.stats.merge(before);
+  return out;
+}
+
+}  // namespace undulate::mechanics

@@ -1,0 +1,68 @@
+#include "undulate/mechanics/field.hpp"
+
+#include <limits>
+#include <mutex>
+#include <optional>
+
+#include "undulate/core/error.hpp"
+
+namespace undulate::mechanics {
+
+Eigen::Vector2d FieldGrid::shape(int index) const {
+  const int i = index % points1;
+  const int j = index / points1;
+  auto coordinate = [](const std::array<double, 2>& range, int k, int n) {
+    return range[0] + (range[1] - range[0]) * k / (n - 1);
+  };
+  return {coordinate(r1, i, points1), coordinate(r2, j, points2)};
+}
+
+Field compute_field(const Model& model, const FieldGrid& grid, const ConnectionOptions& options,
+                    const std::function<void()>& on_point) {
+  if (model.body.shape_dim() != 2) {
+    throw InputError(model.name + ": a field needs a 2-D shape space, the model has " +
+                     std::to_string(model.body.shape_dim()) + " shape coordinates");
+  }
+  UNDULATE_ASSERT(grid.points1 >= 2 && grid.points2 >= 2, "a field grid needs 2 points per axis");
+  Field field;
+  field.grid = grid;
+  field.points.resize(static_cast<std::size_t>(grid.size()));
+  std::mutex mutex;
+  int failed_index = std::numeric_limits<int>::max();
+  std::string failure;
+
+#pragma omp parallel
+  {
+    MechanicsWorkspace workspace;
+#pragma omp for schedule(dynamic, 8)
+    for (int k = 0; k < grid.size(); ++k) {
+      FieldPoint& point = field.points[static_cast<std::size_t>(k)];
+      point.shape = grid.shape(k);
+      try {
+        const Eigen::Matrix3Xd a = local_connection(model, point.shape, workspace);
+        point.connection = a;
+        point.height = height_function(model, point.shape, a, options, workspace);
+        point.linearity_error = linearity_error(model, point.shape, a, options, workspace);
+      } catch (const ComputationError& error) {
+        std::lock_guard lock(mutex);
+        if (k < failed_index) {
+          failed_index = k;
+          failure = error.what();
+        }
+      }
+      if (on_point) on_point();
+    }
+    std::lock_guard lock(mutex);
+    field.stats.merge(workspace.stats);
+  }
+  if (!failure.empty()) throw ComputationError(failure);
+  for (const auto& point : field.points) {
+    if (point.linearity_error > field.worst_linearity_error) {
+      field.worst_linearity_error = point.linearity_error;
+      field.worst_linearity_shape = point.shape;
+    }
+  }
+  return field;
+}
+
+}  // namespace undulate::mechanics

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <array>
+#include <functional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "undulate/mechanics/connection.hpp"
+#include "undulate/mechanics/model.hpp"
+
+namespace undulate::mechanics {
+
+/// A uniform grid over a 2-D shape space; point (i, j) is r = (r1[i], r2[j]).
+struct FieldGrid {
+  std::array<double, 2> r1{-1.0, 1.0};
+  std::array<double, 2> r2{-1.0, 1.0};
+  int points1 = 51;
+  int points2 = 51;
+
+  int size() const { return points1 * points2; }
+  /// Index k = j·points1 + i (r1 varies fastest).
+  Eigen::Vector2d shape(int index) const;
+};
+
+/// Connection and height function at one grid point.
+struct FieldPoint {
+  Eigen::Vector2d shape = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 3, 2> connection = Eigen::Matrix<double, 3, 2>::Zero();
+  HeightFunction height;
+  double linearity_error = 0.0;
+};
+
+struct Field {
+  FieldGrid grid;
+  std::vector<FieldPoint> points;
+  SolverStats stats;
+  double worst_linearity_error = 0.0;
+  Eigen::Vector2d worst_linearity_shape = Eigen::Vector2d::Zero();
+};
+
+/// A(r), H(r) (with its dA and bracket parts) and the linearity diagnostic on every grid point, in
+/// parallel on all cores; deterministic (each point is computed independently). `on_point` is
+/// called once per finished point from any thread (progress). A failed solve throws
+/// ComputationError naming the shape (the first failing point in grid order).
+Field compute_field(const Model& model, const FieldGrid& grid, const ConnectionOptions& options,
+                    const std::function<void()>& on_point = {});
+
+}  // namespace undulate::mechanics

@@ -1,0 +1,19 @@
+include(GoogleTest)
+
+function(undulate_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE undulate::cli GTest::gtest_main undulate_options)
+  target_compile_definitions(${name} PRIVATE UNDULATE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data/real"
+                                             UNDULATE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+undulate_test(core_test core/se2_test.cpp core/lie_integrator_test.cpp)
+undulate_test(io_test io/config_test.cpp io/results_test.cpp io/csv_reader_test.cpp)
+undulate_test(mechanics_test mechanics/body_test.cpp mechanics/force_law_test.cpp
+              mechanics/solver_test.cpp mechanics/connection_test.cpp mechanics/gait_test.cpp
+              mechanics/displacement_test.cpp mechanics/rft_test.cpp mechanics/model_test.cpp)
+
+add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
+                               $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 600)

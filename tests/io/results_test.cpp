@@ -1,0 +1,81 @@
+#include "undulate/io/results.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "undulate/core/error.hpp"
+#include "undulate/io/atomic_file.hpp"
+
+namespace undulate::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path folder = fs::temp_directory_path() / ("undulate-test-" + name);
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  return folder;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Results, CsvRecordsProvenanceUnitsAndRoundTripNumbers) {
+  const auto folder = fresh_folder("csv");
+  write_csv(folder / "t.csv", {{"r1", "rad"}, {"H_x", "BL/rad^2"}}, {{0.1, 1.0 / 3.0}, {-2, 1e-20}},
+            {"undulate field x", {}});
+  const std::string text = slurp(folder / "t.csv");
+  EXPECT_NE(text.find("# command: undulate field x\n"), std::string::npos);
+  EXPECT_NE(text.find("# units: r1[rad] H_x[BL/rad^2]\n"), std::string::npos);
+  EXPECT_NE(text.find("r1,H_x\n0.1,0.3333333333333333\n-2,1e-20\n"), std::string::npos);
+}
+
+TEST(Results, JsonCarriesVersionCommandAndParameters) {
+  const auto folder = fresh_folder("json");
+  RunInfo run{"undulate gait m", {{"body", {{"elements", 64}}}}};
+  auto doc = provenance(run);
+  doc["value"] = 1.5;
+  write_json(folder / "r.json", doc);
+  const auto parsed = nlohmann::json::parse(slurp(folder / "r.json"));
+  EXPECT_EQ(parsed["command_line"], "undulate gait m");
+  EXPECT_EQ(parsed["parameters"]["body"]["elements"], 64);
+  EXPECT_TRUE(parsed.contains("undulate_version"));
+}
+
+TEST(AtomicFile, NothingAppearsUntilCommitAndAbandonedWritesLeaveNoFile) {
+  const auto folder = fresh_folder("atomic");
+  {
+    AtomicFile file(folder / "out.csv");
+    file.stream() << "partial";
+    EXPECT_FALSE(fs::exists(folder / "out.csv"));
+  }  // destroyed without commit, as when an exception unwinds
+  EXPECT_TRUE(fs::is_empty(folder));
+  {
+    AtomicFile file(folder / "out.csv");
+    file.stream() << "whole";
+    file.commit();
+  }
+  EXPECT_EQ(slurp(folder / "out.csv"), "whole");
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator()), 1);
+}
+
+TEST(AtomicFile, MissingFolderIsAnInputError) {
+  EXPECT_THROW(AtomicFile(fs::path("/nonexistent-undulate-dir/x.csv")), InputError);
+}
+
+TEST(Results, FormatDouble) {
+  EXPECT_EQ(format_double(0.25), "0.25");
+  EXPECT_EQ(format_double(std::nan("")), "nan");
+  EXPECT_EQ(format_double(-1.0 / 0.0), "-inf");
+}
+
+}  // namespace
+}  // namespace undulate::io

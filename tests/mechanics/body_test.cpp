@@ -1,0 +1,113 @@
+#include "undulate/mechanics/body.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace undulate::mechanics {
+namespace {
+
+TEST(GaussLegendre, IntegratesPolynomialsOfDegreeTwoNMinusOneExactly) {
+  for (int n = 1; n <= 8; ++n) {
+    std::vector<double> x, w;
+    gauss_legendre(n, x, w);
+    for (int degree = 0; degree <= 2 * n - 1; ++degree) {
+      double sum = 0.0;
+      for (int i = 0; i < n; ++i) sum += w[i] * std::pow(x[i], degree);
+      EXPECT_NEAR(sum, 1.0 / (degree + 1), 1e-14) << "n=" << n << " degree=" << degree;
+    }
+  }
+}
+
+TEST(CurvatureMode, IntegralsMatchQuadrature) {
+  for (const CurvatureMode mode : {CurvatureMode{CurvatureMode::Kind::sine, 0.65},
+                                   CurvatureMode{CurvatureMode::Kind::cosine, 1.3},
+                                   CurvatureMode{CurvatureMode::Kind::power, 2.0}}) {
+    std::vector<double> x, w;
+    gauss_legendre(12, x, w);
+    const double s = 0.73;
+    double sum = 0.0;
+    for (int i = 0; i < 12; ++i) sum += s * w[i] * mode.value(s * x[i]);
+    EXPECT_NEAR(mode.integral(s), sum, 1e-13);
+  }
+}
+
+TEST(Body, StraightBackboneInComMeanFrame) {
+  const Body body = Body::curvature_backbone(serpenoid_modes(1.0), 10, {}, 1);
+  BodyState state;
+  body.evaluate(Eigen::Vector2d::Zero(), state);
+  for (int q = 0; q < 10; ++q) {
+    EXPECT_NEAR(state.position(0, q), 0.5 - (q + 0.5) / 10.0, 1e-15);
+    EXPECT_NEAR(state.position(1, q), 0.0, 1e-15);
+    EXPECT_NEAR(state.tangent(0, q), 1.0, 1e-15);
+  }
+  EXPECT_NEAR(state.length.sum(), 1.0, 1e-15);
+}
+
+TEST(Body, ConstantCurvatureClosesIntoACircleOfRadiusOneOverKappa) {
+  // κ = 2π BL⁻¹ on a 1 BL body: a full circle of radius 1/(2π) about the centre of mass.
+  const Body body =
+      Body::curvature_backbone({{CurvatureMode::Kind::power, 0.0}}, 2000, {}, 1);
+  BodyState state;
+  body.evaluate(Eigen::VectorXd::Constant(1, 2.0 * std::numbers::pi), state);
+  const double radius = 1.0 / (2.0 * std::numbers::pi);
+  for (int q = 0; q < state.size(); q += 97) {
+    EXPECT_NEAR(state.position.col(q).norm(), radius, 1e-6);
+    // The tangent is perpendicular to the radius vector.
+    EXPECT_NEAR(state.position.col(q).dot(state.tangent.col(q)), 0.0, 1e-6);
+  }
+}
+
+void expect_jacobian_matches_finite_differences(const Body& body, const Eigen::VectorXd& r) {
+  BodyState state, plus, minus;
+  body.evaluate(r, state);
+  const double h = 1e-6;
+  for (int j = 0; j < r.size(); ++j) {
+    Eigen::VectorXd rp = r, rm = r;
+    rp(j) += h;
+    rm(j) -= h;
+    body.evaluate(rp, plus);
+    body.evaluate(rm, minus);
+    const Eigen::Matrix2Xd fd = (plus.position - minus.position) / (2 * h);
+    for (int q = 0; q < state.size(); ++q) {
+      EXPECT_NEAR(state.position_jacobian(2 * q, j), fd(0, q), 1e-8);
+      EXPECT_NEAR(state.position_jacobian(2 * q + 1, j), fd(1, q), 1e-8);
+    }
+  }
+}
+
+TEST(Body, PositionJacobianMatchesFiniteDifferences) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> d(-5.0, 5.0);
+  const Eigen::Vector2d r(d(rng), d(rng));
+  expect_jacobian_matches_finite_differences(
+      Body::curvature_backbone(serpenoid_modes(0.65), 32, {}, 2), r);
+  expect_jacobian_matches_finite_differences(
+      Body::curvature_backbone(serpenoid_modes(1.0), 16,
+                               {BodyFrame::Kind::material_point, 0.3}, 1),
+      r);
+  Eigen::MatrixXd basis(3, 2);
+  basis << 1.0, 0.0, 0.5, 0.5, 0.0, 1.0;
+  expect_jacobian_matches_finite_differences(
+      Body::link_chain({1.0, 2.0, 1.0, 1.5}, basis, {}, 3), Eigen::Vector2d(0.4, -0.9));
+}
+
+TEST(Body, PurcellChainHasItsFrameOnTheMiddleLink) {
+  const Body body = Body::link_chain({1, 1, 1}, Eigen::Matrix2d::Identity(),
+                                     {BodyFrame::Kind::material_point, 0.5}, 2);
+  BodyState state;
+  const double a1 = 0.4;
+  const double a2 = -0.3;
+  body.evaluate(Eigen::Vector2d(a1, a2), state);
+  // Points 2, 3 lie on the middle link: on the x axis, symmetric about the origin.
+  EXPECT_NEAR(state.position(1, 2), 0.0, 1e-15);
+  EXPECT_NEAR(state.position(0, 2), -state.position(0, 3), 1e-15);
+  // α_j = θ_{j+1} − θ_j: the head link's heading is −α₁, the tail link's +α₂.
+  EXPECT_NEAR(std::atan2(state.tangent(1, 0), state.tangent(0, 0)), -a1, 1e-15);
+  EXPECT_NEAR(std::atan2(state.tangent(1, 5), state.tangent(0, 5)), a2, 1e-15);
+}
+
+}  // namespace
+}  // namespace undulate::mechanics

@@ -1,0 +1,102 @@
+#include "undulate/mechanics/connection.hpp"
+
+#include <gtest/gtest.h>
+
+#include "test_models.hpp"
+
+namespace undulate::mechanics {
+namespace {
+
+using testing::preset;
+
+TEST(Connection, PurcellSwimmerAtTheStraightShape) {
+  // science.md §8: A(0) = [[0, 0], [1/18, 1/18], [7/27, −7/27]].
+  const Model model = preset("purcell-viscous");
+  MechanicsWorkspace ws;
+  const Eigen::Matrix3Xd a = local_connection(model, Eigen::Vector2d::Zero(), ws);
+  Eigen::Matrix<double, 3, 2> expected;
+  expected << 0.0, 0.0, 1.0 / 18.0, 1.0 / 18.0, 7.0 / 27.0, -7.0 / 27.0;
+  EXPECT_LT((a - expected).cwiseAbs().maxCoeff(), 1e-12) << a;
+}
+
+TEST(Connection, PurcellHeightFunctionAtTheOriginIsFiveKMinusOneOver243) {
+  for (double k : {2.0, 3.0, 0.5}) {
+    const Model model = preset("purcell-viscous", {"substrate.drag_ratio=" + std::to_string(k)});
+    MechanicsWorkspace ws;
+    const Eigen::Vector2d r = Eigen::Vector2d::Zero();
+    const auto a = local_connection(model, r, ws);
+    const auto h = height_function(model, r, a, {}, ws);
+    EXPECT_NEAR(h.total.x(), 5.0 * (k - 1.0) / 243.0, 1e-6) << "k=" << k;
+    // Better than the published GSP grid value 0.02031 by a wide margin.
+    if (k == 2.0) {
+      EXPECT_LT(std::abs(h.total.x() - 0.0205761), 1e-7);
+    }
+  }
+}
+
+TEST(Connection, IsotropicDragHasNoTranslationalHeightFunctionInTheCentroidFrame) {
+  // With k = 1 the drag-weighted centroid never moves, so in the com-mean frame A_x = A_y = 0 and
+  // H_x = H_y = 0 at every shape; only rotation remains (the "falling cat").
+  const Model model =
+      preset("purcell-viscous", {"substrate.drag_ratio=1", "body.frame=com-mean"});
+  MechanicsWorkspace ws;
+  for (const Eigen::Vector2d& r : {Eigen::Vector2d(0.5, -0.3), Eigen::Vector2d(1.2, 0.9),
+                                  Eigen::Vector2d(-1.5, 0.2)}) {
+    const auto a = local_connection(model, r, ws);
+    const auto h = height_function(model, r, a, {}, ws);
+    EXPECT_LT(a.topRows<2>().cwiseAbs().maxCoeff(), 1e-14) << r.transpose();
+    EXPECT_LT(h.total.head<2>().cwiseAbs().maxCoeff(), 1e-7) << r.transpose();
+    EXPECT_GT(std::abs(h.total.z()), 1e-3) << r.transpose();
+  }
+}
+
+TEST(Connection, StraightSymmetricBodyHasNoForwardConnectionUnderEveryLaw) {
+  for (const char* name : {"serpenoid-viscous", "serpenoid-coulomb", "serpenoid-granular",
+                           "purcell-viscous"}) {
+    const Model model = preset(name);
+    MechanicsWorkspace ws;
+    const auto a = local_connection(model, Eigen::Vector2d::Zero(), ws);
+    EXPECT_LT(a.row(0).cwiseAbs().maxCoeff(), 1e-10) << name << "\n" << a;
+  }
+}
+
+TEST(Connection, ColumnsAreExactForLinearLawsAndTheLinearityErrorIsReportedOtherwise) {
+  MechanicsWorkspace ws;
+  const Eigen::Vector2d r(3.0, -2.0);
+  const Model viscous = preset("serpenoid-viscous");
+  const auto av = local_connection(viscous, r, ws);
+  EXPECT_EQ(linearity_error(viscous, r, av, {}, ws), 0.0);
+  const Eigen::Vector2d u(0.6, 0.8);
+  EXPECT_NEAR((body_velocity(viscous, r, u, ws).vector() - av * u).norm(), 0.0, 1e-13);
+
+  const Model granular = preset("serpenoid-granular");
+  const auto ag = local_connection(granular, r, ws);
+  const double error = linearity_error(granular, r, ag, {}, ws);
+  EXPECT_GT(error, 1e-4);
+  EXPECT_LT(error, 1.0);
+}
+
+TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
+  // dA from the connection at r ± h with a different, larger step and a 4-point stencil.
+  const Model model = preset("serpenoid-coulomb");
+  MechanicsWorkspace ws;
+  const Eigen::Vector2d r(2.0, 3.0);
+  const auto a = local_connection(model, r, ws);
+  const auto h = height_function(model, r, a, {}, ws);
+  const double step = 1e-2;
+  auto column_derivative = [&](int column, int axis) {
+    auto at = [&](double offset) {
+      Eigen::Vector2d p = r;
+      p(axis) += offset;
+      return Eigen::Vector3d(local_connection(model, p, ws).col(column));
+    };
+    return Eigen::Vector3d((-at(2 * step) + 8 * at(step) - 8 * at(-step) + at(-2 * step)) /
+                           (12 * step));
+  };
+  const Eigen::Vector3d da = column_derivative(1, 0) - column_derivative(0, 1);
+  EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_NEAR((h.total - h.exterior_derivative - h.bracket).norm(), 0.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace undulate::mechanics
