@@ -7,8 +7,6 @@
 #include "undulate/core/error.hpp"
 
 namespace undulate::io {
-namespace {
-
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> fields;
   std::string field;
@@ -41,8 +39,6 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   }
   return fields;
 }
-
-}  // namespace
 
 bool parse_double(const std::string& text, double& value) {
   const char* begin = text.data();

@@ -24,6 +24,9 @@ struct CsvDocument {
 /// no header, or a row's width differs from the header's.
 CsvDocument read_csv(const std::string& path);
 
+/// Splits one CSV line into trimmed fields (double-quoted fields may hold commas).
+std::vector<std::string> split_csv_line(const std::string& line);
+
 /// Parses a whole string as a finite double; false when it is not one.
 bool parse_double(const std::string& text, double& value);
 

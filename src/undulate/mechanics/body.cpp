@@ -106,75 +106,87 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state) const {
   state.tangent.resize(2, points);
   state.length.resize(points);
   state.position_jacobian.resize(2 * points, m);
-
+  auto& jacobian = state.position_jacobian;
   const Eigen::VectorXd heading = heading_map_ * r;
-  Eigen::Vector2d head_end = Eigen::Vector2d::Zero();
-  Eigen::MatrixXd head_end_jacobian = Eigen::MatrixXd::Zero(2, m);
-  Eigen::VectorXd point_heading(points);
 
-  // Frame origin o, heading φ and their derivatives, accumulated in the chain's raw frame.
+  // Per-call scratch, in the chain's raw frame (head end of segment 1 at the origin, heading 0):
+  // ∂(head end)/∂r, then the frame origin o, heading φ and their derivatives (rows x, y, φ).
+  Eigen::Matrix3Xd scratch = Eigen::Matrix3Xd::Zero(3, 2 * m);
+  auto head_jacobian = scratch.leftCols(m);
+  auto frame_jacobian = scratch.rightCols(m);
+  Eigen::Vector2d head_end = Eigen::Vector2d::Zero();
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();
-  Eigen::MatrixXd origin_jacobian = Eigen::MatrixXd::Zero(2, m);
   double frame_heading = 0.0;
-  Eigen::RowVectorXd frame_heading_jacobian = Eigen::RowVectorXd::Zero(m);
   double arc = 0.0;
   bool frame_found = frame_.kind == BodyFrame::Kind::com_mean;
+  const double total_length = segment_length_.sum();
 
   for (int k = 0; k < n; ++k) {
     const double c = std::cos(heading(k));
     const double s = std::sin(heading(k));
-    const Eigen::Vector2d tangent(c, s);
-    const Eigen::Vector2d normal(-s, c);
     const double length = segment_length_(k);
-    const auto dheading = heading_map_.row(k);
     for (int q = 0; q < q_count; ++q) {
       const int index = k * q_count + q;
       const double u = length * node_[static_cast<std::size_t>(q)];
-      state.position.col(index) = head_end - u * tangent;
-      state.tangent.col(index) = tangent;
+      state.position(0, index) = head_end.x() - u * c;
+      state.position(1, index) = head_end.y() - u * s;
+      state.tangent(0, index) = c;
+      state.tangent(1, index) = s;
       state.length(index) = length * weight_[static_cast<std::size_t>(q)];
-      state.position_jacobian.middleRows(2 * index, 2) = head_end_jacobian - u * normal * dheading;
-      point_heading(index) = heading(k);
+      // ∂p/∂r = ∂(head end)/∂r − u n ∂θ_k/∂r, n = (−sin, cos).
+      for (int j = 0; j < m; ++j) {
+        const double d = heading_map_(k, j);
+        jacobian(2 * index, j) = head_jacobian(0, j) + u * s * d;
+        jacobian(2 * index + 1, j) = head_jacobian(1, j) - u * c * d;
+      }
     }
-    if (!frame_found && (frame_.s <= arc + length || k == n - 1)) {
+    if (frame_.kind == BodyFrame::Kind::com_mean) {
+      // Length-weighted means of the segment centres and headings.
+      const double w = length / total_length;
+      origin += w * (head_end - 0.5 * length * Eigen::Vector2d(c, s));
+      frame_heading += w * heading(k);
+      for (int j = 0; j < m; ++j) {
+        const double d = heading_map_(k, j);
+        frame_jacobian(0, j) += w * (head_jacobian(0, j) + 0.5 * length * s * d);
+        frame_jacobian(1, j) += w * (head_jacobian(1, j) - 0.5 * length * c * d);
+        frame_jacobian(2, j) += w * d;
+      }
+    } else if (!frame_found && (frame_.s <= arc + length || k == n - 1)) {
       const double u = frame_.s - arc;
-      origin = head_end - u * tangent;
-      origin_jacobian = head_end_jacobian - u * normal * dheading;
+      origin = head_end - u * Eigen::Vector2d(c, s);
       frame_heading = heading(k);
-      frame_heading_jacobian = dheading;
+      for (int j = 0; j < m; ++j) {
+        const double d = heading_map_(k, j);
+        frame_jacobian(0, j) = head_jacobian(0, j) + u * s * d;
+        frame_jacobian(1, j) = head_jacobian(1, j) - u * c * d;
+        frame_jacobian(2, j) = d;
+      }
       frame_found = true;
     }
-    head_end -= length * tangent;
-    head_end_jacobian -= length * normal * dheading;
-    arc += length;
-  }
-
-  if (frame_.kind == BodyFrame::Kind::com_mean) {
-    const double total = state.length.sum();
-    origin = state.position * state.length / total;
-    frame_heading = point_heading.dot(state.length) / total;
-    for (int index = 0; index < points; ++index) {
-      const int k = index / q_count;
-      const double w = state.length(index) / total;
-      origin_jacobian += w * state.position_jacobian.middleRows(2 * index, 2);
-      frame_heading_jacobian += w * heading_map_.row(k);
+    head_end -= length * Eigen::Vector2d(c, s);
+    for (int j = 0; j < m; ++j) {
+      const double d = heading_map_(k, j);
+      head_jacobian(0, j) += length * s * d;
+      head_jacobian(1, j) -= length * c * d;
     }
+    arc += length;
   }
 
   // p_b = R(−φ)(p − o); ∂p_b/∂r = R(−φ)(∂p/∂r − ∂o/∂r) − J p_b ∂φ/∂r, J the 90° rotation.
   const double c = std::cos(frame_heading);
   const double s = std::sin(frame_heading);
-  Eigen::Matrix2d world_R_body_inverse;
-  world_R_body_inverse << c, s, -s, c;
   for (int index = 0; index < points; ++index) {
-    const Eigen::Vector2d p = world_R_body_inverse * (state.position.col(index) - origin);
+    const Eigen::Vector2d d = state.position.col(index) - origin;
+    const Eigen::Vector2d p(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
     state.position.col(index) = p;
-    state.tangent.col(index) = world_R_body_inverse * state.tangent.col(index);
-    auto jac = state.position_jacobian.middleRows(2 * index, 2);
-    jac -= origin_jacobian;
-    jac = world_R_body_inverse * jac;
-    jac.row(0) += p.y() * frame_heading_jacobian;
-    jac.row(1) -= p.x() * frame_heading_jacobian;
+    const Eigen::Vector2d t = state.tangent.col(index);
+    state.tangent.col(index) = Eigen::Vector2d(c * t.x() + s * t.y(), -s * t.x() + c * t.y());
+    for (int j = 0; j < m; ++j) {
+      const double a = jacobian(2 * index, j) - frame_jacobian(0, j);
+      const double b = jacobian(2 * index + 1, j) - frame_jacobian(1, j);
+      jacobian(2 * index, j) = c * a + s * b + p.y() * frame_jacobian(2, j);
+      jacobian(2 * index + 1, j) = -s * a + c * b - p.x() * frame_jacobian(2, j);
+    }
   }
 }
 

@@ -117,7 +117,10 @@ Eigen::Matrix3Xd viscous_connection(const ViscousLaw& law, const BodyState& stat
         -state.length(q) * (t * t.transpose() + law.drag_ratio * n * n.transpose());
     const Eigen::Matrix<double, 3, 2> gd = g.transpose() * drag;
     stiffness.noalias() += gd * g;
-    coupling.noalias() += gd * state.position_jacobian.middleRows(2 * q, 2);
+    for (int j = 0; j < m; ++j) {
+      coupling.col(j).noalias() += gd * Eigen::Vector2d(state.position_jacobian(2 * q, j),
+                                                        state.position_jacobian(2 * q + 1, j));
+    }
   }
   return -stiffness.partialPivLu().solve(coupling);
 }

@@ -1,0 +1,62 @@
+#!/usr/bin/python3
+"""Draws undulate's field.csv: the forward connection vector field (A_x1, A_x2) and the height
+functions H_x, H_y, H_theta, with a gait loop on top when one is given.
+
+Usage: /usr/bin/python3 scripts/plot_field.py DIR [LOOP.csv]   ->  DIR/field.png
+"""
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_table(path):
+    with open(path) as handle:
+        lines = [line for line in handle if not line.startswith("#")]
+    names = lines[0].strip().split(",")
+    data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
+    return {name: data[:, i] for i, name in enumerate(names)}
+
+
+def main():
+    folder = sys.argv[1]
+    field = read_table(os.path.join(folder, "field.csv"))
+    loop = read_table(sys.argv[2]) if len(sys.argv) > 2 else None
+    r1, r2 = field["r1"], field["r2"]
+    n1 = len(np.unique(r1))
+    n2 = len(np.unique(r2))
+    grid = lambda name: field[name].reshape(n2, n1)  # noqa: E731  (r1 varies fastest)
+    extent = [r1.min(), r1.max(), r2.min(), r2.max()]
+
+    fig, axes = plt.subplots(1, 4, figsize=(18, 4.5), constrained_layout=True)
+    step = max(1, n1 // 21)
+    ax = axes[0]
+    ax.quiver(grid("r1")[::step, ::step], grid("r2")[::step, ::step],
+              grid("A_x1")[::step, ::step], grid("A_x2")[::step, ::step], color="k")
+    ax.set_title("connection, x row (A_x1, A_x2)")
+    for ax, name in zip(axes[1:], ["H_x", "H_y", "H_theta"]):
+        values = grid(name)
+        bound = np.nanmax(np.abs(values)) or 1.0
+        image = ax.imshow(values, origin="lower", extent=extent, cmap="RdBu_r",
+                          vmin=-bound, vmax=bound, aspect="auto")
+        fig.colorbar(image, ax=ax)
+        ax.set_title(name + " (ccw loops integrate +H)")
+    for ax in axes:
+        ax.set_xlabel("r1")
+        ax.set_ylabel("r2")
+        if loop is not None:
+            ax.plot(loop["r1"], loop["r2"], color="orange", lw=2)
+            ax.annotate("", xy=(loop["r1"][5], loop["r2"][5]), xytext=(loop["r1"][0], loop["r2"][0]),
+                        arrowprops=dict(arrowstyle="->", color="orange", lw=2))
+    target = os.path.join(folder, "field.png")
+    temporary = os.path.join(folder, ".field.png.tmp")
+    fig.savefig(temporary, dpi=110, format="png")
+    os.replace(temporary, target)
+
+
+if __name__ == "__main__":
+    main()

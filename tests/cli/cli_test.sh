@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# End-to-end checks of the undulate command line: help, exit codes, error messages, outputs and
+# interrupted runs. Usage: cli_test.sh PATH/TO/undulate WORKDIR
+set -u
+undulate=$1
+work=$2
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+passed=0
+failed=0
+
+check() {  # check NAME EXPECTED_STATUS EXPECTED_STDERR_PATTERN -- command...
+  local name=$1 status=$2 pattern=$3
+  shift 4
+  "$@" >out.txt 2>err.txt
+  local got=$?
+  if [ "$got" -ne "$status" ]; then
+    echo "FAIL $name: exit $got, expected $status"; cat err.txt; failed=$((failed + 1)); return
+  fi
+  if [ -n "$pattern" ] && ! grep -qE -- "$pattern" err.txt out.txt; then
+    echo "FAIL $name: output lacks /$pattern/"; cat err.txt; failed=$((failed + 1)); return
+  fi
+  passed=$((passed + 1))
+}
+
+expect_file() {  # expect_file NAME PATH PATTERN
+  if [ -f "$2" ] && grep -qE -- "$3" "$2"; then passed=$((passed + 1)); else
+    echo "FAIL $1: $2 missing or lacks /$3/"; failed=$((failed + 1)); fi
+}
+
+check help 0 "field.*height function" -- "$undulate" --help
+for sub in demo field gait presets; do check "help-$sub" 0 "Usage" -- "$undulate" $sub --help; done
+check version 0 "undulate [0-9]+\.[0-9]+" -- "$undulate" --version
+check no-subcommand 2 "subcommand" -- "$undulate"
+check unknown-option 2 "" -- "$undulate" field purcell-viscous --bogus
+
+printf '[body]\nkind = "chain"\nlinks = 3\n[substrate\nlaw = "viscous"\n' >malformed.toml
+check malformed-toml 2 "malformed.toml:4: TOML syntax error" -- "$undulate" field malformed.toml
+printf '[body]\nkind = "chain"\nlinks = 3\n[substrate]\nlaw = "viscous"\ndrag_ration = 2\n' >unknown.toml
+check unknown-key 2 "unknown.toml:6: substrate.drag_ration: unknown key" -- "$undulate" field unknown.toml
+check no-such-model 2 "no such model file or preset" -- "$undulate" field nothing-here
+check bad-k 2 "substrate.drag_ratio: must be > 0, got -1" -- "$undulate" field purcell-viscous --set substrate.drag_ratio=-1
+check one-point-grid 2 "field.points: must be >= 2" -- "$undulate" field purcell-viscous --set field.points=1
+check one-point-grid-flag 2 "grid" -- "$undulate" field purcell-viscous --grid 1
+check bad-set 2 "expected key.path=value" -- "$undulate" field purcell-viscous --set nonsense
+check bad-gait 2 "--gait circle:r=-1: r: must be > 0" -- "$undulate" gait purcell-viscous --gait circle:r=-1
+check non-convergent 1 "did not converge at shape r = \(" -- \
+  "$undulate" -q field serpenoid-granular --grid 5 --set solver.max_iterations=1 --out nc
+[ -e nc/field.csv ] && { echo "FAIL non-convergent left field.csv"; failed=$((failed + 1)); }
+
+check field 0 "" -- "$undulate" -q field purcell-viscous --grid 11 --out f
+expect_file field-csv f/field.csv "^r1,r2,A_x1,A_x2,A_y1,A_y2,A_theta1,A_theta2,H_x,H_y,H_theta"
+expect_file field-units f/field.csv "^# units: r1\[rad\]"
+expect_file field-json f/field.json "\"worst_relative_error\""
+expect_file field-provenance f/field.json "\"command_line\": \".*field purcell-viscous --grid 11"
+check gait 0 "\"exact\"" -- "$undulate" -q gait serpenoid-granular --gait ellipse:a=6,sigma=0.5,angle=45,direction=cw --steps 200 --out g
+expect_file gait-json g/gait.json "\"speed_bl_per_cycle\""
+expect_file gait-stokes g/gait.json "\"stokes\": \{"
+
+"$undulate" presets show serpenoid-coulomb >edited.toml
+check preset-roundtrip 0 "" -- "$undulate" -q field edited.toml --grid 5 --set body.elements=16 --out p
+expect_file preset-resolved p/field.json "\"elements\": 16"
+check preset-unknown 2 "no such preset" -- "$undulate" presets show nope
+
+# Deterministic output for the same input.
+"$undulate" -q field serpenoid-coulomb --grid 7 --out d1 && "$undulate" -q field serpenoid-coulomb --grid 7 --out d2
+if cmp -s <(grep -v '^#' d1/field.csv) <(grep -v '^#' d2/field.csv); then passed=$((passed + 1)); else echo "FAIL deterministic"; failed=$((failed + 1)); fi
+
+# A run killed before it finishes leaves no result file and no temporary.
+for signal in TERM KILL; do
+  rm -rf killed && mkdir killed
+  "$undulate" -q field serpenoid-granular --grid 301 --out killed &
+  pid=$!
+  sleep 1
+  kill -s $signal $pid
+  wait $pid 2>/dev/null
+  if [ -z "$(ls -A killed)" ]; then passed=$((passed + 1)); else
+    echo "FAIL killed-$signal left: $(ls -A killed)"; failed=$((failed + 1)); fi
+done
+
+echo "cli: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
