@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(undulate VERSION 0.1.0 LANGUAGES CXX)
+project(undulate VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,6 +16,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 # Compile options shared by every undulate target.
 add_library(undulate_options INTERFACE)

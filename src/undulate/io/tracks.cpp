@@ -1,0 +1,490 @@
+#include "undulate/io/tracks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <array>
+#include <map>
+#include <optional>
+
+#include "undulate/core/error.hpp"
+#include "undulate/io/csv_reader.hpp"
+#include "undulate/io/hdf5_file.hpp"
+
+namespace undulate::io {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct RawCsv {
+  std::vector<std::vector<std::string>> rows;
+  std::vector<int> lines;
+};
+
+RawCsv read_raw_csv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  RawCsv raw;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line == "\r") continue;
+    raw.rows.push_back(split_csv_line(line));
+    raw.lines.push_back(number);
+  }
+  if (raw.rows.empty()) throw InputError(path + ":1: empty file");
+  return raw;
+}
+
+// A cell as a number; empty and "nan" are missing (NaN); anything else is an error naming it.
+double cell_value(const std::string& path, int line, const std::string& field,
+                  const std::string& cell) {
+  if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA") return kNaN;
+  double v = 0.0;
+  if (!parse_double(cell, v)) {
+    throw InputError(path + ":" + std::to_string(line) + ": " + field + ": expected a number, got '" +
+                     cell + "'");
+  }
+  return v;
+}
+
+// Accumulates rows keyed by frame number into a contiguous TrackSet (missing frames are NaN).
+class TrackBuilder {
+ public:
+  TrackBuilder(std::vector<std::string> names, std::string path, std::string format)
+      : names_(std::move(names)), path_(std::move(path)), format_(std::move(format)) {}
+
+  // Row for `frame`, created on first use, all NaN / likelihood 1.
+  std::vector<std::array<double, 3>>& frame(long number, int line) {
+    auto [it, inserted] = frames_.try_emplace(number);
+    if (inserted) {
+      it->second.assign(names_.size(), {kNaN, kNaN, 1.0});
+    } else if (!allow_repeats_) {
+      throw InputError(path_ + ":" + std::to_string(line) + ": frame " + std::to_string(number) +
+                       " appears twice");
+    }
+    return it->second;
+  }
+  void allow_repeats() { allow_repeats_ = true; }
+
+  TrackSet build() const {
+    if (frames_.empty()) throw InputError(path_ + ": no frames");
+    TrackSet t;
+    t.source = path_;
+    t.format = format_;
+    t.point_names = names_;
+    const long first = frames_.begin()->first;
+    const long last = frames_.rbegin()->first;
+    const auto count = static_cast<Eigen::Index>(last - first + 1);
+    const auto points = static_cast<Eigen::Index>(names_.size());
+    t.x = Eigen::MatrixXd::Constant(count, points, kNaN);
+    t.y = Eigen::MatrixXd::Constant(count, points, kNaN);
+    t.likelihood = Eigen::MatrixXd::Zero(count, points);
+    for (long f = first; f <= last; ++f) t.frames.push_back(f);
+    for (const auto& [number, values] : frames_) {
+      const auto row = static_cast<Eigen::Index>(number - first);
+      for (Eigen::Index p = 0; p < points; ++p) {
+        const auto& v = values[static_cast<std::size_t>(p)];
+        t.x(row, p) = v[0];
+        t.y(row, p) = v[1];
+        t.likelihood(row, p) = std::isnan(v[2]) ? 0.0 : v[2];
+      }
+    }
+    return t;
+  }
+
+ private:
+  std::vector<std::string> names_;
+  std::string path_;
+  std::string format_;
+  std::map<long, std::vector<std::array<double, 3>>> frames_;
+  bool allow_repeats_ = false;
+};
+
+long frame_number(const std::string& path, int line, const std::string& cell, long fallback) {
+  double v = 0.0;
+  if (!parse_double(cell, v)) return fallback;
+  if (v != std::floor(v)) {
+    throw InputError(path + ":" + std::to_string(line) + ": frame: not a whole number '" + cell + "'");
+  }
+  return static_cast<long>(v);
+}
+
+std::pair<int, int> plane_axes(const std::string& plane, const std::string& path) {
+  if (plane == "xy") return {0, 1};
+  if (plane == "xz") return {0, 2};
+  if (plane == "yz") return {1, 2};
+  throw InputError(path + ": plane: expected xy, xz or yz, got '" + plane + "'");
+}
+
+TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
+                             const TrackReadOptions& options) {
+  int individuals_row = -1, bodyparts_row = -1, coords_row = -1;
+  for (int r = 0; r < static_cast<int>(std::min<std::size_t>(raw.rows.size(), 5)); ++r) {
+    const std::string& first = raw.rows[static_cast<std::size_t>(r)][0];
+    if (first == "individuals") individuals_row = r;
+    if (first == "bodyparts") bodyparts_row = r;
+    if (first == "coords") coords_row = r;
+  }
+  if (bodyparts_row < 0 || coords_row < 0 || coords_row != bodyparts_row + 1) {
+    throw InputError(path + ":" + std::to_string(raw.lines[0]) +
+                     ": DeepLabCut header needs rows 'bodyparts' then 'coords' after 'scorer'");
+  }
+  const auto& bodyparts = raw.rows[static_cast<std::size_t>(bodyparts_row)];
+  const auto& coords = raw.rows[static_cast<std::size_t>(coords_row)];
+  const std::vector<std::string>* individuals =
+      individuals_row >= 0 ? &raw.rows[static_cast<std::size_t>(individuals_row)] : nullptr;
+  std::size_t index_columns = 1;
+  while (index_columns < coords.size() && coords[index_columns].empty()) ++index_columns;
+  std::string chosen = options.individual;
+  if (individuals != nullptr && chosen.empty() && individuals->size() > index_columns) {
+    chosen = (*individuals)[index_columns];
+  }
+  if (individuals == nullptr && !chosen.empty()) {
+    throw InputError(path + ": --individual " + chosen + ": the file is single-animal");
+  }
+  const auto [axis_a, axis_b] = plane_axes(options.plane, path);
+  // Column → (point, slot): slot 0/1 the analysed plane's coordinates, 2 the likelihood.
+  std::vector<std::string> names;
+  std::vector<std::pair<int, int>> map(coords.size(), {-1, -1});
+  bool has_z = false;
+  bool found_individual = individuals == nullptr;
+  for (std::size_t c = index_columns; c < coords.size(); ++c) {
+    if (individuals != nullptr) {
+      if (c >= individuals->size() || (*individuals)[c] != chosen) continue;
+      found_individual = true;
+    }
+    if (c >= bodyparts.size() || bodyparts[c].empty()) {
+      throw InputError(path + ":" + std::to_string(raw.lines[static_cast<std::size_t>(bodyparts_row)]) +
+                       ": column " + std::to_string(c + 1) + ": empty body part name");
+    }
+    auto it = std::find(names.begin(), names.end(), bodyparts[c]);
+    const int point = static_cast<int>(it - names.begin());
+    if (it == names.end()) names.push_back(bodyparts[c]);
+    const std::string& coord = coords[c];
+    const int axis = coord == "x" ? 0 : coord == "y" ? 1 : coord == "z" ? 2 : coord == "likelihood" ? 3 : -1;
+    if (axis < 0) {
+      throw InputError(path + ":" + std::to_string(raw.lines[static_cast<std::size_t>(coords_row)]) +
+                       ": column " + std::to_string(c + 1) + ": unknown coordinate '" + coord +
+                       "' (expected x, y, z or likelihood)");
+    }
+    has_z = has_z || axis == 2;
+    const int slot = axis == 3 ? 2 : axis == axis_a ? 0 : axis == axis_b ? 1 : -1;
+    map[c] = {point, slot};
+  }
+  if (!found_individual) {
+    throw InputError(path + ": --individual " + chosen + ": no such individual in the file");
+  }
+  if (!has_z && options.plane != "xy") {
+    throw InputError(path + ": plane " + options.plane + ": the file has no z coordinate");
+  }
+  if (names.empty()) throw InputError(path + ": no body parts in the header");
+  TrackBuilder builder(names, path, "deeplabcut-csv");
+  long sequence = 0;
+  for (std::size_t r = static_cast<std::size_t>(coords_row) + 1; r < raw.rows.size(); ++r) {
+    const auto& row = raw.rows[r];
+    const int line = raw.lines[r];
+    if (row.size() != coords.size()) {
+      throw InputError(path + ":" + std::to_string(line) + ": expected " +
+                       std::to_string(coords.size()) + " fields as in the header, got " +
+                       std::to_string(row.size()));
+    }
+    auto& values = builder.frame(frame_number(path, line, row[0], sequence), line);
+    ++sequence;
+    for (std::size_t c = index_columns; c < row.size(); ++c) {
+      const auto [point, slot] = map[c];
+      if (point < 0 || slot < 0) continue;
+      values[static_cast<std::size_t>(point)][static_cast<std::size_t>(slot)] =
+          cell_value(path, line, bodyparts[c] + "." + coords[c], row[c]);
+    }
+  }
+  return builder.build();
+}
+
+TrackSet read_sleap_csv(const std::string& path, const RawCsv& raw, const TrackReadOptions& options) {
+  const auto& header = raw.rows[0];
+  std::vector<std::string> names;
+  for (std::size_t c = 3; c + 2 < header.size(); c += 3) {
+    const std::string& h = header[c];
+    if (h.size() < 3 || h.substr(h.size() - 2) != ".x" ||
+        header[c + 1] != h.substr(0, h.size() - 2) + ".y" ||
+        header[c + 2] != h.substr(0, h.size() - 2) + ".score") {
+      throw InputError(path + ":" + std::to_string(raw.lines[0]) + ": column " +
+                       std::to_string(c + 1) + ": expected <node>.x, <node>.y, <node>.score");
+    }
+    names.push_back(h.substr(0, h.size() - 2));
+  }
+  if (names.empty() || (header.size() - 3) % 3 != 0) {
+    throw InputError(path + ":" + std::to_string(raw.lines[0]) + ": no <node>.x/.y/.score columns");
+  }
+  std::string chosen = options.individual;
+  if (chosen.empty() && raw.rows.size() > 1) chosen = raw.rows[1][0];
+  TrackBuilder builder(names, path, "sleap-csv");
+  bool found = false;
+  for (std::size_t r = 1; r < raw.rows.size(); ++r) {
+    const auto& row = raw.rows[r];
+    const int line = raw.lines[r];
+    if (row.size() != header.size()) {
+      throw InputError(path + ":" + std::to_string(line) + ": expected " +
+                       std::to_string(header.size()) + " fields as in the header, got " +
+                       std::to_string(row.size()));
+    }
+    if (row[0] != chosen) continue;
+    found = true;
+    double f = 0.0;
+    if (!parse_double(row[1], f) || f != std::floor(f)) {
+      throw InputError(path + ":" + std::to_string(line) + ": frame_idx: not a frame number '" +
+                       row[1] + "'");
+    }
+    auto& values = builder.frame(static_cast<long>(f), line);
+    for (std::size_t p = 0; p < names.size(); ++p) {
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t c = 3 + 3 * p + static_cast<std::size_t>(k);
+        double v = cell_value(path, line, header[c], row[c]);
+        if (k == 2 && std::isnan(v)) v = std::isnan(values[p][0]) ? 0.0 : 1.0;
+        values[p][static_cast<std::size_t>(k)] = v;
+      }
+    }
+  }
+  if (!found) throw InputError(path + ": track '" + chosen + "': no rows for it");
+  return builder.build();
+}
+
+TrackSet read_long_csv(const std::string& path, const TrackReadOptions& options) {
+  const CsvDocument csv = read_csv(path);
+  const auto& names = options.columns;
+  const std::size_t cf = csv.column(names.frame);
+  const std::size_t cp = csv.column(names.point);
+  const std::size_t cx = csv.column(names.x);
+  const std::size_t cy = csv.column(names.y);
+  std::optional<std::size_t> cl;
+  if (!names.likelihood.empty() &&
+      std::find(csv.header.begin(), csv.header.end(), names.likelihood) != csv.header.end()) {
+    cl = csv.column(names.likelihood);
+  }
+  std::vector<std::string> points;
+  for (const auto& row : csv.rows) {
+    if (std::find(points.begin(), points.end(), row[cp]) == points.end()) points.push_back(row[cp]);
+  }
+  TrackBuilder builder(points, path, "long-csv");
+  builder.allow_repeats();
+  std::map<std::pair<long, std::size_t>, int> seen;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    const auto& row = csv.rows[r];
+    const int line = csv.lines[r];
+    const long frame = frame_number(path, line, row[cf], std::numeric_limits<long>::min());
+    if (frame == std::numeric_limits<long>::min()) {
+      throw InputError(path + ":" + std::to_string(line) + ": " + names.frame +
+                       ": not a frame number '" + row[cf] + "'");
+    }
+    const auto point = static_cast<std::size_t>(
+        std::find(points.begin(), points.end(), row[cp]) - points.begin());
+    if (!seen.emplace(std::make_pair(frame, point), line).second) {
+      throw InputError(path + ":" + std::to_string(line) + ": point '" + row[cp] + "' in frame " +
+                       std::to_string(frame) + " appears twice");
+    }
+    auto& v = builder.frame(frame, line)[point];
+    v[0] = cell_value(path, line, names.x, row[cx]);
+    v[1] = cell_value(path, line, names.y, row[cy]);
+    v[2] = cl ? cell_value(path, line, names.likelihood, row[*cl]) : 1.0;
+  }
+  return builder.build();
+}
+
+TrackSet read_sleap_h5(const Hdf5File& file, const TrackReadOptions& options) {
+  const std::string& path = file.path();
+  std::vector<std::size_t> dims;
+  const std::vector<double> tracks = file.read_numbers("tracks", dims);
+  if (dims.size() != 4 || dims[1] != 2) {
+    throw InputError(path + ": tracks: expected (tracks, 2, nodes, frames)");
+  }
+  const auto names = file.read_strings("node_names");
+  const std::size_t n_tracks = dims[0], n_nodes = dims[2], n_frames = dims[3];
+  if (names.size() != n_nodes) {
+    throw InputError(path + ": node_names: " + std::to_string(names.size()) + " names for " +
+                     std::to_string(n_nodes) + " nodes in tracks");
+  }
+  std::size_t track = 0;
+  if (!options.individual.empty()) {
+    const auto track_names =
+        file.has("track_names") ? file.read_strings("track_names") : std::vector<std::string>{};
+    const auto it = std::find(track_names.begin(), track_names.end(), options.individual);
+    if (it == track_names.end()) {
+      throw InputError(path + ": track_names: no track '" + options.individual + "'");
+    }
+    track = static_cast<std::size_t>(it - track_names.begin());
+  }
+  std::vector<double> scores;
+  if (file.has("point_scores")) {
+    std::vector<std::size_t> score_dims;
+    scores = file.read_numbers("point_scores", score_dims);
+    if (score_dims != std::vector<std::size_t>{n_tracks, n_nodes, n_frames}) scores.clear();
+  }
+  TrackSet t;
+  t.source = path;
+  t.format = "sleap-h5";
+  t.point_names = names;
+  const auto f = static_cast<Eigen::Index>(n_frames);
+  const auto n = static_cast<Eigen::Index>(n_nodes);
+  t.x.resize(f, n);
+  t.y.resize(f, n);
+  t.likelihood.resize(f, n);
+  for (std::size_t frame = 0; frame < n_frames; ++frame) {
+    t.frames.push_back(static_cast<long>(frame));
+    for (std::size_t node = 0; node < n_nodes; ++node) {
+      const auto at = [&](std::size_t xy) {
+        return tracks[((track * 2 + xy) * n_nodes + node) * n_frames + frame];
+      };
+      const auto r = static_cast<Eigen::Index>(frame);
+      const auto c = static_cast<Eigen::Index>(node);
+      t.x(r, c) = at(0);
+      t.y(r, c) = at(1);
+      const double score = scores.empty() ? 1.0 : scores[(track * n_nodes + node) * n_frames + frame];
+      t.likelihood(r, c) = std::isnan(t.x(r, c)) ? 0.0 : (std::isnan(score) ? 1.0 : score);
+    }
+  }
+  return t;
+}
+
+TrackSet read_deeplabcut_h5(const Hdf5File& file, const TrackReadOptions& options) {
+  const std::string& path = file.path();
+  const std::string group = "/df_with_missing";
+  if (file.has(group + "/table")) {
+    throw InputError(path + ": DeepLabCut 'table'-format .h5 keeps its column names in a Python "
+                            "pickle; read the CSV DeepLabCut writes beside it");
+  }
+  if (!file.has(group + "/block0_values")) {
+    throw InputError(path + ": not a DeepLabCut .h5 (no df_with_missing/block0_values)");
+  }
+  std::vector<std::size_t> dims;
+  const std::vector<double> values = file.read_numbers(group + "/block0_values", dims);
+  if (dims.size() != 2) throw InputError(path + ": block0_values: expected a 2-D table");
+  // Column MultiIndex levels; the last is coords, the one before bodyparts, then individuals.
+  std::vector<std::vector<std::string>> levels;
+  std::vector<std::vector<double>> labels;
+  for (int level = 0; file.has(group + "/axis0_level" + std::to_string(level)); ++level) {
+    levels.push_back(file.read_strings(group + "/axis0_level" + std::to_string(level)));
+    std::vector<std::size_t> label_dims;
+    labels.push_back(file.read_numbers(group + "/axis0_label" + std::to_string(level), label_dims));
+  }
+  if (levels.size() < 3) throw InputError(path + ": expected scorer, bodyparts and coords levels");
+  const std::size_t columns = dims[1];
+  auto name = [&](std::size_t level, std::size_t column) {
+    return levels[level][static_cast<std::size_t>(labels[level][column])];
+  };
+  const std::size_t coord_level = levels.size() - 1;
+  const std::size_t part_level = levels.size() - 2;
+  const bool multi = levels.size() >= 4;
+  std::string chosen = options.individual;
+  if (multi && chosen.empty()) chosen = name(1, 0);
+  std::vector<std::string> parts;
+  TrackSet t;
+  t.source = path;
+  t.format = "deeplabcut-h5";
+  const auto [axis_a, axis_b] = plane_axes(options.plane, path);
+  std::vector<std::pair<int, int>> map(columns, {-1, -1});
+  for (std::size_t c = 0; c < columns; ++c) {
+    if (multi && name(1, c) != chosen) continue;
+    const std::string part = name(part_level, c);
+    auto it = std::find(parts.begin(), parts.end(), part);
+    const int point = static_cast<int>(it - parts.begin());
+    if (it == parts.end()) parts.push_back(part);
+    const std::string coord = name(coord_level, c);
+    const int axis = coord == "x" ? 0 : coord == "y" ? 1 : coord == "z" ? 2 : 3;
+    map[c] = {point, axis == 3 ? 2 : axis == axis_a ? 0 : axis == axis_b ? 1 : -1};
+  }
+  if (parts.empty()) throw InputError(path + ": individual '" + chosen + "' not in the file");
+  t.point_names = parts;
+  const auto rows = static_cast<Eigen::Index>(dims[0]);
+  const auto n = static_cast<Eigen::Index>(parts.size());
+  t.x = Eigen::MatrixXd::Constant(rows, n, kNaN);
+  t.y = Eigen::MatrixXd::Constant(rows, n, kNaN);
+  t.likelihood = Eigen::MatrixXd::Ones(rows, n);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    t.frames.push_back(static_cast<long>(r));
+    for (std::size_t c = 0; c < columns; ++c) {
+      const auto [point, slot] = map[c];
+      if (point < 0 || slot < 0) continue;
+      const double v = values[static_cast<std::size_t>(r) * columns + c];
+      (slot == 0 ? t.x : slot == 1 ? t.y : t.likelihood)(r, point) = v;
+    }
+  }
+  return t;
+}
+
+}  // namespace
+
+int TrackSet::point(const std::string& name) const {
+  const auto it = std::find(point_names.begin(), point_names.end(), name);
+  if (it != point_names.end()) return static_cast<int>(it - point_names.begin());
+  std::string known;
+  for (const auto& n : point_names) known += (known.empty() ? "" : ", ") + n;
+  throw InputError(source + ": no body part '" + name + "' (the file has: " + known + ")");
+}
+
+bool looks_like_curvature_matrix(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    for (const auto& cell : split_csv_line(line)) {
+      double v = 0.0;
+      if (!parse_double(cell, v)) return false;
+    }
+    return true;
+  }
+  return false;
+}
+
+Eigen::MatrixXd read_curvature_matrix(const std::string& path) {
+  const RawCsv raw = read_raw_csv(path);
+  std::size_t first = 0;
+  double probe = 0.0;
+  if (!parse_double(raw.rows[0][0], probe)) first = 1;  // a header row
+  if (raw.rows.size() <= first) throw InputError(path + ": no curvature rows");
+  const std::size_t width = raw.rows[first].size();
+  if (width < 3) throw InputError(path + ":" + std::to_string(raw.lines[first]) +
+                                  ": a curvature row needs at least 3 arc-length samples");
+  Eigen::MatrixXd kappa(static_cast<Eigen::Index>(raw.rows.size() - first),
+                        static_cast<Eigen::Index>(width));
+  for (std::size_t r = first; r < raw.rows.size(); ++r) {
+    const int line = raw.lines[r];
+    if (raw.rows[r].size() != width) {
+      throw InputError(path + ":" + std::to_string(line) + ": expected " + std::to_string(width) +
+                       " samples, got " + std::to_string(raw.rows[r].size()));
+    }
+    for (std::size_t c = 0; c < width; ++c) {
+      kappa(static_cast<Eigen::Index>(r - first), static_cast<Eigen::Index>(c)) =
+          cell_value(path, line, "sample " + std::to_string(c + 1), raw.rows[r][c]);
+    }
+  }
+  return kappa;
+}
+
+TrackSet read_tracks(const std::string& path, const TrackReadOptions& options) {
+  if (is_hdf5(path)) {
+    const Hdf5File file(path);
+    if (file.has("tracks") && file.has("node_names")) return read_sleap_h5(file, options);
+    if (file.has("df_with_missing")) return read_deeplabcut_h5(file, options);
+    throw InputError(path + ": HDF5 file is neither a SLEAP analysis file (tracks, node_names) nor "
+                            "a DeepLabCut file (df_with_missing)");
+  }
+  const RawCsv raw = read_raw_csv(path);
+  const auto& first = raw.rows[0];
+  if (first[0] == "scorer") return read_deeplabcut_csv(path, raw, options);
+  if (first.size() >= 3 && first[0] == "track" && first[1] == "frame_idx") {
+    return read_sleap_csv(path, raw, options);
+  }
+  const auto has = [&](const std::string& name) {
+    return std::find(first.begin(), first.end(), name) != first.end();
+  };
+  if (has(options.columns.frame) && has(options.columns.point)) return read_long_csv(path, options);
+  throw InputError(path + ":" + std::to_string(raw.lines[0]) +
+                   ": unrecognised header (expected DeepLabCut 'scorer' rows, SLEAP 'track,frame_idx,...', "
+                   "or a long CSV with columns '" + options.columns.frame + "', '" +
+                   options.columns.point + "', '" + options.columns.x + "', '" + options.columns.y + "')");
+}
+
+}  // namespace undulate::io
