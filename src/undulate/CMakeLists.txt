@@ -1,4 +1,5 @@
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(kinematics)
 add_subdirectory(mechanics)
 add_subdirectory(cli)

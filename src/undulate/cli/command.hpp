@@ -46,5 +46,6 @@ Command field_command();
 Command gait_command();
 Command presets_command();
 Command demo_command();
+Command analyze_command();
 
 }  // namespace undulate::cli

@@ -249,6 +249,24 @@ std::vector<double> ConfigTable::numbers(std::string_view key, const std::vector
   return v;
 }
 
+std::vector<std::string> ConfigTable::strings(std::string_view key,
+                                              const std::vector<std::string>& fallback) const {
+  const toml::node* node = lookup(key);
+  std::vector<std::string> v = fallback;
+  if (node != nullptr) {
+    const auto* array = node->as_array();
+    if (array == nullptr) fail(key, std::string("expected an array of strings, got ") + type_name(*node));
+    v.clear();
+    for (std::size_t i = 0; i < array->size(); ++i) {
+      const auto* item = array->get(i)->as_string();
+      if (item == nullptr) fail(key, "[" + std::to_string(i) + "] expected a string");
+      v.push_back(item->get());
+    }
+  }
+  record(key, v);
+  return v;
+}
+
 std::vector<std::vector<double>> ConfigTable::matrix(std::string_view key) const {
   const toml::node* node = lookup(key);
   std::vector<std::vector<double>> rows;

@@ -75,6 +75,8 @@ class ConfigTable {
   std::vector<double> numbers(std::string_view key, const std::vector<double>& fallback,
                               Bounds bounds = {}) const;
   std::vector<std::vector<double>> matrix(std::string_view key) const;
+  std::vector<std::string> strings(std::string_view key,
+                                   const std::vector<std::string>& fallback) const;
   /// A sub-table; absent keys give an empty table (so defaults apply).
   ConfigTable table(std::string_view key) const;
   std::vector<ConfigTable> tables(std::string_view key) const;

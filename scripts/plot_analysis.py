@@ -1,0 +1,65 @@
+#!/usr/bin/python3
+"""Draws `undulate analyze` results: kappa(s, t) measured and rebuilt from the fitted ellipse
+(paper Fig. 3a), and the (w1, w2) loop with its ellipse.
+
+Usage: /usr/bin/python3 scripts/plot_analysis.py DIR   ->  DIR/curvature.png, DIR/shape.png
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_table(path):
+    with open(path) as handle:
+        lines = [line for line in handle if not line.startswith("#")]
+    names = lines[0].strip().split(",")
+    return names, np.genfromtxt(lines[1:], delimiter=",", ndmin=2)
+
+
+def save(fig, folder, name):
+    temporary = os.path.join(folder, "." + name + ".tmp")
+    fig.savefig(temporary, dpi=110, format="png")
+    os.replace(temporary, os.path.join(folder, name))
+
+
+def main():
+    folder = sys.argv[1]
+    summary = json.load(open(os.path.join(folder, "summary.json")))
+    names, measured = read_table(os.path.join(folder, "curvature.csv"))
+    _, rebuilt = read_table(os.path.join(folder, "curvature_reconstructed.csv"))
+    s = [float(n.split("kappa_s")[1]) for n in names[2:]]
+    time = measured[:, 1]
+    bound = np.nanpercentile(np.abs(measured[:, 2:]), 98) or 1.0
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True, sharey=True)
+    for ax, data, title in [(axes[0], measured, "measured"),
+                            (axes[1], rebuilt, "from the fitted ellipse (R² = %.2f)"
+                             % summary["r2_ellipse"]["value"])]:
+        image = ax.imshow(data[:, 2:], origin="lower", aspect="auto", cmap="RdBu_r",
+                          extent=[s[0], s[-1], time[0], time[-1]], vmin=-bound, vmax=bound)
+        ax.set_title("κ(s, t) " + title)
+        ax.set_xlabel("s (BL)")
+    axes[0].set_ylabel("time (s)")
+    fig.colorbar(image, ax=axes, label="κ (1/BL)")
+    save(fig, folder, "curvature.png")
+
+    names, shape = read_table(os.path.join(folder, "shape.csv"))
+    usable = shape[:, 4] > 0
+    fig, ax = plt.subplots(figsize=(5, 5), constrained_layout=True)
+    ax.plot(shape[usable, 2], shape[usable, 3], ".", ms=3, alpha=0.5, label="frames")
+    xi = summary["xi"]["value"]
+    ax.set_title("ξ = %.3f, σ = %.2f (ellipse %.2f), %s" % (
+        xi, summary["sigma"]["value"], summary["sigma_ellipse"]["value"], summary["direction"]))
+    ax.set_xlabel("w1 (1/BL)")
+    ax.set_ylabel("w2 (1/BL)")
+    ax.set_aspect("equal", "datalim")
+    save(fig, folder, "shape.png")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,286 @@
+#include "undulate/kinematics/analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "undulate/core/error.hpp"
+#include "undulate/kinematics/clean.hpp"
+
+namespace undulate::kinematics {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::vector<int> midline_columns(const io::TrackSet& tracks, const TrialConfig& config,
+                                 std::vector<std::string>& names) {
+  names = config.midline.empty() ? tracks.point_names : config.midline;
+  std::vector<int> columns;
+  for (const auto& name : names) columns.push_back(tracks.point(name));
+  const auto landmark = [&](const std::string& name, std::size_t fallback) {
+    if (name.empty()) return fallback;
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) {
+      throw InputError(tracks.source + ": landmark '" + name + "' is not one of the midline parts");
+    }
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t first = landmark(config.s0, 0);
+  const std::size_t last = landmark(config.s1, names.size() - 1);
+  if (last <= first) {
+    throw InputError(tracks.source + ": landmark s1 '" + names[last] + "' must come after s0 '" +
+                     names[first] + "' on the midline");
+  }
+  names = std::vector<std::string>(names.begin() + static_cast<long>(first),
+                                   names.begin() + static_cast<long>(last) + 1);
+  columns = std::vector<int>(columns.begin() + static_cast<long>(first),
+                             columns.begin() + static_cast<long>(last) + 1);
+  if (columns.size() < 4) {
+    throw InputError(tracks.source + ": the midline needs at least 4 body parts between s0 and s1, got " +
+                     std::to_string(columns.size()));
+  }
+  return columns;
+}
+
+// Linear interpolation of the shape across unusable frames (held constant beyond the ends).
+void fill_unusable(Eigen::Matrix2Xd& w, const std::vector<bool>& usable) {
+  const auto n = static_cast<int>(w.cols());
+  int previous = -1;
+  for (int t = 0; t < n; ++t) {
+    if (!usable[static_cast<std::size_t>(t)]) continue;
+    for (int g = previous + 1; g < t; ++g) {
+      const double u = previous < 0 ? 1.0 : static_cast<double>(g - previous) / (t - previous);
+      w.col(g) = previous < 0 ? w.col(t) : Eigen::Vector2d((1 - u) * w.col(previous) + u * w.col(t));
+    }
+    previous = t;
+  }
+  for (int g = previous + 1; g < n; ++g) w.col(g) = w.col(previous);
+}
+
+Eigen::VectorXd uniform_grid(int samples) {
+  return Eigen::VectorXd::LinSpaced(samples, 0.0, 1.0);
+}
+
+void require_usable_frames(const TrialAnalysis& a) {
+  if (a.frames_used < 8) {
+    throw InputError(a.source + ": only " + std::to_string(a.frames_used) +
+                     " usable frames (of " + std::to_string(a.frames_total) + "); at least 8 are needed");
+  }
+}
+
+// The wave steps shared by both inputs, from κ, w and the usable flags.
+void finish_wave(TrialAnalysis& a, const TrialConfig& config) {
+  require_usable_frames(a);
+  fill_unusable(a.shape, a.usable);
+  a.loop = analyse_loop(a.shape, a.usable, config.loop);
+  a.frequency_hz = a.loop.frequency * a.fps;
+  a.wavelength = 1.0 / a.xi;
+  Eigen::MatrixXd usable_kappa = a.curvature;
+  for (Eigen::Index t = 0; t < usable_kappa.rows(); ++t) {
+    if (!a.usable[static_cast<std::size_t>(t)]) usable_kappa.row(t).setZero();
+  }
+  a.curvature_projection = reconstruct_curvature(project_curvature(usable_kappa, a.s_grid, a.xi), a.s_grid, a.xi);
+  a.curvature_ellipse = reconstruct_curvature(a.loop.ellipse_trajectory, a.s_grid, a.xi);
+  a.r2_projection = r_squared(a.curvature, a.curvature_projection, a.usable);
+  a.r2_ellipse = r_squared(a.curvature, a.curvature_ellipse, a.usable);
+  if (a.loop.frequency * a.frames_total < 1.5) {
+    a.warnings.push_back("fewer than 1.5 body-wave cycles in the trial: frequency, flatness and "
+                         "direction are unreliable");
+  }
+}
+
+}  // namespace
+
+TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& config) {
+  if (!(config.fps > 0.0)) {
+    throw InputError(tracks.source + ": frame rate: not given or zero (set --fps or tracks.fps)");
+  }
+  TrialAnalysis a;
+  a.source = tracks.source;
+  a.format = tracks.format;
+  a.fps = config.fps;
+  const std::vector<int> columns = midline_columns(tracks, config, a.midline_points);
+  const CleanTracks clean =
+      clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down);
+  a.frames_total = tracks.frame_count();
+  a.frames_used = clean.frames_used;
+  a.points_dropped = clean.points_dropped;
+  a.points_filled = clean.points_filled;
+  a.usable = clean.usable;
+  a.frames = tracks.frames;
+  a.time.resize(a.frames_total);
+  for (int t = 0; t < a.frames_total; ++t) {
+    a.time(t) = static_cast<double>(tracks.frames[static_cast<std::size_t>(t)] - tracks.frames[0]) / config.fps;
+  }
+  a.s_grid = uniform_grid(config.samples);
+  a.curvature = Eigen::MatrixXd::Constant(a.frames_total, config.samples, kNaN);
+  a.shape = Eigen::Matrix2Xd::Zero(2, a.frames_total);
+  a.centre_of_mass = Eigen::Matrix2Xd::Constant(2, a.frames_total, kNaN);
+
+  // Markers sit at fixed places on the body: their arc positions are the per-point medians of the
+  // normalised cumulative chord length over complete frames, far less noisy than any one frame's.
+  const auto n_points = static_cast<Eigen::Index>(columns.size());
+  Eigen::VectorXd nominal_s = Eigen::VectorXd::LinSpaced(n_points, 0.0, 1.0);
+  {
+    std::vector<std::vector<double>> positions(static_cast<std::size_t>(n_points));
+    for (int t = 0; t < a.frames_total; ++t) {
+      if (!clean.x.row(t).allFinite()) continue;
+      Eigen::Matrix2Xd points(2, n_points);
+      for (Eigen::Index p = 0; p < n_points; ++p) points.col(p) = Eigen::Vector2d(clean.x(t, p), clean.y(t, p));
+      const Midline m = make_midline(points);
+      if (!(m.chord_length > 0)) continue;
+      for (Eigen::Index p = 0; p < n_points; ++p) positions[static_cast<std::size_t>(p)].push_back(m.s(p));
+    }
+    if (positions[0].size() >= 3) {
+      for (Eigen::Index p = 1; p + 1 < n_points; ++p) {
+        auto& v = positions[static_cast<std::size_t>(p)];
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+        nominal_s(p) = v[v.size() / 2];
+      }
+    }
+  }
+  std::vector<ChordAngles> chords;
+  std::vector<int> chord_frame;
+  std::vector<FramePoints> point_frames;
+  std::vector<double> lengths;
+  Eigen::Vector2d heading_sum = Eigen::Vector2d::Zero();
+  for (int t = 0; t < a.frames_total; ++t) {
+    if (!a.usable[static_cast<std::size_t>(t)]) continue;
+    Eigen::Matrix2Xd points(2, n_points);
+    Eigen::VectorXd s(n_points);
+    int count = 0;
+    for (Eigen::Index p = 0; p < n_points; ++p) {
+      if (!std::isfinite(clean.x(t, p))) continue;
+      s(count) = nominal_s(p);
+      points.col(count++) = Eigen::Vector2d(clean.x(t, p), clean.y(t, p));
+    }
+    Midline m = make_midline(points.leftCols(count));
+    m.s = s.head(count);
+    if (!(m.chord_length > 0.0)) {
+      a.usable[static_cast<std::size_t>(t)] = false;
+      --a.frames_used;
+      continue;
+    }
+    double length = 0.0;
+    a.curvature.row(t) = midline_curvature(m, a.s_grid, config.curvature, &length).transpose();
+    lengths.push_back(length);
+    // Centre of mass of the polyline (uniform line density).
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (Eigen::Index c = 0; c + 1 < m.points.cols(); ++c) {
+      centre += 0.5 * (m.points.col(c) + m.points.col(c + 1)) * (m.s(c + 1) - m.s(c));
+    }
+    a.centre_of_mass.col(t) = centre;
+    heading_sum += (m.points.col(0) - m.points.col(m.points.cols() - 1)).normalized();
+    chords.push_back(chord_angles(m));
+    chord_frame.push_back(t);
+    point_frames.push_back({m.points, m.s, chords.back()});
+  }
+  require_usable_frames(a);
+  // ξ and w per frame from the marker positions (maximum likelihood for position noise), each
+  // fit started from the chord-angle least squares.
+  a.xi = fit_xi_to_points(point_frames, config.wave);
+  const auto fitted = static_cast<int>(point_frames.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < fitted; ++i) {
+    a.shape.col(chord_frame[static_cast<std::size_t>(i)]) =
+        fit_frame_shape(point_frames, static_cast<std::size_t>(i), a.xi);
+  }
+  Eigen::MatrixXd usable_kappa(a.frames_used, config.samples);
+  for (int t = 0, row = 0; t < a.frames_total; ++t) {
+    if (a.usable[static_cast<std::size_t>(t)]) usable_kappa.row(row++) = a.curvature.row(t);
+  }
+  a.xi_curvature = fit_xi_to_curvature(usable_kappa, a.s_grid, config.wave);
+  finish_wave(a, config);
+
+  std::nth_element(lengths.begin(), lengths.begin() + static_cast<long>(lengths.size() / 2), lengths.end());
+  a.body_length = lengths[lengths.size() / 2];
+  const int first = chord_frame.front();
+  const int last = chord_frame.back();
+  const double duration = a.time(last) - a.time(first);
+  if (duration > 0.0) {
+    const Eigen::Vector2d heading = heading_sum.normalized();
+    const double forward = (a.centre_of_mass.col(last) - a.centre_of_mass.col(first)).dot(heading);
+    a.speed_bl_per_s = forward / a.body_length / duration;
+    a.speed_bl_per_cycle = a.frequency_hz > 0 ? a.speed_bl_per_s / a.frequency_hz : 0.0;
+  }
+  return a;
+}
+
+TrialAnalysis analyze_curvature(const Eigen::MatrixXd& kappa, const TrialConfig& config,
+                                const std::string& source) {
+  if (!(config.fps > 0.0)) {
+    throw InputError(source + ": frame rate: not given or zero (set --fps or tracks.fps)");
+  }
+  TrialAnalysis a;
+  a.source = source;
+  a.format = "curvature-matrix";
+  a.fps = config.fps;
+  a.frames_total = static_cast<int>(kappa.rows());
+  a.s_grid = uniform_grid(static_cast<int>(kappa.cols()));
+  a.curvature = kappa;
+  a.usable.assign(static_cast<std::size_t>(a.frames_total), false);
+  for (int t = 0; t < a.frames_total; ++t) {
+    a.frames.push_back(t);
+    a.usable[static_cast<std::size_t>(t)] = kappa.row(t).allFinite();
+    a.frames_used += a.usable[static_cast<std::size_t>(t)] ? 1 : 0;
+  }
+  a.time = Eigen::VectorXd::LinSpaced(a.frames_total, 0.0, (a.frames_total - 1) / config.fps);
+  require_usable_frames(a);
+  Eigen::MatrixXd usable_kappa(a.frames_used, kappa.cols());
+  for (int t = 0, row = 0; t < a.frames_total; ++t) {
+    if (a.usable[static_cast<std::size_t>(t)]) usable_kappa.row(row++) = kappa.row(t);
+  }
+  a.xi = a.xi_curvature = fit_xi_to_curvature(usable_kappa, a.s_grid, config.wave);
+  a.shape = Eigen::Matrix2Xd::Zero(2, a.frames_total);
+  const Eigen::Matrix2Xd w = project_curvature(usable_kappa, a.s_grid, a.xi);
+  for (int t = 0, row = 0; t < a.frames_total; ++t) {
+    if (a.usable[static_cast<std::size_t>(t)]) a.shape.col(t) = w.col(row++);
+  }
+  a.centre_of_mass = Eigen::Matrix2Xd::Constant(2, a.frames_total, kNaN);
+  finish_wave(a, config);
+  return a;
+}
+
+nlohmann::json analysis_summary(const TrialAnalysis& a) {
+  const LoopShape& l = a.loop;
+  auto value = [](double v, const char* unit) { return nlohmann::json{{"value", v}, {"unit", unit}}; };
+  nlohmann::json j = {
+      {"source", a.source},
+      {"format", a.format},
+      {"midline_points", a.midline_points},
+      {"frames_total", a.frames_total},
+      {"frames_used", a.frames_used},
+      {"points_dropped", a.points_dropped},
+      {"points_filled", a.points_filled},
+      {"xi", value(a.xi, "1/BL")},
+      {"xi_curvature_criterion", value(a.xi_curvature, "1/BL")},
+      {"wavelength", value(a.wavelength, "BL")},
+      {"sigma", value(l.sigma, "1")},
+      {"sigma_variance_ratio", value(l.sigma_variance_ratio, "1")},
+      {"sigma_raw", value(l.sigma_raw, "1")},
+      {"sigma_ellipse", value(l.sigma_ellipse, "1")},
+      {"ellipse_orientation", value(l.ellipse_orientation_deg, "deg")},
+      {"ellipse_major", value(l.ellipse_major, "1/BL")},
+      {"ellipse_minor", value(l.ellipse_minor, "1/BL")},
+      {"direction", l.head_to_tail ? "head_to_tail" : "tail_to_head"},
+      {"frequency_hz", value(a.frequency_hz, "Hz")},
+      {"r2_projection", value(a.r2_projection, "1")},
+      {"r2_ellipse", value(a.r2_ellipse, "1")},
+      {"body_length", value(a.body_length, "input units")},
+      {"speed_bl_per_s", value(a.speed_bl_per_s, "BL/s")},
+      {"speed_bl_per_cycle", value(a.speed_bl_per_cycle, "BL/cycle")},
+      {"noise_covariance_w", {{"value", {l.noise_covariance(0, 0), l.noise_covariance(0, 1),
+                                         l.noise_covariance(1, 1)}},
+                              {"unit", "1/BL^2 (w1w1, w1w2, w2w2)"}}},
+      {"warnings", a.warnings},
+      {"definitions",
+       {{"sigma", "sqrt(l2/l1) of the PCA of (w1,w2) after low-pass filtering and subtracting the "
+                  "measurement-noise covariance; sigma_variance_ratio = l2/l1 (the paper's literal "
+                  "ratio, = sigma^2)"},
+        {"xi", "minimises the tangent-angle form of ||kappa - B'(BB')^-1 B kappa|| over all frames"},
+        {"direction", "clockwise (w1, w2) loops are head-to-tail travelling waves"}}},
+  };
+  return j;
+}
+
+}  // namespace undulate::kinematics

@@ -1,0 +1,56 @@
+#include "undulate/kinematics/trial.hpp"
+
+namespace undulate::kinematics {
+
+TrialConfig read_trial_config(io::ConfigDocument& document) {
+  using io::Bounds;
+  TrialConfig c;
+  const io::ConfigTable root = io::ConfigTable::root(document);
+
+  const io::ConfigTable body = root.table("body");
+  c.midline = body.strings("midline", {});
+  c.s0 = body.string("s0", "", {});
+  c.s1 = body.string("s1", "", {});
+  body.finish();
+
+  const io::ConfigTable feet = root.table("feet");
+  c.feet = {feet.string("fore_left", "", {}), feet.string("fore_right", "", {}),
+            feet.string("hind_left", "", {}), feet.string("hind_right", "", {})};
+  feet.finish();
+
+  const io::ConfigTable tracks = root.table("tracks");
+  c.pcutoff = tracks.number("pcutoff", c.pcutoff, Bounds::closed(0.0, 1.0));
+  c.fps = tracks.number("fps", c.fps, Bounds::non_negative());
+  c.units = tracks.string("units", c.units, {});
+  c.scale = tracks.number("scale", c.scale, Bounds::positive());
+  c.y_down = tracks.boolean("y_down", c.y_down);
+  c.max_gap = tracks.integer("max_gap", c.max_gap, 0, 1000000);
+  c.reading.individual = tracks.string("individual", "", {});
+  c.reading.plane = tracks.string("plane", "xy", {"xy", "xz", "yz"});
+  c.reading.columns.frame = tracks.string("frame_column", "frame", {});
+  c.reading.columns.point = tracks.string("point_column", "point", {});
+  c.reading.columns.x = tracks.string("x_column", "x", {});
+  c.reading.columns.y = tracks.string("y_column", "y", {});
+  c.reading.columns.likelihood = tracks.string("likelihood_column", "likelihood", {});
+  tracks.finish();
+
+  const io::ConfigTable analysis = root.table("analysis");
+  c.samples = analysis.integer("samples", c.samples, 5, 10000);
+  c.curvature.estimator = parse_curvature_estimator(
+      analysis.string("curvature", "spline", {"spline", "blurred-segment"}));
+  c.curvature.spline_smoothing =
+      analysis.number("spline_smoothing", c.curvature.spline_smoothing, Bounds::positive());
+  c.curvature.segment_width =
+      analysis.number("segment_width", c.curvature.segment_width, Bounds::positive());
+  c.wave.xi_min = analysis.number("xi_min", c.wave.xi_min, Bounds::positive());
+  c.wave.xi_max = analysis.number("xi_max", c.wave.xi_max, Bounds::positive());
+  if (c.wave.xi_max <= c.wave.xi_min) analysis.fail("xi_max", "must be > xi_min");
+  c.loop.lowpass_harmonics =
+      analysis.number("lowpass_harmonics", c.loop.lowpass_harmonics, Bounds::positive());
+  c.loop.noise_correction = analysis.boolean("noise_correction", c.loop.noise_correction);
+  analysis.finish();
+  root.finish();
+  return c;
+}
+
+}  // namespace undulate::kinematics

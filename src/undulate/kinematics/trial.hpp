@@ -1,0 +1,50 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "undulate/io/config.hpp"
+#include "undulate/io/tracks.hpp"
+#include "undulate/kinematics/curvature.hpp"
+#include "undulate/kinematics/wave.hpp"
+
+namespace undulate::kinematics {
+
+/// Limb landmarks (fore/hind, left/right); empty when not tracked.
+struct Feet {
+  std::string fore_left, fore_right, hind_left, hind_right;
+  bool any() const {
+    return !fore_left.empty() || !fore_right.empty() || !hind_left.empty() || !hind_right.empty();
+  }
+};
+
+/// How to read and analyse one tracked trial (science.md §6; schema in docs/kinematics.md).
+struct TrialConfig {
+  /// Midline body parts head → tail; empty = every part in file order.
+  std::vector<std::string> midline;
+  /// Landmarks of s = 0 and s = 1; empty = first / last midline part.
+  std::string s0, s1;
+  Feet feet;
+  /// Points with likelihood below this are dropped (DeepLabCut's default p-cutoff).
+  double pcutoff = 0.6;
+  /// Frame rate in Hz (> 0); 0 means "not given", an error when time is needed.
+  double fps = 0.0;
+  std::string units = "px";
+  /// Physical units per input unit (e.g. mm per px), for reporting lengths.
+  double scale = 1.0;
+  /// Video trackers put y down; undulate flips it so the world frame has y up (science.md §1).
+  bool y_down = true;
+  /// Gaps up to this many frames are filled by linear interpolation in time.
+  int max_gap = 5;
+  /// Arc-length samples of κ(s, t) written to curvature.csv.
+  int samples = 41;
+  CurvatureOptions curvature;
+  WaveFitOptions wave;
+  LoopOptions loop;
+  io::TrackReadOptions reading;
+};
+
+/// Reads a trial config; InputError with the key path and line for bad values or unknown keys.
+TrialConfig read_trial_config(io::ConfigDocument& document);
+
+}  // namespace undulate::kinematics

@@ -1,0 +1,426 @@
+#include "undulate/kinematics/wave.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+#include "undulate/core/error.hpp"
+#include "undulate/kinematics/spectral.hpp"
+
+namespace undulate::kinematics {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// Φ_j(s) = ∫₀ˢ B_j, with B₁ = (1 − cos ωs)/ω and B₂ = sin(ωs)/ω.
+Eigen::Vector2d double_integral(double s, double omega) {
+  return {s / omega - std::sin(omega * s) / (omega * omega),
+          (1.0 - std::cos(omega * s)) / (omega * omega)};
+}
+
+double chord_residual(const ChordAngles& chords, double xi, Eigen::Vector2d* shape) {
+  const double omega = kTwoPi * xi;
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (Eigen::Index c = 0; c < chords.angle.size(); ++c) {
+    const double a = chords.s_start(c), b = chords.s_end(c);
+    const Eigen::Vector2d mean_basis =
+        (double_integral(b, omega) - double_integral(a, omega)) / std::max(b - a, 1e-12);
+    const Eigen::Vector3d row(1.0, mean_basis.x(), mean_basis.y());
+    normal.noalias() += row * row.transpose();
+    rhs += row * chords.angle(c);
+    total += chords.angle(c) * chords.angle(c);
+  }
+  const Eigen::Vector3d solution = normal.ldlt().solve(rhs);
+  if (shape != nullptr) *shape = solution.tail<2>();
+  return std::max(total - solution.dot(rhs), 0.0);
+}
+
+template <class Cost>
+double minimise_xi(const Cost& coarse, const Cost& fine, const WaveFitOptions& options) {
+  double best = options.xi_min;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (double xi = options.xi_min; xi <= options.xi_max + 1e-12; xi += options.xi_step) {
+    const double c = coarse(xi);
+    if (c < best_cost) {
+      best_cost = c;
+      best = xi;
+    }
+  }
+  // Golden section on [best − step, best + step].
+  double lo = std::max(options.xi_min, best - 2 * options.xi_step);
+  double hi = std::min(options.xi_max, best + 2 * options.xi_step);
+  const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
+  double x1 = hi - ratio * (hi - lo), x2 = lo + ratio * (hi - lo);
+  double f1 = fine(x1), f2 = fine(x2);
+  while (hi - lo > 1e-4) {
+    if (f1 < f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - ratio * (hi - lo);
+      f1 = fine(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + ratio * (hi - lo);
+      f2 = fine(x2);
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+Eigen::Matrix2Xd basis(const Eigen::VectorXd& s, double xi) {
+  Eigen::Matrix2Xd b(2, s.size());
+  for (Eigen::Index k = 0; k < s.size(); ++k) {
+    b(0, k) = std::sin(kTwoPi * xi * s(k));
+    b(1, k) = std::cos(kTwoPi * xi * s(k));
+  }
+  return b;
+}
+
+}  // namespace
+
+ChordAngles chord_angles(const Midline& midline) {
+  const auto n = midline.points.cols() - 1;
+  ChordAngles out;
+  out.s_start = midline.s.head(n);
+  out.s_end = midline.s.tail(n);
+  out.angle.resize(n);
+  for (Eigen::Index c = 0; c < n; ++c) {
+    // Tangent toward the head: from point c+1 to point c.
+    const Eigen::Vector2d d = midline.points.col(c) - midline.points.col(c + 1);
+    double a = std::atan2(d.y(), d.x());
+    if (c > 0) a = out.angle(c - 1) + std::remainder(a - out.angle(c - 1), kTwoPi);
+    out.angle(c) = a;
+  }
+  return out;
+}
+
+Eigen::Vector2d fit_shape_to_chords(const ChordAngles& chords, double xi, double* residual) {
+  Eigen::Vector2d w;
+  const double r = chord_residual(chords, xi, &w);
+  if (residual != nullptr) *residual = r;
+  return w;
+}
+
+namespace {
+
+// Body points c(s_i) and ∂c/∂w_j for unit length and heading, by the midpoint rule with
+// `substeps` steps per marker interval.
+void body_points(const Eigen::VectorXd& s, double xi, const Eigen::Vector2d& w,
+                 Eigen::Matrix2Xd& c, Eigen::Matrix2Xd& dc1, Eigen::Matrix2Xd& dc2) {
+  constexpr int kSubsteps = 3;
+  const double omega = kTwoPi * xi;
+  const auto n = s.size();
+  c.resize(2, n);
+  dc1.resize(2, n);
+  dc2.resize(2, n);
+  Eigen::Vector2d p = Eigen::Vector2d::Zero(), d1 = Eigen::Vector2d::Zero(), d2 = Eigen::Vector2d::Zero();
+  double previous = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double h = (s(i) - previous) / kSubsteps;
+    for (int k = 0; k < kSubsteps; ++k) {
+      const double u = previous + (k + 0.5) * h;
+      const double b1 = (1.0 - std::cos(omega * u)) / omega;
+      const double b2 = std::sin(omega * u) / omega;
+      const double phi = w.x() * b1 + w.y() * b2;
+      const double cp = std::cos(phi), sp = std::sin(phi);
+      p -= h * Eigen::Vector2d(cp, sp);
+      d1 -= h * b1 * Eigen::Vector2d(-sp, cp);
+      d2 -= h * b2 * Eigen::Vector2d(-sp, cp);
+    }
+    previous = s(i);
+    c.col(i) = p;
+    dc1.col(i) = d1;
+    dc2.col(i) = d2;
+  }
+}
+
+}  // namespace
+
+Eigen::Vector2d fit_shape_to_points(const Eigen::Matrix2Xd& points, const Eigen::VectorXd& s,
+                                    double xi, const Eigen::Vector2d& start, double* residual) {
+  const auto n = points.cols();
+  // Parameters: p₀ (2), θ₀, L, w (2). Start: head point, head-to-tail direction, chord length.
+  const Eigen::Vector2d axis = points.col(0) - points.col(n - 1);
+  double length = 0.0;
+  for (Eigen::Index i = 1; i < n; ++i) length += (points.col(i) - points.col(i - 1)).norm();
+  Eigen::Matrix<double, 6, 1> x;
+  x << points.col(0), std::atan2(axis.y(), axis.x()), length, start;
+  Eigen::Matrix2Xd c, dc1, dc2;
+  auto evaluate = [&](const Eigen::Matrix<double, 6, 1>& q, Eigen::VectorXd& r,
+                      Eigen::Matrix<double, Eigen::Dynamic, 6>* jacobian) {
+    body_points(s, xi, q.tail<2>(), c, dc1, dc2);
+    const double ct = std::cos(q(2)), st = std::sin(q(2));
+    Eigen::Matrix2d rot;
+    rot << ct, -st, st, ct;
+    Eigen::Matrix2d drot;
+    drot << -st, -ct, ct, -st;
+    r.resize(2 * n);
+    if (jacobian != nullptr) jacobian->resize(2 * n, 6);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Vector2d model = q.head<2>() + q(3) * rot * c.col(i);
+      r.segment<2>(2 * i) = model - points.col(i);
+      if (jacobian == nullptr) continue;
+      jacobian->block<2, 2>(2 * i, 0).setIdentity();
+      jacobian->block<2, 1>(2 * i, 2) = q(3) * drot * c.col(i);
+      jacobian->block<2, 1>(2 * i, 3) = rot * c.col(i);
+      jacobian->block<2, 1>(2 * i, 4) = q(3) * rot * dc1.col(i);
+      jacobian->block<2, 1>(2 * i, 5) = q(3) * rot * dc2.col(i);
+    }
+    return r.squaredNorm();
+  };
+  // Heading start: rotate so the model's head-to-tail axis matches the data's.
+  {
+    Eigen::VectorXd r;
+    evaluate(x, r, nullptr);
+    const Eigen::Vector2d model_axis = -c.col(n - 1);
+    x(2) -= std::atan2(model_axis.y(), model_axis.x());
+  }
+  Eigen::VectorXd r, trial_r;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> jacobian, trial_jacobian;
+  double cost = evaluate(x, r, &jacobian);
+  double lambda = 1e-3;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    const Eigen::Matrix<double, 6, 6> normal = jacobian.transpose() * jacobian;
+    const Eigen::Matrix<double, 6, 1> gradient = jacobian.transpose() * r;
+    bool improved = false;
+    double decrease = 0.0;
+    for (int attempt = 0; attempt < 10; ++attempt) {
+      Eigen::Matrix<double, 6, 6> damped = normal;
+      damped.diagonal() *= 1.0 + lambda;
+      const Eigen::Matrix<double, 6, 1> candidate = x - damped.ldlt().solve(gradient);
+      const double trial_cost = evaluate(candidate, trial_r, &trial_jacobian);
+      if (trial_cost < cost) {
+        decrease = cost - trial_cost;
+        x = candidate;
+        cost = trial_cost;
+        r.swap(trial_r);
+        jacobian.swap(trial_jacobian);
+        lambda = std::max(lambda * 0.1, 1e-9);
+        improved = true;
+        break;
+      }
+      lambda *= 10.0;
+    }
+    if (!improved || decrease < 1e-7 * cost) break;
+  }
+  if (residual != nullptr) *residual = cost;
+  return x.tail<2>();
+}
+
+double fit_xi_to_chords(const std::vector<ChordAngles>& frames, const WaveFitOptions& options) {
+  UNDULATE_ASSERT(!frames.empty(), "no frames to fit");
+  const std::size_t stride =
+      std::max<std::size_t>(1, frames.size() / static_cast<std::size_t>(options.coarse_frames));
+  auto cost = [&](std::size_t step) {
+    return [&frames, step](double xi) {
+      double total = 0.0;
+      for (std::size_t t = 0; t < frames.size(); t += step) total += chord_residual(frames[t], xi, nullptr);
+      return total;
+    };
+  };
+  const auto coarse = cost(stride);
+  const auto fine = cost(1);
+  return minimise_xi<std::function<double(double)>>(coarse, fine, options);
+}
+
+Eigen::Vector2d robust_start(const std::vector<FramePoints>& frames, std::size_t t, double xi) {
+  constexpr std::size_t kHalfWindow = 3;
+  const std::size_t from = t >= kHalfWindow ? t - kHalfWindow : 0;
+  const std::size_t to = std::min(frames.size(), t + kHalfWindow + 1);
+  std::vector<double> w1, w2;
+  for (std::size_t k = from; k < to; ++k) {
+    const Eigen::Vector2d w = fit_shape_to_chords(frames[k].chords, xi);
+    w1.push_back(w.x());
+    w2.push_back(w.y());
+  }
+  auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  return {median(w1), median(w2)};
+}
+
+Eigen::Vector2d fit_frame_shape(const std::vector<FramePoints>& frames, std::size_t t, double xi,
+                                double* residual) {
+  return fit_shape_to_points(frames[t].points, frames[t].s, xi, robust_start(frames, t, xi),
+                             residual);
+}
+
+double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOptions& options) {
+  UNDULATE_ASSERT(!frames.empty(), "no frames to fit");
+  auto cost_over = [&frames](std::size_t count) {
+    const std::size_t stride = std::max<std::size_t>(1, frames.size() / std::max<std::size_t>(count, 1));
+    return std::function<double(double)>([&frames, stride](double xi) {
+      const auto count = static_cast<int>((frames.size() + stride - 1) / stride);
+      std::vector<double> residuals(static_cast<std::size_t>(count));
+#pragma omp parallel for schedule(static)
+      for (int i = 0; i < count; ++i) {
+        fit_frame_shape(frames, static_cast<std::size_t>(i) * stride, xi,
+                        &residuals[static_cast<std::size_t>(i)]);
+      }
+      double total = 0.0;  // summed in order: the same result for any thread count
+      for (double r : residuals) total += r;
+      return total;
+    });
+  };
+  const auto coarse_count = static_cast<std::size_t>(options.coarse_frames);
+  return minimise_xi(cost_over(coarse_count), cost_over(3 * coarse_count), options);
+}
+
+double fit_xi_to_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& s,
+                           const WaveFitOptions& options) {
+  const double total = kappa.squaredNorm();
+  std::function<double(double)> cost = [&](double xi) {
+    const Eigen::Matrix2Xd b = basis(s, xi);
+    const Eigen::Matrix2d gram = b * b.transpose();
+    const Eigen::MatrixXd projections = b * kappa.transpose();  // 2 × frames
+    return total - (projections.array() * (gram.inverse() * projections).array()).sum();
+  };
+  return minimise_xi(cost, cost, options);
+}
+
+Eigen::Matrix2Xd project_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& s,
+                                   double xi) {
+  const Eigen::Matrix2Xd b = basis(s, xi);
+  return (b * b.transpose()).inverse() * (b * kappa.transpose());
+}
+
+Eigen::MatrixXd reconstruct_curvature(const Eigen::Matrix2Xd& w, const Eigen::VectorXd& s,
+                                      double xi) {
+  return w.transpose() * basis(s, xi);
+}
+
+double r_squared(const Eigen::MatrixXd& kappa, const Eigen::MatrixXd& model,
+                 const std::vector<bool>& rows) {
+  double mean = 0.0;
+  double count = 0.0;
+  for (Eigen::Index t = 0; t < kappa.rows(); ++t) {
+    if (!rows[static_cast<std::size_t>(t)]) continue;
+    mean += kappa.row(t).sum();
+    count += static_cast<double>(kappa.cols());
+  }
+  mean /= std::max(count, 1.0);
+  double residual = 0.0, spread = 0.0;
+  for (Eigen::Index t = 0; t < kappa.rows(); ++t) {
+    if (!rows[static_cast<std::size_t>(t)]) continue;
+    residual += (kappa.row(t) - model.row(t)).squaredNorm();
+    spread += (kappa.row(t).array() - mean).square().sum();
+  }
+  return spread > 0 ? 1.0 - residual / spread : 0.0;
+}
+
+LoopShape analyse_loop(const Eigen::Matrix2Xd& w, const std::vector<bool>& usable,
+                       const LoopOptions& options) {
+  const auto n = static_cast<int>(w.cols());
+  LoopShape out;
+  int used = 0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int t = 0; t < n; ++t) {
+    if (!usable[static_cast<std::size_t>(t)]) continue;
+    mean += w.col(t);
+    ++used;
+  }
+  if (used < 8) throw ComputationError("only " + std::to_string(used) + " usable frames; at least 8 are needed");
+  mean /= used;
+  auto covariance = [&](const Eigen::Matrix2Xd& trajectory, const Eigen::Vector2d& centre) {
+    Eigen::Matrix2d c = Eigen::Matrix2d::Zero();
+    for (int t = 0; t < n; ++t) {
+      if (!usable[static_cast<std::size_t>(t)]) continue;
+      const Eigen::Vector2d d = trajectory.col(t) - centre;
+      c += d * d.transpose();
+    }
+    return Eigen::Matrix2d(c / std::max(used - 1, 1));
+  };
+  auto flatness = [](const Eigen::Matrix2d& c, Eigen::Vector2d* values, Eigen::Matrix2d* vectors) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(c);
+    const Eigen::Vector2d v = eigen.eigenvalues().cwiseMax(0.0);  // ascending
+    if (values != nullptr) *values = v;
+    if (vectors != nullptr) *vectors = eigen.eigenvectors();
+    return v(1) > 0 ? std::sqrt(v(0) / v(1)) : 0.0;
+  };
+  const Eigen::Matrix2d raw = covariance(w, mean);
+  Eigen::Matrix2d axes;
+  out.sigma_raw = flatness(raw, nullptr, &axes);
+
+  // Dominant frequency of the major-axis projection.
+  const Eigen::VectorXd major = (w.colwise() - mean).transpose() * axes.col(1);
+  out.frequency = dominant_frequency(major);
+
+  // Measurement noise from second differences (white noise: var(Δ²w) = 6 σ²).
+  Eigen::Matrix2d noise = Eigen::Matrix2d::Zero();
+  int triples = 0;
+  for (int t = 1; t + 1 < n; ++t) {
+    if (!usable[static_cast<std::size_t>(t - 1)] || !usable[static_cast<std::size_t>(t)] ||
+        !usable[static_cast<std::size_t>(t + 1)]) {
+      continue;
+    }
+    const Eigen::Vector2d d = w.col(t + 1) - 2.0 * w.col(t) + w.col(t - 1);
+    noise += d * d.transpose();
+    ++triples;
+  }
+  if (triples > 0) noise /= 6.0 * triples;
+  out.noise_covariance = noise;
+
+  Eigen::Matrix2Xd smooth = w;
+  double kept = 1.0;
+  if (out.frequency > 0.0) {
+    for (int k = 0; k < 2; ++k) {
+      smooth.row(k) = lowpass(w.row(k).transpose(), options.lowpass_harmonics * out.frequency, &kept)
+                          .transpose();
+    }
+  }
+  Eigen::Vector2d smooth_mean = Eigen::Vector2d::Zero();
+  for (int t = 0; t < n; ++t) {
+    if (usable[static_cast<std::size_t>(t)]) smooth_mean += smooth.col(t);
+  }
+  smooth_mean /= used;
+  out.centre = smooth_mean;
+  Eigen::Matrix2d corrected = covariance(smooth, smooth_mean);
+  if (options.noise_correction) corrected -= kept * noise;
+  Eigen::Vector2d values;
+  out.sigma = flatness(corrected, &values, nullptr);
+  out.sigma_variance_ratio = values(1) > 0 ? values(0) / values(1) : 0.0;
+
+  // Ellipse at the dominant frequency: w(t) ≈ c + a cos 2πft + b sin 2πft.
+  Eigen::MatrixXd design(used, 3);
+  Eigen::MatrixXd target(used, 2);
+  for (int t = 0, row = 0; t < n; ++t) {
+    if (!usable[static_cast<std::size_t>(t)]) continue;
+    const double phase = kTwoPi * out.frequency * t;
+    design.row(row) << 1.0, std::cos(phase), std::sin(phase);
+    target.row(row) = w.col(t).transpose();
+    ++row;
+  }
+  const Eigen::MatrixXd coefficients = (design.transpose() * design).ldlt().solve(design.transpose() * target);
+  const Eigen::Matrix2d harmonic = coefficients.bottomRows(2).transpose();  // columns: cos, sin
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(harmonic, Eigen::ComputeFullU);
+  out.ellipse_major = svd.singularValues()(0);
+  out.ellipse_minor = svd.singularValues()(1);
+  out.sigma_ellipse = out.ellipse_major > 0 ? out.ellipse_minor / out.ellipse_major : 0.0;
+  double orientation = std::atan2(svd.matrixU()(1, 0), svd.matrixU()(0, 0)) * 180.0 / std::numbers::pi;
+  if (orientation <= -90.0) orientation += 180.0;
+  if (orientation > 90.0) orientation -= 180.0;
+  out.ellipse_orientation_deg = orientation;
+  out.ellipse_trajectory.resize(2, n);
+  for (int t = 0; t < n; ++t) {
+    const double phase = kTwoPi * out.frequency * t;
+    out.ellipse_trajectory.col(t) = coefficients.row(0).transpose() +
+                                    harmonic * Eigen::Vector2d(std::cos(phase), std::sin(phase));
+  }
+  // Direction from the harmonic's orientation: det > 0 runs counter-clockwise.
+  out.head_to_tail = harmonic.determinant() < 0.0;
+  return out;
+}
+
+}  // namespace undulate::kinematics
