@@ -1,3 +1,3 @@
-add_executable(undulate_bench mechanics_bench.cpp)
-target_link_libraries(undulate_bench PRIVATE undulate::mechanics benchmark::benchmark
-                                             undulate_options)
+add_executable(undulate_bench mechanics_bench.cpp kinematics_bench.cpp)
+target_link_libraries(undulate_bench PRIVATE undulate::mechanics undulate::kinematics
+                                             benchmark::benchmark undulate_options)

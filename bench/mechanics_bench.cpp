@@ -17,9 +17,15 @@ void field_101(benchmark::State& state, const char* preset) {
     benchmark::DoNotOptimize(field.points.data());
   }
 }
-BENCHMARK_CAPTURE(field_101, purcell_viscous, "purcell-viscous")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(field_101, serpenoid_viscous, "serpenoid-viscous")->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(field_101, serpenoid_granular, "serpenoid-granular")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(field_101, purcell_viscous, "purcell-viscous")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(field_101, serpenoid_viscous, "serpenoid-viscous")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(field_101, serpenoid_granular, "serpenoid-granular")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void connection_evaluation(benchmark::State& state, const char* preset) {
   const Model model = load_model(preset, {});
@@ -27,9 +33,12 @@ void connection_evaluation(benchmark::State& state, const char* preset) {
   const Eigen::Vector2d r(1.0, 0.5);
   for (auto _ : state) benchmark::DoNotOptimize(local_connection(model, r, ws).data());
 }
-BENCHMARK_CAPTURE(connection_evaluation, purcell_viscous, "purcell-viscous")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(connection_evaluation, serpenoid_viscous, "serpenoid-viscous")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(connection_evaluation, serpenoid_granular, "serpenoid-granular")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(connection_evaluation, purcell_viscous, "purcell-viscous")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(connection_evaluation, serpenoid_viscous, "serpenoid-viscous")
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(connection_evaluation, serpenoid_granular, "serpenoid-granular")
+    ->Unit(benchmark::kMicrosecond);
 
 void exact_gait_1000_steps(benchmark::State& state, const char* preset) {
   const Model model = load_model(preset, {});
@@ -45,8 +54,10 @@ void exact_gait_1000_steps(benchmark::State& state, const char* preset) {
     benchmark::DoNotOptimize(integrate_body_velocity(velocity, 0.0, 2 * M_PI, options).x());
   }
 }
-BENCHMARK_CAPTURE(exact_gait_1000_steps, serpenoid_granular, "serpenoid-granular")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(exact_gait_1000_steps, serpenoid_coulomb, "serpenoid-coulomb")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(exact_gait_1000_steps, serpenoid_granular, "serpenoid-granular")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(exact_gait_1000_steps, serpenoid_coulomb, "serpenoid-coulomb")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace undulate::mechanics

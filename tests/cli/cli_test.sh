@@ -61,6 +61,23 @@ check preset-roundtrip 0 "" -- "$undulate" -q field edited.toml --grid 5 --set b
 expect_file preset-resolved p/field.json "\"elements\": 16"
 check preset-unknown 2 "no such preset" -- "$undulate" presets show nope
 
+# analyze: bad input exits 2 with a precise message; a synthetic trial from the demo analyses.
+printf 'time,value\n1,2\n' >wrong_header.csv
+check analyze-wrong-header 2 "wrong_header.csv:1: unrecognised header" -- "$undulate" analyze wrong_header.csv --fps 30
+check demo 0 "synthetic-trial" -- "$undulate" -q demo --out demo
+trial=demo/synthetic_trial_dlc.csv
+printf '[body]\nmidline = ["p1", "nose", "p21"]\n' >unknown_part.toml
+check analyze-unknown-part 2 "no body part 'nose'" -- "$undulate" analyze $trial --config unknown_part.toml --fps 150
+printf '[body]\nmidline = ["p1"]\n' >one_point.toml
+check analyze-one-point 2 "landmark s1 'p1' must come after s0" -- "$undulate" analyze $trial --config one_point.toml --fps 150
+check analyze-zero-fps 2 "frame rate: not given or zero" -- "$undulate" analyze $trial --fps 0
+check analyze-all-dropped 2 "only 0 usable frames" -- "$undulate" analyze $trial --fps 150 --pcutoff 1
+check analyze-bad-key 2 "analysis.curvatur: unknown key" -- "$undulate" analyze $trial --fps 150 --set analysis.curvatur=spline
+check analyze 0 "\"sigma\"" -- "$undulate" -q analyze $trial --fps 150 --out a
+expect_file analyze-summary a/summary.json "\"sigma_variance_ratio\""
+expect_file analyze-shape a/shape.csv "^frame,time_s,w1,w2,usable"
+expect_file analyze-curvature a/curvature.csv "^frame,time_s,kappa_s0.0000"
+
 # Deterministic output for the same input.
 "$undulate" -q field serpenoid-coulomb --grid 7 --out d1 && "$undulate" -q field serpenoid-coulomb --grid 7 --out d2
 if cmp -s <(grep -v '^#' d1/field.csv) <(grep -v '^#' d2/field.csv); then passed=$((passed + 1)); else echo "FAIL deterministic"; failed=$((failed + 1)); fi

@@ -8,7 +8,9 @@ namespace undulate {
 namespace {
 
 // A time-varying twist whose flow has no closed form; the reference is a very fine Magnus run.
-Twist wobbly(double t) { return {1.0 + 0.5 * std::cos(t), 0.8 * std::sin(2.0 * t), std::cos(t) + 0.3}; }
+Twist wobbly(double t) {
+  return {1.0 + 0.5 * std::cos(t), 0.8 * std::sin(2.0 * t), std::cos(t) + 0.3};
+}
 
 double error(const Pose& a, const Pose& b) {
   return std::max({std::abs(a.x() - b.x()), std::abs(a.y() - b.y()),

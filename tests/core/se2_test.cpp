@@ -14,7 +14,9 @@ Twist random_twist(std::mt19937& rng, double angle_scale = 3.0) {
   return {d(rng), d(rng), a(rng)};
 }
 
-Pose random_pose(std::mt19937& rng) { return Pose::exp(random_twist(rng)); }
+Pose random_pose(std::mt19937& rng) {
+  return Pose::exp(random_twist(rng));
+}
 
 void expect_twist_near(const Twist& a, const Twist& b, double tol) {
   EXPECT_NEAR(a.x, b.x, tol);
@@ -109,7 +111,8 @@ TEST(Se2, BracketMatchesScienceConvention) {
   const Twist a{1.0, 2.0, 3.0};
   const Twist b{-1.0, 0.5, 2.0};
   // [a, b] = (a_y b_θ − a_θ b_y, a_θ b_x − a_x b_θ, 0)
-  expect_twist_near(bracket(a, b), Twist{2.0 * 2.0 - 3.0 * 0.5, 3.0 * -1.0 - 1.0 * 2.0, 0.0}, 1e-15);
+  expect_twist_near(bracket(a, b), Twist{2.0 * 2.0 - 3.0 * 0.5, 3.0 * -1.0 - 1.0 * 2.0, 0.0},
+                    1e-15);
 }
 
 TEST(Se2, WrapAngle) {

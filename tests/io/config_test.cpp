@@ -41,7 +41,8 @@ TEST(Config, UnknownKeyNamesPathAndLine) {
 TEST(Config, WrongTypeAndOutOfRange) {
   auto doc = ConfigDocument::parse("a = \"x\"\nb = -1.0\nc = 1.5\n", "m.toml");
   const auto root = ConfigTable::root(doc);
-  EXPECT_EQ(error_of([&] { root.number("a", 0.0); }), "m.toml:1: a: expected a number, got a string");
+  EXPECT_EQ(error_of([&] { root.number("a", 0.0); }),
+            "m.toml:1: a: expected a number, got a string");
   EXPECT_EQ(error_of([&] { root.number("b", 1.0, Bounds::positive()); }),
             "m.toml:2: b: must be > 0, got -1");
   EXPECT_EQ(error_of([&] { root.integer("c", 1, 0, 9); }),
@@ -76,7 +77,9 @@ TEST(Config, OverrideErrorsNameTheOverride) {
 
 TEST(Config, UnknownStringValueListsChoices) {
   auto doc = ConfigDocument::parse("law = \"mud\"\n", "m.toml");
-  EXPECT_EQ(error_of([&] { ConfigTable::root(doc).string("law", "viscous", {"viscous", "coulomb"}); }),
+  EXPECT_EQ(error_of([&] {
+              ConfigTable::root(doc).string("law", "viscous", {"viscous", "coulomb"});
+            }),
             "m.toml:1: law: unknown value \"mud\" (expected one of: viscous, coulomb)");
 }
 

@@ -39,8 +39,10 @@ TEST(CsvReader, SkipsCommentsAndKeepsLineNumbers) {
 TEST(CsvReader, RaggedRowsAndEmptyFilesAreErrors) {
   EXPECT_EQ(error_of([] { read_csv(write_temp("b.csv", "a,b\n1\n")); }),
             write_temp("b.csv", "a,b\n1\n") + ":2: expected 2 fields as in the header, got 1");
-  EXPECT_NE(error_of([] { read_csv(write_temp("c.csv", "")); }).find("empty file"), std::string::npos);
-  EXPECT_NE(error_of([] { read_csv("/nonexistent/x.csv"); }).find("cannot open"), std::string::npos);
+  EXPECT_NE(error_of([] { read_csv(write_temp("c.csv", "")); }).find("empty file"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { read_csv("/nonexistent/x.csv"); }).find("cannot open"),
+            std::string::npos);
 }
 
 TEST(CsvReader, ParseDoubleRejectsPartialAndNonFinite) {

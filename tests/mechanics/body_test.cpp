@@ -48,8 +48,7 @@ TEST(Body, StraightBackboneInComMeanFrame) {
 
 TEST(Body, ConstantCurvatureClosesIntoACircleOfRadiusOneOverKappa) {
   // κ = 2π BL⁻¹ on a 1 BL body: a full circle of radius 1/(2π) about the centre of mass.
-  const Body body =
-      Body::curvature_backbone({{CurvatureMode::Kind::power, 0.0}}, 2000, {}, 1);
+  const Body body = Body::curvature_backbone({{CurvatureMode::Kind::power, 0.0}}, 2000, {}, 1);
   BodyState state;
   body.evaluate(Eigen::VectorXd::Constant(1, 2.0 * std::numbers::pi), state);
   const double radius = 1.0 / (2.0 * std::numbers::pi);
@@ -85,13 +84,12 @@ TEST(Body, PositionJacobianMatchesFiniteDifferences) {
   expect_jacobian_matches_finite_differences(
       Body::curvature_backbone(serpenoid_modes(0.65), 32, {}, 2), r);
   expect_jacobian_matches_finite_differences(
-      Body::curvature_backbone(serpenoid_modes(1.0), 16,
-                               {BodyFrame::Kind::material_point, 0.3}, 1),
+      Body::curvature_backbone(serpenoid_modes(1.0), 16, {BodyFrame::Kind::material_point, 0.3}, 1),
       r);
   Eigen::MatrixXd basis(3, 2);
   basis << 1.0, 0.0, 0.5, 0.5, 0.0, 1.0;
-  expect_jacobian_matches_finite_differences(
-      Body::link_chain({1.0, 2.0, 1.0, 1.5}, basis, {}, 3), Eigen::Vector2d(0.4, -0.9));
+  expect_jacobian_matches_finite_differences(Body::link_chain({1.0, 2.0, 1.0, 1.5}, basis, {}, 3),
+                                             Eigen::Vector2d(0.4, -0.9));
 }
 
 TEST(Body, PurcellChainHasItsFrameOnTheMiddleLink) {

@@ -37,11 +37,10 @@ TEST(Connection, PurcellHeightFunctionAtTheOriginIsFiveKMinusOneOver243) {
 TEST(Connection, IsotropicDragHasNoTranslationalHeightFunctionInTheCentroidFrame) {
   // With k = 1 the drag-weighted centroid never moves, so in the com-mean frame A_x = A_y = 0 and
   // H_x = H_y = 0 at every shape; only rotation remains (the "falling cat").
-  const Model model =
-      preset("purcell-viscous", {"substrate.drag_ratio=1", "body.frame=com-mean"});
+  const Model model = preset("purcell-viscous", {"substrate.drag_ratio=1", "body.frame=com-mean"});
   MechanicsWorkspace ws;
-  for (const Eigen::Vector2d& r : {Eigen::Vector2d(0.5, -0.3), Eigen::Vector2d(1.2, 0.9),
-                                  Eigen::Vector2d(-1.5, 0.2)}) {
+  for (const Eigen::Vector2d& r :
+       {Eigen::Vector2d(0.5, -0.3), Eigen::Vector2d(1.2, 0.9), Eigen::Vector2d(-1.5, 0.2)}) {
     const auto a = local_connection(model, r, ws);
     const auto h = height_function(model, r, a, {}, ws);
     EXPECT_LT(a.topRows<2>().cwiseAbs().maxCoeff(), 1e-14) << r.transpose();
@@ -51,8 +50,8 @@ TEST(Connection, IsotropicDragHasNoTranslationalHeightFunctionInTheCentroidFrame
 }
 
 TEST(Connection, StraightSymmetricBodyHasNoForwardConnectionUnderEveryLaw) {
-  for (const char* name : {"serpenoid-viscous", "serpenoid-coulomb", "serpenoid-granular",
-                           "purcell-viscous"}) {
+  for (const char* name :
+       {"serpenoid-viscous", "serpenoid-coulomb", "serpenoid-granular", "purcell-viscous"}) {
     const Model model = preset(name);
     MechanicsWorkspace ws;
     const auto a = local_connection(model, Eigen::Vector2d::Zero(), ws);

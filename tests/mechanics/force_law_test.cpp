@@ -9,7 +9,8 @@
 namespace undulate::mechanics {
 namespace {
 
-const ForceLaw kLaws[] = {ViscousLaw{2.0}, CoulombLaw{2.0, 1.0, 1.5}, GranularLaw{0.51, 0.28, 4.06}};
+const ForceLaw kLaws[] = {ViscousLaw{2.0}, CoulombLaw{2.0, 1.0, 1.5},
+                          GranularLaw{0.51, 0.28, 4.06}};
 
 TEST(ForceLaw, AnalyticJacobiansMatchFiniteDifferences) {
   std::mt19937 rng(6);
@@ -27,10 +28,9 @@ TEST(ForceLaw, AnalyticJacobiansMatchFiniteDifferences) {
       for (int j = 0; j < 2; ++j) {
         Eigen::Vector2d dv = Eigen::Vector2d::Zero();
         dv(j) = h;
-        const Eigen::Vector2d fd =
-            (element_force(law, v + dv, t, 0.7, eps).force -
-             element_force(law, v - dv, t, 0.7, eps).force) /
-            (2 * h);
+        const Eigen::Vector2d fd = (element_force(law, v + dv, t, 0.7, eps).force -
+                                    element_force(law, v - dv, t, 0.7, eps).force) /
+                                   (2 * h);
         EXPECT_NEAR((f.jacobian.col(j) - fd).norm(), 0.0, 1e-6) << law_name(law);
       }
     }

@@ -36,9 +36,10 @@ TEST(Gait, EllipseAreaDirectionAndVelocity) {
     const Eigen::VectorXd fd = (ccw.shape(phi + h) - ccw.shape(phi - h)) / (2 * h);
     EXPECT_NEAR((ccw.velocity(phi) - fd).norm(), 0.0, 1e-8);
   }
-  EXPECT_NEAR((ccw.shape(0.0) - Eigen::Vector2d(1 + 2 * std::cos(M_PI / 6), -1 + 2 * std::sin(M_PI / 6)))
-                  .norm(),
-              0.0, 1e-12);
+  EXPECT_NEAR(
+      (ccw.shape(0.0) - Eigen::Vector2d(1 + 2 * std::cos(M_PI / 6), -1 + 2 * std::sin(M_PI / 6)))
+          .norm(),
+      0.0, 1e-12);
 }
 
 TEST(Gait, SinusoidIsTheRobotGait) {
@@ -97,7 +98,8 @@ TEST(Gait, MeasuredLoopFromShapeCsvAndItsErrors) {
 
 TEST(Gait, BadSpecsNameTheField) {
   EXPECT_EQ(error_of("circle:r=-1"), "--gait circle:r=-1: r: must be > 0");
-  EXPECT_EQ(error_of("ellipse:a=1,sigma=2"), "--gait ellipse:a=1,sigma=2: sigma: must be in [0, 1]");
+  EXPECT_EQ(error_of("ellipse:a=1,sigma=2"),
+            "--gait ellipse:a=1,sigma=2: sigma: must be in [0, 1]");
   EXPECT_EQ(error_of("ellipse:sigma=0.5"), "--gait ellipse:sigma=0.5: a: missing (required)");
   EXPECT_EQ(error_of("circle:r=1,radius=2"), "--gait circle:r=1,radius=2: radius: unknown field");
   EXPECT_EQ(error_of("circle:r=x"), "--gait circle:r=x: r: expected a number, got 'x'");

@@ -86,7 +86,8 @@ TEST(Solver, ZeroShapeVelocityGivesZeroTwist) {
   const Model model = preset("serpenoid-granular");
   const BodyState state = state_at(model, Eigen::Vector2d(1.0, 1.0));
   SolverSummary summary;
-  const Twist xi = solve_body_velocity(model.law, state, Eigen::Vector2d::Zero(), model.solver, summary);
+  const Twist xi =
+      solve_body_velocity(model.law, state, Eigen::Vector2d::Zero(), model.solver, summary);
   EXPECT_TRUE(summary.converged);
   EXPECT_EQ(xi.vector().norm(), 0.0);
 }

@@ -35,14 +35,16 @@ void write_analysis(const kinematics::TrialAnalysis& a, const std::filesystem::p
   auto matrix_rows = [&](const Eigen::MatrixXd& m) {
     std::vector<std::vector<double>> rows;
     for (int t = 0; t < a.frames_total; ++t) {
-      std::vector<double> row = {static_cast<double>(a.frames[static_cast<std::size_t>(t)]), a.time(t)};
+      std::vector<double> row = {static_cast<double>(a.frames[static_cast<std::size_t>(t)]),
+                                 a.time(t)};
       for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(t, k));
       rows.push_back(std::move(row));
     }
     return rows;
   };
   io::write_csv(out / "curvature.csv", columns, matrix_rows(a.curvature), run);
-  io::write_csv(out / "curvature_reconstructed.csv", columns, matrix_rows(a.curvature_ellipse), run);
+  io::write_csv(out / "curvature_reconstructed.csv", columns, matrix_rows(a.curvature_ellipse),
+                run);
   nlohmann::json summary = io::provenance(run);
   summary.update(kinematics::analysis_summary(a));
   summary["files"] = {{"shape.csv", "frame, time_s, w1, w2 (1/BL), usable"},
@@ -54,62 +56,64 @@ void write_analysis(const kinematics::TrialAnalysis& a, const std::filesystem::p
 }  // namespace
 
 Command analyze_command() {
-  return {"analyze", "body wave from tracked points: curvature, xi, (w1, w2), flatness sigma",
-          [](CLI::App& app, const GlobalOptions& global) {
-            struct Arguments {
-              std::string tracks;
-              std::string config;
-              std::vector<std::string> overrides;
-              std::optional<double> fps;
-              std::optional<double> pcutoff;
-              std::string individual;
-              std::string out = "results/analyze";
-              bool figures = false;
-            };
-            auto args = std::make_shared<Arguments>();
-            app.add_option("TRACKS", args->tracks,
-                           "DeepLabCut CSV/.h5, SLEAP analysis .h5/CSV, long CSV, or a curvature "
-                           "matrix CSV")
-                ->required();
-            app.add_option("--config", args->config, "trial TOML (docs/kinematics.md)");
-            app.add_option("--set", args->overrides, "override a trial value, e.g. --set tracks.max_gap=3")
-                ->allow_extra_args(false);
-            app.add_option("--fps", args->fps, "frame rate in Hz (overrides tracks.fps)");
-            app.add_option("--pcutoff", args->pcutoff, "likelihood cut-off (overrides tracks.pcutoff)");
-            app.add_option("--individual", args->individual, "animal/track in multi-animal files");
-            app.add_option("--out", args->out, "output folder")->capture_default_str();
-            app.add_flag("--figures", args->figures, "draw kappa(s,t) and the (w1, w2) loop (PNG)");
-            return [args, &global] {
-              io::ConfigDocument document =
-                  args->config.empty() ? io::ConfigDocument::parse("", "trial defaults")
-                                       : io::ConfigDocument::from_file(args->config);
-              for (const auto& o : args->overrides) document.set(o);
-              if (args->fps) document.set("tracks.fps=" + io::format_double(*args->fps));
-              if (args->pcutoff) document.set("tracks.pcutoff=" + io::format_double(*args->pcutoff));
-              if (!args->individual.empty()) {
-                document.set("tracks.individual=\"" + args->individual + "\"");
-              }
-              const kinematics::TrialConfig config = kinematics::read_trial_config(document);
-              io::RunInfo run{global.command_line, document.resolved()};
-              const kinematics::TrialAnalysis analysis =
-                  io::looks_like_curvature_matrix(args->tracks)
-                      ? kinematics::analyze_curvature(io::read_curvature_matrix(args->tracks), config,
-                                                      args->tracks)
-                      : kinematics::analyze_tracks(io::read_tracks(args->tracks, config.reading),
-                                                   config);
-              const std::filesystem::path out = args->out;
-              write_analysis(analysis, out, run);
-              for (const auto& w : analysis.warnings) std::cerr << "undulate: warning: " << w << '\n';
-              std::cout << nlohmann::json{{"xi", analysis.xi},
-                                          {"sigma", analysis.loop.sigma},
-                                          {"direction", analysis.loop.head_to_tail ? "head_to_tail"
-                                                                                   : "tail_to_head"},
-                                          {"frequency_hz", analysis.frequency_hz}}
-                               .dump()
-                        << '\n';
-              if (args->figures) run_plot_script("plot_analysis.py", {out.string()});
-            };
-          }};
+  return {
+      "analyze", "body wave from tracked points: curvature, xi, (w1, w2), flatness sigma",
+      [](CLI::App& app, const GlobalOptions& global) {
+        struct Arguments {
+          std::string tracks;
+          std::string config;
+          std::vector<std::string> overrides;
+          std::optional<double> fps;
+          std::optional<double> pcutoff;
+          std::string individual;
+          std::string out = "results/analyze";
+          bool figures = false;
+        };
+        auto args = std::make_shared<Arguments>();
+        app.add_option("TRACKS", args->tracks,
+                       "DeepLabCut CSV/.h5, SLEAP analysis .h5/CSV, long CSV, or a curvature "
+                       "matrix CSV")
+            ->required();
+        app.add_option("--config", args->config, "trial TOML (docs/kinematics.md)");
+        app.add_option("--set", args->overrides,
+                       "override a trial value, e.g. --set tracks.max_gap=3")
+            ->allow_extra_args(false);
+        app.add_option("--fps", args->fps, "frame rate in Hz (overrides tracks.fps)");
+        app.add_option("--pcutoff", args->pcutoff, "likelihood cut-off (overrides tracks.pcutoff)");
+        app.add_option("--individual", args->individual, "animal/track in multi-animal files");
+        app.add_option("--out", args->out, "output folder")->capture_default_str();
+        app.add_flag("--figures", args->figures, "draw kappa(s,t) and the (w1, w2) loop (PNG)");
+        return [args, &global] {
+          io::ConfigDocument document = args->config.empty()
+                                            ? io::ConfigDocument::parse("", "trial defaults")
+                                            : io::ConfigDocument::from_file(args->config);
+          for (const auto& o : args->overrides) document.set(o);
+          if (args->fps) document.set("tracks.fps=" + io::format_double(*args->fps));
+          if (args->pcutoff) document.set("tracks.pcutoff=" + io::format_double(*args->pcutoff));
+          if (!args->individual.empty()) {
+            document.set("tracks.individual=\"" + args->individual + "\"");
+          }
+          const kinematics::TrialConfig config = kinematics::read_trial_config(document);
+          io::RunInfo run{global.command_line, document.resolved()};
+          const kinematics::TrialAnalysis analysis =
+              io::looks_like_curvature_matrix(args->tracks)
+                  ? kinematics::analyze_curvature(io::read_curvature_matrix(args->tracks), config,
+                                                  args->tracks)
+                  : kinematics::analyze_tracks(io::read_tracks(args->tracks, config.reading),
+                                               config);
+          const std::filesystem::path out = args->out;
+          write_analysis(analysis, out, run);
+          for (const auto& w : analysis.warnings) std::cerr << "undulate: warning: " << w << '\n';
+          std::cout << nlohmann::json{{"xi", analysis.xi},
+                                      {"sigma", analysis.loop.sigma},
+                                      {"direction", analysis.loop.head_to_tail ? "head_to_tail"
+                                                                               : "tail_to_head"},
+                                      {"frequency_hz", analysis.frequency_hz}}
+                           .dump()
+                    << '\n';
+          if (args->figures) run_plot_script("plot_analysis.py", {out.string()});
+        };
+      }};
 }
 
 }  // namespace undulate::cli

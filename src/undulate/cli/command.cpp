@@ -15,7 +15,8 @@ const std::vector<Command>& commands() {
 }
 
 void add_model_arguments(CLI::App& app, ModelArguments& arguments, const std::string& default_out) {
-  app.add_option("MODEL", arguments.model, "model TOML file or preset name (see `undulate presets`)")
+  app.add_option("MODEL", arguments.model,
+                 "model TOML file or preset name (see `undulate presets`)")
       ->required();
   app.add_option("--set", arguments.overrides,
                  "override a model value, e.g. --set substrate.drag_ratio=3 (repeatable)")

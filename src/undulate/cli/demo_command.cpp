@@ -4,13 +4,20 @@
 #include "undulate/cli/command.hpp"
 #include "undulate/cli/mechanics_output.hpp"
 #include "undulate/io/atomic_file.hpp"
+#include "undulate/io/results.hpp"
+#include "undulate/io/tracks.hpp"
+#include "undulate/kinematics/analysis.hpp"
+#include "undulate/kinematics/synthetic.hpp"
 
 namespace undulate::cli {
 
 // The main job on built-in defaults, until the paper-reproduction command lands: the Purcell
-// swimmer's validation numbers, and one head-to-tail travelling wave under each force law.
+// swimmer's validation numbers, one head-to-tail travelling wave under each force law, and a
+// synthetic tracked trial (known xi = 0.65, sigma = 0.5, 1 % noise) through the kinematics.
 Command demo_command() {
-  return {"demo", "built-in demonstration: Purcell field and gait, serpenoid under three laws",
+  return {"demo",
+          "built-in demonstration: Purcell field and gait, serpenoid under three laws, a synthetic "
+          "trial",
           [](CLI::App& app, const GlobalOptions& global) {
             auto out = std::make_shared<std::string>("results/demo");
             app.add_option("--out", *out, "output folder")->capture_default_str();
@@ -34,6 +41,29 @@ Command demo_command() {
                 summary[preset] =
                     run_gait(model, mechanics::parse_gait("circle:r=5,direction=cw"),
                              mechanics::GaitOptions{}, root / preset, run)["displacement"];
+              }
+              {
+                kinematics::SyntheticTrial spec;
+                spec.xi = 0.65;
+                spec.sigma = 0.5;
+                spec.noise = 0.01;
+                spec.dropout = 0.02;
+                const std::string tracks = (root / "synthetic_trial_dlc.csv").string();
+                io::write_deeplabcut_csv(tracks, kinematics::make_synthetic_trial(spec));
+                io::ConfigDocument document = io::ConfigDocument::parse(
+                    "[tracks]\nfps = " + io::format_double(spec.fps) + "\n", "demo trial");
+                const auto config = kinematics::read_trial_config(document);
+                io::RunInfo run{global.command_line, document.resolved()};
+                const auto analysis = kinematics::analyze_tracks(io::read_tracks(tracks), config);
+                io::ensure_folder(root / "synthetic-trial");
+                nlohmann::json result = io::provenance(run);
+                result.update(kinematics::analysis_summary(analysis));
+                result["truth"] = {
+                    {"xi", spec.xi}, {"sigma", spec.sigma}, {"frequency_hz", spec.frequency_hz}};
+                io::write_json(root / "synthetic-trial" / "summary.json", result);
+                summary["synthetic-trial"] = {{"xi", analysis.xi},
+                                              {"sigma", analysis.loop.sigma},
+                                              {"truth", result["truth"]}};
               }
               std::cout << summary.dump(2) << '\n';
             };

@@ -18,9 +18,10 @@ Command gait_command() {
             };
             auto args = std::make_shared<Arguments>();
             add_model_arguments(app, args->model, "results/gait");
-            app.add_option("--gait", args->gait,
-                           "gait SPEC: circle:r=1 | ellipse:a=6,sigma=0.5,angle=45,direction=cw | "
-                           "sinusoid:A=0.8,psi=90 | fourier:c0=0;0,a1=1;0,b1=0;1 | file:DIR/shape.csv")
+            app.add_option(
+                   "--gait", args->gait,
+                   "gait SPEC: circle:r=1 | ellipse:a=6,sigma=0.5,angle=45,direction=cw | "
+                   "sinusoid:A=0.8,psi=90 | fourier:c0=0;0,a1=1;0,b1=0;1 | file:DIR/shape.csv")
                 ->required();
             app.add_option("--steps", args->steps, "integration steps per cycle (Magnus, order 4)")
                 ->check(CLI::Range(2, 10000000))

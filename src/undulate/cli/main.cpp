@@ -1,3 +1,5 @@
 #include "undulate/cli/command.hpp"
 
-int main(int argc, char** argv) { return undulate::cli::run(argc, argv); }
+int main(int argc, char** argv) {
+  return undulate::cli::run(argc, argv);
+}

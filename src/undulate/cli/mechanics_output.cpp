@@ -17,9 +17,8 @@ mechanics::Field run_field(const mechanics::Model& model, const mechanics::Field
   io::ensure_folder(out);
   io::Progress progress("field " + model.name, static_cast<std::size_t>(grid.size()),
                         !global.quiet);
-  const mechanics::Field field =
-      mechanics::compute_field(model, grid, mechanics::ConnectionOptions{},
-                               [&progress] { progress.advance(); });
+  const mechanics::Field field = mechanics::compute_field(
+      model, grid, mechanics::ConnectionOptions{}, [&progress] { progress.advance(); });
   progress.finish();
   nlohmann::json document = io::provenance(run);
   document.update(mechanics::field_summary(model, field));

@@ -8,26 +8,27 @@
 namespace undulate::cli {
 
 Command presets_command() {
-  return {"presets", "list the built-in models; `presets show NAME` prints one as editable TOML",
-          [](CLI::App& app, const GlobalOptions&) {
-            auto name = std::make_shared<std::string>();
-            CLI::App* show = app.add_subcommand("show", "print a preset as a TOML model file");
-            show->add_option("NAME", *name, "preset name")->required();
-            return [name, show] {
-              const auto& presets = mechanics::model_presets();
-              if (!show->parsed()) {
-                for (const auto& p : presets) std::cout << p.name << "\t" << p.description << '\n';
-                return;
-              }
-              for (const auto& p : presets) {
-                if (p.name == *name) {
-                  std::cout << p.toml;
-                  return;
-                }
-              }
-              throw InputError("presets show " + *name + ": no such preset (see `undulate presets`)");
-            };
-          }};
+  return {
+      "presets", "list the built-in models; `presets show NAME` prints one as editable TOML",
+      [](CLI::App& app, const GlobalOptions&) {
+        auto name = std::make_shared<std::string>();
+        CLI::App* show = app.add_subcommand("show", "print a preset as a TOML model file");
+        show->add_option("NAME", *name, "preset name")->required();
+        return [name, show] {
+          const auto& presets = mechanics::model_presets();
+          if (!show->parsed()) {
+            for (const auto& p : presets) std::cout << p.name << "\t" << p.description << '\n';
+            return;
+          }
+          for (const auto& p : presets) {
+            if (p.name == *name) {
+              std::cout << p.toml;
+              return;
+            }
+          }
+          throw InputError("presets show " + *name + ": no such preset (see `undulate presets`)");
+        };
+      }};
 }
 
 }  // namespace undulate::cli

@@ -24,9 +24,9 @@ class ComputationError : public std::runtime_error {
 }  // namespace undulate
 
 /// Internal invariant check; active in every build type (never compiled out by NDEBUG).
-#define UNDULATE_ASSERT(condition, message)                                   \
-  do {                                                                        \
-    if (!(condition)) {                                                       \
+#define UNDULATE_ASSERT(condition, message)                                    \
+  do {                                                                         \
+    if (!(condition)) {                                                        \
       ::undulate::assertion_failed(#condition, __FILE__, __LINE__, (message)); \
-    }                                                                         \
+    }                                                                          \
   } while (false)

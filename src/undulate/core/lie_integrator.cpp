@@ -7,7 +7,9 @@
 
 namespace undulate {
 
-int order(LieScheme scheme) { return scheme == LieScheme::magnus4 ? 4 : 2; }
+int order(LieScheme scheme) {
+  return scheme == LieScheme::magnus4 ? 4 : 2;
+}
 
 const char* name(LieScheme scheme) {
   return scheme == LieScheme::magnus4 ? "magnus4" : "exponential_midpoint";

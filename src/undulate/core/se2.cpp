@@ -100,6 +100,8 @@ Eigen::Matrix3d Pose::adjoint() const {
   return m;
 }
 
-Twist Pose::adjoint(const Twist& xi) const { return Twist::from_vector(adjoint() * xi.vector()); }
+Twist Pose::adjoint(const Twist& xi) const {
+  return Twist::from_vector(adjoint() * xi.vector());
+}
 
 }  // namespace undulate

@@ -20,7 +20,9 @@ struct Twist {
   Twist operator*(double s) const { return {x * s, y * s, theta * s}; }
 };
 
-inline Twist operator*(double s, const Twist& t) { return t * s; }
+inline Twist operator*(double s, const Twist& t) {
+  return t * s;
+}
 
 /// se(2) bracket [a, b] = (a_y b_θ − a_θ b_y, a_θ b_x − a_x b_θ, 0) (science.md §1); it equals the
 /// matrix commutator of the hat maps.

@@ -54,7 +54,8 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
   out_.open(temporary_, std::ios::binary | std::ios::trunc);
   if (!out_) {
     release_slot(slot_);
-    throw InputError(target_.string() + ": cannot create the file (folder missing or not writable)");
+    throw InputError(target_.string() +
+                     ": cannot create the file (folder missing or not writable)");
   }
 }
 

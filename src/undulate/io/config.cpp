@@ -36,13 +36,20 @@ std::string format_number(double v) {
 
 const char* type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    default: return "a date/time";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    default:
+      return "a date/time";
   }
 }
 
@@ -153,9 +160,13 @@ void ConfigTable::fail(std::string_view key, const std::string& reason) const {
   throw InputError(location(key, lookup(key)) + ": " + key_path(key) + ": " + reason);
 }
 
-const toml::node* ConfigTable::lookup(std::string_view key) const { return table_->get(key); }
+const toml::node* ConfigTable::lookup(std::string_view key) const {
+  return table_->get(key);
+}
 
-bool ConfigTable::has(std::string_view key) const { return lookup(key) != nullptr; }
+bool ConfigTable::has(std::string_view key) const {
+  return lookup(key) != nullptr;
+}
 
 void ConfigTable::record(std::string_view key, nlohmann::json value) const {
   used_.emplace(key);
@@ -202,7 +213,8 @@ bool ConfigTable::boolean(std::string_view key, bool fallback) const {
   bool v = fallback;
   if (node != nullptr) {
     const auto* parsed = node->as_boolean();
-    if (parsed == nullptr) fail(key, std::string("expected true or false, got ") + type_name(*node));
+    if (parsed == nullptr)
+      fail(key, std::string("expected true or false, got ") + type_name(*node));
     v = parsed->get();
   }
   record(key, v);
@@ -255,7 +267,8 @@ std::vector<std::string> ConfigTable::strings(std::string_view key,
   std::vector<std::string> v = fallback;
   if (node != nullptr) {
     const auto* array = node->as_array();
-    if (array == nullptr) fail(key, std::string("expected an array of strings, got ") + type_name(*node));
+    if (array == nullptr)
+      fail(key, std::string("expected an array of strings, got ") + type_name(*node));
     v.clear();
     for (std::size_t i = 0; i < array->size(); ++i) {
       const auto* item = array->get(i)->as_string();
@@ -272,7 +285,8 @@ std::vector<std::vector<double>> ConfigTable::matrix(std::string_view key) const
   std::vector<std::vector<double>> rows;
   if (node == nullptr) return rows;
   const auto* array = node->as_array();
-  if (array == nullptr) fail(key, std::string("expected an array of rows, got ") + type_name(*node));
+  if (array == nullptr)
+    fail(key, std::string("expected an array of rows, got ") + type_name(*node));
   for (std::size_t i = 0; i < array->size(); ++i) {
     const auto* row = array->get(i)->as_array();
     if (row == nullptr) fail(key, "row " + std::to_string(i) + " is not an array");

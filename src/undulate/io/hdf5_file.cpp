@@ -33,7 +33,9 @@ Hdf5File::Hdf5File(const std::string& path) : path_(path) {
   if (id_ < 0) throw InputError(path + ": cannot open as HDF5");
 }
 
-Hdf5File::~Hdf5File() { H5Fclose(static_cast<hid_t>(id_)); }
+Hdf5File::~Hdf5File() {
+  H5Fclose(static_cast<hid_t>(id_));
+}
 
 bool Hdf5File::has(const std::string& dataset) const {
   // Check each path component, as H5Lexists requires.

@@ -16,7 +16,8 @@ class Hdf5File {
 
   bool has(const std::string& dataset) const;
   /// Any numeric dataset as doubles in C (row-major) order, with its dimensions.
-  std::vector<double> read_numbers(const std::string& dataset, std::vector<std::size_t>& dims) const;
+  std::vector<double> read_numbers(const std::string& dataset,
+                                   std::vector<std::size_t>& dims) const;
   /// A 1-D array of fixed- or variable-length strings.
   std::vector<std::string> read_strings(const std::string& dataset) const;
   const std::string& path() const { return path_; }

@@ -1,16 +1,18 @@
 #include "undulate/io/tracks.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <array>
 #include <map>
 #include <optional>
 
 #include "undulate/core/error.hpp"
+#include "undulate/io/atomic_file.hpp"
 #include "undulate/io/csv_reader.hpp"
 #include "undulate/io/hdf5_file.hpp"
+#include "undulate/io/results.hpp"
 
 namespace undulate::io {
 namespace {
@@ -44,8 +46,8 @@ double cell_value(const std::string& path, int line, const std::string& field,
   if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA") return kNaN;
   double v = 0.0;
   if (!parse_double(cell, v)) {
-    throw InputError(path + ":" + std::to_string(line) + ": " + field + ": expected a number, got '" +
-                     cell + "'");
+    throw InputError(path + ":" + std::to_string(line) + ": " + field +
+                     ": expected a number, got '" + cell + "'");
   }
   return v;
 }
@@ -107,7 +109,8 @@ long frame_number(const std::string& path, int line, const std::string& cell, lo
   double v = 0.0;
   if (!parse_double(cell, v)) return fallback;
   if (v != std::floor(v)) {
-    throw InputError(path + ":" + std::to_string(line) + ": frame: not a whole number '" + cell + "'");
+    throw InputError(path + ":" + std::to_string(line) + ": frame: not a whole number '" + cell +
+                     "'");
   }
   return static_cast<long>(v);
 }
@@ -157,16 +160,22 @@ TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
       found_individual = true;
     }
     if (c >= bodyparts.size() || bodyparts[c].empty()) {
-      throw InputError(path + ":" + std::to_string(raw.lines[static_cast<std::size_t>(bodyparts_row)]) +
+      throw InputError(path + ":" +
+                       std::to_string(raw.lines[static_cast<std::size_t>(bodyparts_row)]) +
                        ": column " + std::to_string(c + 1) + ": empty body part name");
     }
     auto it = std::find(names.begin(), names.end(), bodyparts[c]);
     const int point = static_cast<int>(it - names.begin());
     if (it == names.end()) names.push_back(bodyparts[c]);
     const std::string& coord = coords[c];
-    const int axis = coord == "x" ? 0 : coord == "y" ? 1 : coord == "z" ? 2 : coord == "likelihood" ? 3 : -1;
+    const int axis = coord == "x"            ? 0
+                     : coord == "y"          ? 1
+                     : coord == "z"          ? 2
+                     : coord == "likelihood" ? 3
+                                             : -1;
     if (axis < 0) {
-      throw InputError(path + ":" + std::to_string(raw.lines[static_cast<std::size_t>(coords_row)]) +
+      throw InputError(path + ":" +
+                       std::to_string(raw.lines[static_cast<std::size_t>(coords_row)]) +
                        ": column " + std::to_string(c + 1) + ": unknown coordinate '" + coord +
                        "' (expected x, y, z or likelihood)");
     }
@@ -203,7 +212,8 @@ TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
   return builder.build();
 }
 
-TrackSet read_sleap_csv(const std::string& path, const RawCsv& raw, const TrackReadOptions& options) {
+TrackSet read_sleap_csv(const std::string& path, const RawCsv& raw,
+                        const TrackReadOptions& options) {
   const auto& header = raw.rows[0];
   std::vector<std::string> names;
   for (std::size_t c = 3; c + 2 < header.size(); c += 3) {
@@ -279,8 +289,8 @@ TrackSet read_long_csv(const std::string& path, const TrackReadOptions& options)
       throw InputError(path + ":" + std::to_string(line) + ": " + names.frame +
                        ": not a frame number '" + row[cf] + "'");
     }
-    const auto point = static_cast<std::size_t>(
-        std::find(points.begin(), points.end(), row[cp]) - points.begin());
+    const auto point =
+        static_cast<std::size_t>(std::find(points.begin(), points.end(), row[cp]) - points.begin());
     if (!seen.emplace(std::make_pair(frame, point), line).second) {
       throw InputError(path + ":" + std::to_string(line) + ": point '" + row[cp] + "' in frame " +
                        std::to_string(frame) + " appears twice");
@@ -341,7 +351,8 @@ TrackSet read_sleap_h5(const Hdf5File& file, const TrackReadOptions& options) {
       const auto c = static_cast<Eigen::Index>(node);
       t.x(r, c) = at(0);
       t.y(r, c) = at(1);
-      const double score = scores.empty() ? 1.0 : scores[(track * n_nodes + node) * n_frames + frame];
+      const double score =
+          scores.empty() ? 1.0 : scores[(track * n_nodes + node) * n_frames + frame];
       t.likelihood(r, c) = std::isnan(t.x(r, c)) ? 0.0 : (std::isnan(score) ? 1.0 : score);
     }
   }
@@ -352,8 +363,9 @@ TrackSet read_deeplabcut_h5(const Hdf5File& file, const TrackReadOptions& option
   const std::string& path = file.path();
   const std::string group = "/df_with_missing";
   if (file.has(group + "/table")) {
-    throw InputError(path + ": DeepLabCut 'table'-format .h5 keeps its column names in a Python "
-                            "pickle; read the CSV DeepLabCut writes beside it");
+    throw InputError(path +
+                     ": DeepLabCut 'table'-format .h5 keeps its column names in a Python "
+                     "pickle; read the CSV DeepLabCut writes beside it");
   }
   if (!file.has(group + "/block0_values")) {
     throw InputError(path + ": not a DeepLabCut .h5 (no df_with_missing/block0_values)");
@@ -445,8 +457,9 @@ Eigen::MatrixXd read_curvature_matrix(const std::string& path) {
   if (!parse_double(raw.rows[0][0], probe)) first = 1;  // a header row
   if (raw.rows.size() <= first) throw InputError(path + ": no curvature rows");
   const std::size_t width = raw.rows[first].size();
-  if (width < 3) throw InputError(path + ":" + std::to_string(raw.lines[first]) +
-                                  ": a curvature row needs at least 3 arc-length samples");
+  if (width < 3)
+    throw InputError(path + ":" + std::to_string(raw.lines[first]) +
+                     ": a curvature row needs at least 3 arc-length samples");
   Eigen::MatrixXd kappa(static_cast<Eigen::Index>(raw.rows.size() - first),
                         static_cast<Eigen::Index>(width));
   for (std::size_t r = first; r < raw.rows.size(); ++r) {
@@ -463,13 +476,37 @@ Eigen::MatrixXd read_curvature_matrix(const std::string& path) {
   return kappa;
 }
 
+void write_deeplabcut_csv(const std::string& path, const TrackSet& tracks) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "scorer";
+  for (int p = 0; p < tracks.point_count(); ++p) out << ",undulate,undulate,undulate";
+  out << "\nbodyparts";
+  for (const auto& name : tracks.point_names) out << ',' << name << ',' << name << ',' << name;
+  out << "\ncoords";
+  for (int p = 0; p < tracks.point_count(); ++p) out << ",x,y,likelihood";
+  out << '\n';
+  for (int t = 0; t < tracks.frame_count(); ++t) {
+    out << tracks.frames[static_cast<std::size_t>(t)];
+    for (int p = 0; p < tracks.point_count(); ++p) {
+      for (double v : {tracks.x(t, p), tracks.y(t, p), tracks.likelihood(t, p)}) {
+        out << ',';
+        if (std::isfinite(v)) out << format_double(v);
+      }
+    }
+    out << '\n';
+  }
+  file.commit();
+}
+
 TrackSet read_tracks(const std::string& path, const TrackReadOptions& options) {
   if (is_hdf5(path)) {
     const Hdf5File file(path);
     if (file.has("tracks") && file.has("node_names")) return read_sleap_h5(file, options);
     if (file.has("df_with_missing")) return read_deeplabcut_h5(file, options);
-    throw InputError(path + ": HDF5 file is neither a SLEAP analysis file (tracks, node_names) nor "
-                            "a DeepLabCut file (df_with_missing)");
+    throw InputError(path +
+                     ": HDF5 file is neither a SLEAP analysis file (tracks, node_names) nor "
+                     "a DeepLabCut file (df_with_missing)");
   }
   const RawCsv raw = read_raw_csv(path);
   const auto& first = raw.rows[0];
@@ -481,10 +518,12 @@ TrackSet read_tracks(const std::string& path, const TrackReadOptions& options) {
     return std::find(first.begin(), first.end(), name) != first.end();
   };
   if (has(options.columns.frame) && has(options.columns.point)) return read_long_csv(path, options);
-  throw InputError(path + ":" + std::to_string(raw.lines[0]) +
-                   ": unrecognised header (expected DeepLabCut 'scorer' rows, SLEAP 'track,frame_idx,...', "
-                   "or a long CSV with columns '" + options.columns.frame + "', '" +
-                   options.columns.point + "', '" + options.columns.x + "', '" + options.columns.y + "')");
+  throw InputError(
+      path + ":" + std::to_string(raw.lines[0]) +
+      ": unrecognised header (expected DeepLabCut 'scorer' rows, SLEAP 'track,frame_idx,...', "
+      "or a long CSV with columns '" +
+      options.columns.frame + "', '" + options.columns.point + "', '" + options.columns.x + "', '" +
+      options.columns.y + "')");
 }
 
 }  // namespace undulate::io

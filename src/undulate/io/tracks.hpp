@@ -49,6 +49,9 @@ struct TrackReadOptions {
 /// InputError naming the file, the line or dataset, and the field.
 TrackSet read_tracks(const std::string& path, const TrackReadOptions& options = {});
 
+/// Writes a TrackSet as a single-animal DeepLabCut CSV (scorer "undulate"), atomically.
+void write_deeplabcut_csv(const std::string& path, const TrackSet& tracks);
+
 /// A curvature matrix for users whose tracker already gives κ(s, t): one row per frame, one
 /// column per arc-length sample, uniform in s ∈ [0, 1] (BL⁻¹). An optional header row is skipped.
 Eigen::MatrixXd read_curvature_matrix(const std::string& path);

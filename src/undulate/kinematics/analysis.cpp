@@ -36,7 +36,8 @@ std::vector<int> midline_columns(const io::TrackSet& tracks, const TrialConfig& 
   columns = std::vector<int>(columns.begin() + static_cast<long>(first),
                              columns.begin() + static_cast<long>(last) + 1);
   if (columns.size() < 4) {
-    throw InputError(tracks.source + ": the midline needs at least 4 body parts between s0 and s1, got " +
+    throw InputError(tracks.source +
+                     ": the midline needs at least 4 body parts between s0 and s1, got " +
                      std::to_string(columns.size()));
   }
   return columns;
@@ -50,7 +51,8 @@ void fill_unusable(Eigen::Matrix2Xd& w, const std::vector<bool>& usable) {
     if (!usable[static_cast<std::size_t>(t)]) continue;
     for (int g = previous + 1; g < t; ++g) {
       const double u = previous < 0 ? 1.0 : static_cast<double>(g - previous) / (t - previous);
-      w.col(g) = previous < 0 ? w.col(t) : Eigen::Vector2d((1 - u) * w.col(previous) + u * w.col(t));
+      w.col(g) =
+          previous < 0 ? w.col(t) : Eigen::Vector2d((1 - u) * w.col(previous) + u * w.col(t));
     }
     previous = t;
   }
@@ -63,8 +65,8 @@ Eigen::VectorXd uniform_grid(int samples) {
 
 void require_usable_frames(const TrialAnalysis& a) {
   if (a.frames_used < 8) {
-    throw InputError(a.source + ": only " + std::to_string(a.frames_used) +
-                     " usable frames (of " + std::to_string(a.frames_total) + "); at least 8 are needed");
+    throw InputError(a.source + ": only " + std::to_string(a.frames_used) + " usable frames (of " +
+                     std::to_string(a.frames_total) + "); at least 8 are needed");
   }
 }
 
@@ -79,13 +81,15 @@ void finish_wave(TrialAnalysis& a, const TrialConfig& config) {
   for (Eigen::Index t = 0; t < usable_kappa.rows(); ++t) {
     if (!a.usable[static_cast<std::size_t>(t)]) usable_kappa.row(t).setZero();
   }
-  a.curvature_projection = reconstruct_curvature(project_curvature(usable_kappa, a.s_grid, a.xi), a.s_grid, a.xi);
+  a.curvature_projection =
+      reconstruct_curvature(project_curvature(usable_kappa, a.s_grid, a.xi), a.s_grid, a.xi);
   a.curvature_ellipse = reconstruct_curvature(a.loop.ellipse_trajectory, a.s_grid, a.xi);
   a.r2_projection = r_squared(a.curvature, a.curvature_projection, a.usable);
   a.r2_ellipse = r_squared(a.curvature, a.curvature_ellipse, a.usable);
   if (a.loop.frequency * a.frames_total < 1.5) {
-    a.warnings.push_back("fewer than 1.5 body-wave cycles in the trial: frequency, flatness and "
-                         "direction are unreliable");
+    a.warnings.push_back(
+        "fewer than 1.5 body-wave cycles in the trial: frequency, flatness and "
+        "direction are unreliable");
   }
 }
 
@@ -110,7 +114,8 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
   a.frames = tracks.frames;
   a.time.resize(a.frames_total);
   for (int t = 0; t < a.frames_total; ++t) {
-    a.time(t) = static_cast<double>(tracks.frames[static_cast<std::size_t>(t)] - tracks.frames[0]) / config.fps;
+    a.time(t) = static_cast<double>(tracks.frames[static_cast<std::size_t>(t)] - tracks.frames[0]) /
+                config.fps;
   }
   a.s_grid = uniform_grid(config.samples);
   a.curvature = Eigen::MatrixXd::Constant(a.frames_total, config.samples, kNaN);
@@ -126,10 +131,12 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
     for (int t = 0; t < a.frames_total; ++t) {
       if (!clean.x.row(t).allFinite()) continue;
       Eigen::Matrix2Xd points(2, n_points);
-      for (Eigen::Index p = 0; p < n_points; ++p) points.col(p) = Eigen::Vector2d(clean.x(t, p), clean.y(t, p));
+      for (Eigen::Index p = 0; p < n_points; ++p)
+        points.col(p) = Eigen::Vector2d(clean.x(t, p), clean.y(t, p));
       const Midline m = make_midline(points);
       if (!(m.chord_length > 0)) continue;
-      for (Eigen::Index p = 0; p < n_points; ++p) positions[static_cast<std::size_t>(p)].push_back(m.s(p));
+      for (Eigen::Index p = 0; p < n_points; ++p)
+        positions[static_cast<std::size_t>(p)].push_back(m.s(p));
     }
     if (positions[0].size() >= 3) {
       for (Eigen::Index p = 1; p + 1 < n_points; ++p) {
@@ -192,7 +199,8 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
   a.xi_curvature = fit_xi_to_curvature(usable_kappa, a.s_grid, config.wave);
   finish_wave(a, config);
 
-  std::nth_element(lengths.begin(), lengths.begin() + static_cast<long>(lengths.size() / 2), lengths.end());
+  std::nth_element(lengths.begin(), lengths.begin() + static_cast<long>(lengths.size() / 2),
+                   lengths.end());
   a.body_length = lengths[lengths.size() / 2];
   const int first = chord_frame.front();
   const int last = chord_frame.back();
@@ -243,7 +251,9 @@ TrialAnalysis analyze_curvature(const Eigen::MatrixXd& kappa, const TrialConfig&
 
 nlohmann::json analysis_summary(const TrialAnalysis& a) {
   const LoopShape& l = a.loop;
-  auto value = [](double v, const char* unit) { return nlohmann::json{{"value", v}, {"unit", unit}}; };
+  auto value = [](double v, const char* unit) {
+    return nlohmann::json{{"value", v}, {"unit", unit}};
+  };
   nlohmann::json j = {
       {"source", a.source},
       {"format", a.format},
@@ -269,15 +279,19 @@ nlohmann::json analysis_summary(const TrialAnalysis& a) {
       {"body_length", value(a.body_length, "input units")},
       {"speed_bl_per_s", value(a.speed_bl_per_s, "BL/s")},
       {"speed_bl_per_cycle", value(a.speed_bl_per_cycle, "BL/cycle")},
-      {"noise_covariance_w", {{"value", {l.noise_covariance(0, 0), l.noise_covariance(0, 1),
-                                         l.noise_covariance(1, 1)}},
-                              {"unit", "1/BL^2 (w1w1, w1w2, w2w2)"}}},
+      {"noise_covariance_w",
+       {{"value", {l.noise_covariance(0, 0), l.noise_covariance(0, 1), l.noise_covariance(1, 1)}},
+        {"unit", "1/BL^2 (w1w1, w1w2, w2w2)"}}},
       {"warnings", a.warnings},
       {"definitions",
-       {{"sigma", "sqrt(l2/l1) of the PCA of (w1,w2) after low-pass filtering and subtracting the "
-                  "measurement-noise covariance; sigma_variance_ratio = l2/l1 (the paper's literal "
-                  "ratio, = sigma^2)"},
-        {"xi", "minimises the tangent-angle form of ||kappa - B'(BB')^-1 B kappa|| over all frames"},
+       {{"sigma",
+         "sqrt(l2/l1) of the PCA of (w1,w2) after low-pass filtering and subtracting the "
+         "measurement-noise covariance; sigma_variance_ratio = l2/l1 (the paper's literal "
+         "ratio, = sigma^2)"},
+        {"xi",
+         "minimises the summed squared marker-position residual of the curvature-basis body "
+         "(the maximum-likelihood form of the projection criterion); "
+         "xi_curvature_criterion is the literal ||kappa - B'(BB')^-1 B kappa|| on measured kappa"},
         {"direction", "clockwise (w1, w2) loops are head-to-tail travelling waves"}}},
   };
   return j;

@@ -13,7 +13,8 @@ namespace undulate::kinematics {
 struct CleanTracks {
   Eigen::MatrixXd x;  // frames × points, NaN where still missing
   Eigen::MatrixXd y;
-  /// A frame is usable when both landmarks (first and last column) and at least 4 points are present.
+  /// A frame is usable when both landmarks (first and last column) and at least 4 points are
+  /// present.
   std::vector<bool> usable;
   int frames_used = 0;
   long points_dropped = 0;  // under the cut-off or missing in the file

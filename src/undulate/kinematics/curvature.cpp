@@ -90,8 +90,8 @@ namespace {
 
 // Smoothing spline through the chord tangent angles (unwrapped) at chord midpoints; κ = dθ/ds.
 // One differentiation fewer than splining positions, and no zero-curvature end condition.
-Eigen::VectorXd spline_curvature(const Midline& midline, const Eigen::VectorXd& grid,
-                                 double lambda, double* length) {
+Eigen::VectorXd spline_curvature(const Midline& midline, const Eigen::VectorXd& grid, double lambda,
+                                 double* length) {
   const auto chords = midline.points.cols() - 1;
   Eigen::VectorXd s(chords), theta(chords);
   for (Eigen::Index c = 0; c < chords; ++c) {
@@ -149,7 +149,8 @@ Eigen::VectorXd blurred_segment_curvature(const Midline& midline, const Eigen::V
     int forward = std::min(i + 1, n - 1);
     while (forward + 1 < n && thickness(dense, i, forward + 1) <= options.segment_width) ++forward;
     int backward = std::max(i - 1, 0);
-    while (backward - 1 >= 0 && thickness(dense, backward - 1, i) <= options.segment_width) --backward;
+    while (backward - 1 >= 0 && thickness(dense, backward - 1, i) <= options.segment_width)
+      --backward;
     const Eigen::Vector2d a = dense.col(i) - dense.col(backward);
     const Eigen::Vector2d b = dense.col(forward) - dense.col(i);
     const Eigen::Vector2d c = dense.col(forward) - dense.col(backward);

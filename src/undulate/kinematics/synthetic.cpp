@@ -9,9 +9,9 @@ namespace undulate::kinematics {
 Eigen::Vector2d synthetic_shape(const SyntheticTrial& spec, int frame) {
   const double phase = 2.0 * std::numbers::pi * spec.frequency_hz * frame / spec.fps;
   // Clockwise in (w₁, w₂) is a head-to-tail wave.
-  const Eigen::Vector2d local(spec.amplitude * std::cos(phase),
-                              (spec.head_to_tail ? -1.0 : 1.0) * spec.sigma * spec.amplitude *
-                                  std::sin(phase));
+  const Eigen::Vector2d local(
+      spec.amplitude * std::cos(phase),
+      (spec.head_to_tail ? -1.0 : 1.0) * spec.sigma * spec.amplitude * std::sin(phase));
   const double a = spec.orientation_deg * std::numbers::pi / 180.0;
   return {std::cos(a) * local.x() - std::sin(a) * local.y(),
           std::sin(a) * local.x() + std::cos(a) * local.y()};
@@ -46,13 +46,15 @@ io::TrackSet make_synthetic_trial(const SyntheticTrial& spec) {
     body.col(0).setZero();
     for (int k = 1; k <= kFine; ++k) {
       const double a = theta(k - 1) - mean_heading, b = theta(k) - mean_heading;
-      body.col(k) = body.col(k - 1) -
-                    0.5 / kFine * Eigen::Vector2d(std::cos(a) + std::cos(b), std::sin(a) + std::sin(b));
+      body.col(k) =
+          body.col(k - 1) -
+          0.5 / kFine * Eigen::Vector2d(std::cos(a) + std::cos(b), std::sin(a) + std::sin(b));
     }
     const Eigen::Vector2d centre = body.rowwise().mean();
     const double forward = spec.speed_bl_per_cycle * spec.frequency_hz * f / spec.fps;
     for (int p = 0; p < spec.points; ++p) {
-      const int k = static_cast<int>(std::lround(static_cast<double>(p) * kFine / (spec.points - 1)));
+      const int k =
+          static_cast<int>(std::lround(static_cast<double>(p) * kFine / (spec.points - 1)));
       Eigen::Vector2d q = body.col(k) - centre + Eigen::Vector2d(forward, 0.0);
       double likelihood = 0.95;
       if (spec.noise > 0) q += Eigen::Vector2d(noise(rng), noise(rng));

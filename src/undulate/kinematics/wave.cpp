@@ -116,15 +116,16 @@ namespace {
 
 // Body points c(s_i) and ∂c/∂w_j for unit length and heading, by the midpoint rule with
 // `substeps` steps per marker interval.
-void body_points(const Eigen::VectorXd& s, double xi, const Eigen::Vector2d& w,
-                 Eigen::Matrix2Xd& c, Eigen::Matrix2Xd& dc1, Eigen::Matrix2Xd& dc2) {
+void body_points(const Eigen::VectorXd& s, double xi, const Eigen::Vector2d& w, Eigen::Matrix2Xd& c,
+                 Eigen::Matrix2Xd& dc1, Eigen::Matrix2Xd& dc2) {
   constexpr int kSubsteps = 3;
   const double omega = kTwoPi * xi;
   const auto n = s.size();
   c.resize(2, n);
   dc1.resize(2, n);
   dc2.resize(2, n);
-  Eigen::Vector2d p = Eigen::Vector2d::Zero(), d1 = Eigen::Vector2d::Zero(), d2 = Eigen::Vector2d::Zero();
+  Eigen::Vector2d p = Eigen::Vector2d::Zero(), d1 = Eigen::Vector2d::Zero(),
+                  d2 = Eigen::Vector2d::Zero();
   double previous = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double h = (s(i) - previous) / kSubsteps;
@@ -225,7 +226,8 @@ double fit_xi_to_chords(const std::vector<ChordAngles>& frames, const WaveFitOpt
   auto cost = [&](std::size_t step) {
     return [&frames, step](double xi) {
       double total = 0.0;
-      for (std::size_t t = 0; t < frames.size(); t += step) total += chord_residual(frames[t], xi, nullptr);
+      for (std::size_t t = 0; t < frames.size(); t += step)
+        total += chord_residual(frames[t], xi, nullptr);
       return total;
     };
   };
@@ -260,7 +262,8 @@ Eigen::Vector2d fit_frame_shape(const std::vector<FramePoints>& frames, std::siz
 double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOptions& options) {
   UNDULATE_ASSERT(!frames.empty(), "no frames to fit");
   auto cost_over = [&frames](std::size_t count) {
-    const std::size_t stride = std::max<std::size_t>(1, frames.size() / std::max<std::size_t>(count, 1));
+    const std::size_t stride =
+        std::max<std::size_t>(1, frames.size() / std::max<std::size_t>(count, 1));
     return std::function<double(double)>([&frames, stride](double xi) {
       const auto count = static_cast<int>((frames.size() + stride - 1) / stride);
       std::vector<double> residuals(static_cast<std::size_t>(count));
@@ -331,7 +334,9 @@ LoopShape analyse_loop(const Eigen::Matrix2Xd& w, const std::vector<bool>& usabl
     mean += w.col(t);
     ++used;
   }
-  if (used < 8) throw ComputationError("only " + std::to_string(used) + " usable frames; at least 8 are needed");
+  if (used < 8)
+    throw ComputationError("only " + std::to_string(used) +
+                           " usable frames; at least 8 are needed");
   mean /= used;
   auto covariance = [&](const Eigen::Matrix2Xd& trajectory, const Eigen::Vector2d& centre) {
     Eigen::Matrix2d c = Eigen::Matrix2d::Zero();
@@ -376,8 +381,9 @@ LoopShape analyse_loop(const Eigen::Matrix2Xd& w, const std::vector<bool>& usabl
   double kept = 1.0;
   if (out.frequency > 0.0) {
     for (int k = 0; k < 2; ++k) {
-      smooth.row(k) = lowpass(w.row(k).transpose(), options.lowpass_harmonics * out.frequency, &kept)
-                          .transpose();
+      smooth.row(k) =
+          lowpass(w.row(k).transpose(), options.lowpass_harmonics * out.frequency, &kept)
+              .transpose();
     }
   }
   Eigen::Vector2d smooth_mean = Eigen::Vector2d::Zero();
@@ -402,13 +408,15 @@ LoopShape analyse_loop(const Eigen::Matrix2Xd& w, const std::vector<bool>& usabl
     target.row(row) = w.col(t).transpose();
     ++row;
   }
-  const Eigen::MatrixXd coefficients = (design.transpose() * design).ldlt().solve(design.transpose() * target);
+  const Eigen::MatrixXd coefficients =
+      (design.transpose() * design).ldlt().solve(design.transpose() * target);
   const Eigen::Matrix2d harmonic = coefficients.bottomRows(2).transpose();  // columns: cos, sin
   const Eigen::JacobiSVD<Eigen::Matrix2d> svd(harmonic, Eigen::ComputeFullU);
   out.ellipse_major = svd.singularValues()(0);
   out.ellipse_minor = svd.singularValues()(1);
   out.sigma_ellipse = out.ellipse_major > 0 ? out.ellipse_minor / out.ellipse_major : 0.0;
-  double orientation = std::atan2(svd.matrixU()(1, 0), svd.matrixU()(0, 0)) * 180.0 / std::numbers::pi;
+  double orientation =
+      std::atan2(svd.matrixU()(1, 0), svd.matrixU()(0, 0)) * 180.0 / std::numbers::pi;
   if (orientation <= -90.0) orientation += 180.0;
   if (orientation > 90.0) orientation -= 180.0;
   out.ellipse_orientation_deg = orientation;

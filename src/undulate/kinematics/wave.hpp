@@ -29,7 +29,8 @@ struct WaveFitOptions {
 /// Shape (w₁, w₂) of one frame by least squares on its chord angles,
 /// θ̄_c = θ₀ + w₁ B̄₁(c) + w₂ B̄₂(c), B_j = ∫₀ˢ b_j, bars the means over each chord.
 /// `residual` receives the sum of squared residuals.
-Eigen::Vector2d fit_shape_to_chords(const ChordAngles& chords, double xi, double* residual = nullptr);
+Eigen::Vector2d fit_shape_to_chords(const ChordAngles& chords, double xi,
+                                    double* residual = nullptr);
 
 /// Maximum-likelihood fit of one frame's marker positions (2 × n, at arc positions s ∈ [0, 1])
 /// to the curvature-basis body P(s) = p₀ + L R(θ₀) c(s), c(s) = −∫₀ˢ(cos φ, sin φ),

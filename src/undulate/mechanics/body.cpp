@@ -12,9 +12,12 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 double CurvatureMode::value(double s) const {
   switch (kind) {
-    case Kind::sine: return std::sin(kTwoPi * parameter * s);
-    case Kind::cosine: return std::cos(kTwoPi * parameter * s);
-    case Kind::power: return std::pow(s, parameter);
+    case Kind::sine:
+      return std::sin(kTwoPi * parameter * s);
+    case Kind::cosine:
+      return std::cos(kTwoPi * parameter * s);
+    case Kind::power:
+      return std::pow(s, parameter);
   }
   return 0.0;
 }
@@ -22,9 +25,12 @@ double CurvatureMode::value(double s) const {
 double CurvatureMode::integral(double s) const {
   const double w = kTwoPi * parameter;
   switch (kind) {
-    case Kind::sine: return w == 0.0 ? 0.0 : (1.0 - std::cos(w * s)) / w;
-    case Kind::cosine: return w == 0.0 ? s : std::sin(w * s) / w;
-    case Kind::power: return std::pow(s, parameter + 1.0) / (parameter + 1.0);
+    case Kind::sine:
+      return w == 0.0 ? 0.0 : (1.0 - std::cos(w * s)) / w;
+    case Kind::cosine:
+      return w == 0.0 ? s : std::sin(w * s) / w;
+    case Kind::power:
+      return std::pow(s, parameter + 1.0) / (parameter + 1.0);
   }
   return 0.0;
 }

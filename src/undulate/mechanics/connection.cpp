@@ -21,8 +21,8 @@ std::string format_vector(const Eigen::VectorXd& v) {
 Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
                      MechanicsWorkspace& workspace, const Twist* initial_guess) {
   SolverSummary summary;
-  const Twist xi = solve_body_velocity(model.law, workspace.state, r_dot, model.solver, summary,
-                                       initial_guess);
+  const Twist xi =
+      solve_body_velocity(model.law, workspace.state, r_dot, model.solver, summary, initial_guess);
   workspace.stats.add(summary);
   if (!summary.converged) {
     std::ostringstream message;
@@ -48,8 +48,7 @@ Eigen::Vector3d connection_column(const Model& model, const Eigen::VectorXd& r, 
 }
 
 Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& r,
-                                     MechanicsWorkspace& workspace,
-                                     const Eigen::Matrix3Xd* hint) {
+                                     MechanicsWorkspace& workspace, const Eigen::Matrix3Xd* hint) {
   if (const auto* viscous = std::get_if<ViscousLaw>(&model.law)) {
     SolverSummary summary;
     summary.converged = true;
@@ -59,7 +58,8 @@ Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& 
   }
   Eigen::Matrix3Xd a(3, r.size());
   for (int j = 0; j < r.size(); ++j) {
-    const Eigen::Vector3d column_hint = hint != nullptr ? Eigen::Vector3d(hint->col(j)) : Eigen::Vector3d();
+    const Eigen::Vector3d column_hint =
+        hint != nullptr ? Eigen::Vector3d(hint->col(j)) : Eigen::Vector3d();
     a.col(j) = connection_column(model, r, j, workspace, hint != nullptr ? &column_hint : nullptr);
   }
   return a;

@@ -30,8 +30,8 @@ Pose integrate_linear(const Model& model, const FourierGait& gait,
                       const LieIntegrationOptions& integration, MechanicsWorkspace& workspace) {
   Eigen::Matrix3Xd previous;
   auto velocity = [&](double phi) {
-    const Eigen::Matrix3Xd a = local_connection(model, gait.shape(phi), workspace,
-                                                previous.size() ? &previous : nullptr);
+    const Eigen::Matrix3Xd a =
+        local_connection(model, gait.shape(phi), workspace, previous.size() ? &previous : nullptr);
     previous = a;
     return Twist::from_vector(a * gait.velocity(phi));
   };
@@ -59,7 +59,8 @@ Eigen::Vector3d stokes_estimate(const Model& model, const FourierGait& gait,
     for (std::size_t k = 0; k < nodes.size(); ++k) {
       const double rho = nodes[k];
       const Eigen::Vector2d r = centre + rho * edge;
-      const Eigen::Matrix3Xd a = local_connection(model, r, workspace, hint.size() ? &hint : nullptr);
+      const Eigen::Matrix3Xd a =
+          local_connection(model, r, workspace, hint.size() ? &hint : nullptr);
       hint = a;
       const HeightFunction h = height_function(model, r, a, options.connection, workspace);
       total += h.total * (weights[k] * rho * cross * dphi);

@@ -8,14 +8,17 @@ bool is_rate_independent(const ForceLaw& law) {
 
 std::string law_name(const ForceLaw& law) {
   switch (law.index()) {
-    case 0: return "viscous";
-    case 1: return "coulomb";
-    default: return "granular";
+    case 0:
+      return "viscous";
+    case 1:
+      return "coulomb";
+    default:
+      return "granular";
   }
 }
 
-ElementForce element_force(const ForceLaw& law, const Eigen::Vector2d& v,
-                           const Eigen::Vector2d& t, double weight, double epsilon) {
+ElementForce element_force(const ForceLaw& law, const Eigen::Vector2d& v, const Eigen::Vector2d& t,
+                           double weight, double epsilon) {
   return std::visit([&](const auto& l) { return l.evaluate(v, t, weight, epsilon); }, law);
 }
 

@@ -89,7 +89,7 @@ bool is_rate_independent(const ForceLaw& law);
 std::string law_name(const ForceLaw& law);
 
 /// Evaluates any law (dispatch for tests and one-off use; the solver dispatches once per solve).
-ElementForce element_force(const ForceLaw& law, const Eigen::Vector2d& v,
-                           const Eigen::Vector2d& t, double weight, double epsilon);
+ElementForce element_force(const ForceLaw& law, const Eigen::Vector2d& v, const Eigen::Vector2d& t,
+                           double weight, double epsilon);
 
 }  // namespace undulate::mechanics

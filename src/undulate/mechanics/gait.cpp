@@ -47,7 +47,8 @@ class SpecFields {
       return *fallback;
     }
     double value = 0.0;
-    if (!io::parse_double(it->second, value)) fail(key, "expected a number, got '" + it->second + "'");
+    if (!io::parse_double(it->second, value))
+      fail(key, "expected a number, got '" + it->second + "'");
     used_.push_back(key);
     return value;
   }
@@ -62,7 +63,8 @@ class SpecFields {
       const auto semicolon = it->second.find(';', start);
       double v = 0.0;
       const std::string item = it->second.substr(start, semicolon - start);
-      if (!io::parse_double(item, v)) fail(key, "expected numbers separated by ';', got '" + item + "'");
+      if (!io::parse_double(item, v))
+        fail(key, "expected numbers separated by ';', got '" + item + "'");
       values.push_back(v);
       if (semicolon == std::string::npos) break;
       start = semicolon + 1;
@@ -173,8 +175,7 @@ FourierGait ellipse_gait(const Eigen::Vector2d& centre, double amplitude, double
   return FourierGait(centre, major, minor, description);
 }
 
-FourierGait sinusoid_gait(double amplitude, double phase_lag_deg,
-                          const std::string& description) {
+FourierGait sinusoid_gait(double amplitude, double phase_lag_deg, const std::string& description) {
   const double psi = phase_lag_deg * kDegree;
   // A sin(φ + ψ) = A sin ψ cos φ + A cos ψ sin φ.
   const Eigen::Vector2d cosine(0.0, amplitude * std::sin(psi));
@@ -211,8 +212,9 @@ FourierGait fit_series(const Eigen::MatrixXd& samples, const std::vector<double>
 std::vector<double> unwrap(const std::vector<double>& angles) {
   std::vector<double> out(angles.size());
   for (std::size_t t = 0; t < angles.size(); ++t) {
-    out[t] = t == 0 ? angles[0]
-                    : out[t - 1] + std::remainder(angles[t] - angles[t - 1], 2.0 * std::numbers::pi);
+    out[t] = t == 0
+                 ? angles[0]
+                 : out[t - 1] + std::remainder(angles[t] - angles[t - 1], 2.0 * std::numbers::pi);
   }
   return out;
 }
@@ -222,7 +224,8 @@ std::vector<double> unwrap(const std::vector<double>& angles) {
 FourierGait fit_measured_loop(const Eigen::MatrixXd& samples, int harmonics,
                               const std::string& description) {
   const int count = static_cast<int>(samples.cols());
-  if (samples.rows() != 2) throw InputError(description + ": a measured loop needs 2 shape coordinates");
+  if (samples.rows() != 2)
+    throw InputError(description + ": a measured loop needs 2 shape coordinates");
   if (count < 2 * harmonics + 2) {
     throw InputError(description + ": " + std::to_string(count) + " frames are too few to fit " +
                      std::to_string(harmonics) + " harmonics");
@@ -244,7 +247,8 @@ FourierGait fit_measured_loop(const Eigen::MatrixXd& samples, int harmonics,
   std::vector<double> phase = unwrap(angles);
   const double winding = (phase.back() - phase.front()) / (2.0 * std::numbers::pi);
   if (std::abs(winding) < 1.0) {
-    throw InputError(description + ": the shape trajectory winds " + std::to_string(std::abs(winding)) +
+    throw InputError(description + ": the shape trajectory winds " +
+                     std::to_string(std::abs(winding)) +
                      " times around its centre; at least one full cycle is needed");
   }
   FourierGait fit = fit_series(samples, phase, harmonics, description);
@@ -252,7 +256,8 @@ FourierGait fit_measured_loop(const Eigen::MatrixXd& samples, int harmonics,
   constexpr int kSearch = 720;
   for (int pass = 0; pass < 3; ++pass) {
     std::vector<Eigen::Vector2d> curve(kSearch);
-    for (int i = 0; i < kSearch; ++i) curve[static_cast<std::size_t>(i)] = fit.shape(2.0 * std::numbers::pi * i / kSearch);
+    for (int i = 0; i < kSearch; ++i)
+      curve[static_cast<std::size_t>(i)] = fit.shape(2.0 * std::numbers::pi * i / kSearch);
     for (int t = 0; t < count; ++t) {
       int best = 0;
       double best_distance = std::numeric_limits<double>::infinity();

@@ -13,11 +13,10 @@ using io::ConfigTable;
 BodyFrame read_frame(const ConfigTable& body, bool chain, const Eigen::VectorXd& link_lengths) {
   const int links = static_cast<int>(link_lengths.size());
   const std::string fallback = chain && links % 2 == 1 ? "link-centre" : "com-mean";
-  const std::string kind = body.string("frame", fallback,
-                                       chain ? std::vector<std::string>{"com-mean", "material-point",
-                                                                        "link-centre"}
-                                             : std::vector<std::string>{"com-mean",
-                                                                        "material-point"});
+  const std::string kind =
+      body.string("frame", fallback,
+                  chain ? std::vector<std::string>{"com-mean", "material-point", "link-centre"}
+                        : std::vector<std::string>{"com-mean", "material-point"});
   // Both are read whatever the frame, so switching frames with --set needs no other edit.
   const double s = body.number("frame_s", 0.5, Bounds::closed(0.0, 1.0));
   const int link = chain ? body.integer("frame_link", (links + 1) / 2, 1, links) : 0;
@@ -43,8 +42,8 @@ Body read_backbone(const ConfigTable& body, std::string& unit) {
     for (const auto& mode : body.tables("modes")) {
       const std::string kind = mode.string("kind", "sin", {"sin", "cos", "power"});
       if (kind == "power") {
-        modes.push_back({CurvatureMode::Kind::power,
-                         mode.number("power", 0.0, Bounds::non_negative())});
+        modes.push_back(
+            {CurvatureMode::Kind::power, mode.number("power", 0.0, Bounds::non_negative())});
       } else {
         modes.push_back({kind == "sin" ? CurvatureMode::Kind::sine : CurvatureMode::Kind::cosine,
                          mode.number("frequency", 1.0, Bounds::positive())});
@@ -62,9 +61,8 @@ Body read_backbone(const ConfigTable& body, std::string& unit) {
 Body read_chain(const ConfigTable& body, std::string& unit) {
   unit = "rad";
   const int links = body.integer("links", 3, 2, 10000);
-  std::vector<double> lengths =
-      body.numbers("lengths", std::vector<double>(static_cast<std::size_t>(links), 1.0),
-                   Bounds::positive());
+  std::vector<double> lengths = body.numbers(
+      "lengths", std::vector<double>(static_cast<std::size_t>(links), 1.0), Bounds::positive());
   if (static_cast<int>(lengths.size()) != links) {
     body.fail("lengths", "has " + std::to_string(lengths.size()) + " entries for " +
                              std::to_string(links) + " links");
@@ -113,7 +111,8 @@ std::array<double, 2> read_range(const ConfigTable& table, std::string_view key,
   return {values[0], values[1]};
 }
 
-const char* kPurcell = R"(# Purcell's three-link swimmer in a viscous fluid (science.md §8): equal links of 1/3 BL,
+const char* kPurcell =
+    R"(# Purcell's three-link swimmer in a viscous fluid (science.md §8): equal links of 1/3 BL,
 # drag ratio k = 2, body frame at the middle link. Shape r = (α₁, α₂), joint angles in rad.
 name = "purcell-viscous"
 
@@ -136,12 +135,16 @@ points = 51
 )";
 
 std::string serpenoid(const std::string& name, const std::string& law_block) {
-  return "# Continuous serpenoid body, kappa(s) = w1 sin(2 pi xi s) + w2 cos(2 pi xi s) (paper eq. 1),\n"
+  return "# Continuous serpenoid body, kappa(s) = w1 sin(2 pi xi s) + w2 cos(2 pi xi s) (paper eq. "
+         "1),\n"
          "# xi = 1 wave per BL, 64 elements, body frame com-mean. Shape r = (w1, w2) in 1/BL.\n"
-         "name = \"" + name + "\"\n\n"
-         "[body]\nkind = \"backbone\"\nelements = 64\nspatial_frequency = 1.0\nframe = \"com-mean\"\n\n"
-         "[substrate]\n" + law_block +
-         "\n[field]\nr1 = [-8.0, 8.0]\nr2 = [-8.0, 8.0]\npoints = 51\n";
+         "name = \"" +
+         name +
+         "\"\n\n"
+         "[body]\nkind = \"backbone\"\nelements = 64\nspatial_frequency = 1.0\nframe = "
+         "\"com-mean\"\n\n"
+         "[substrate]\n" +
+         law_block + "\n[field]\nr1 = [-8.0, 8.0]\nr2 = [-8.0, 8.0]\npoints = 51\n";
 }
 
 }  // namespace
@@ -182,9 +185,9 @@ const std::vector<Preset>& model_presets() {
        kPurcell},
       {"serpenoid-viscous", "serpenoid body (xi = 1, 64 elements), viscous drag k = 2",
        serpenoid("serpenoid-viscous", "law = \"viscous\"\ndrag_ratio = 2.0\n")},
-      {"serpenoid-coulomb", "serpenoid body, anisotropic Coulomb friction (mu_t 2, mu_f 1, mu_b 1.5)",
-       serpenoid("serpenoid-coulomb",
-                 "law = \"coulomb\"\nmu_t = 2.0\nmu_f = 1.0\nmu_b = 1.5\n")},
+      {"serpenoid-coulomb",
+       "serpenoid body, anisotropic Coulomb friction (mu_t 2, mu_f 1, mu_b 1.5)",
+       serpenoid("serpenoid-coulomb", "law = \"coulomb\"\nmu_t = 2.0\nmu_f = 1.0\nmu_b = 1.5\n")},
       {"serpenoid-granular",
        "serpenoid body, granular resistive force (C_S 0.51, C_F 0.28, gamma0 4.06)",
        serpenoid("serpenoid-granular",

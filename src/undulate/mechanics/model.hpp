@@ -43,7 +43,8 @@ struct Preset {
 };
 const std::vector<Preset>& model_presets();
 
-/// Opens MODEL as a file when one exists at that path, else as a preset name; InputError if neither.
+/// Opens MODEL as a file when one exists at that path, else as a preset name; InputError if
+/// neither.
 io::ConfigDocument open_model_document(const std::string& name_or_path);
 
 /// Opens, applies `--set` overrides, and reads a model.

@@ -10,7 +10,9 @@ nlohmann::json pose_json(double x, double y, double theta) {
   return {{"x", x}, {"y", y}, {"theta", theta}};
 }
 
-nlohmann::json pose_json(const Pose& g) { return pose_json(g.x(), g.y(), g.theta()); }
+nlohmann::json pose_json(const Pose& g) {
+  return pose_json(g.x(), g.y(), g.theta());
+}
 
 }  // namespace
 
@@ -30,10 +32,22 @@ std::vector<io::Column> field_columns(const Model& model) {
   const std::string a_rot = "rad/(" + r + ")";
   const std::string h_lin = "BL/(" + r + ")^2";
   const std::string h_rot = "rad/(" + r + ")^2";
-  return {{"r1", r},          {"r2", r},          {"A_x1", a_lin},         {"A_x2", a_lin},
-          {"A_y1", a_lin},    {"A_y2", a_lin},    {"A_theta1", a_rot},     {"A_theta2", a_rot},
-          {"H_x", h_lin},     {"H_y", h_lin},     {"H_theta", h_rot},      {"dA_x", h_lin},
-          {"dA_y", h_lin},    {"dA_theta", h_rot}, {"bracket_x", h_lin},   {"bracket_y", h_lin},
+  return {{"r1", r},
+          {"r2", r},
+          {"A_x1", a_lin},
+          {"A_x2", a_lin},
+          {"A_y1", a_lin},
+          {"A_y2", a_lin},
+          {"A_theta1", a_rot},
+          {"A_theta2", a_rot},
+          {"H_x", h_lin},
+          {"H_y", h_lin},
+          {"H_theta", h_rot},
+          {"dA_x", h_lin},
+          {"dA_y", h_lin},
+          {"dA_theta", h_rot},
+          {"bracket_x", h_lin},
+          {"bracket_y", h_lin},
           {"linearity_error", "1"}};
 }
 
@@ -71,14 +85,14 @@ nlohmann::json field_summary(const Model& model, const Field& field) {
   };
 }
 
-nlohmann::json gait_summary(const Model& model, const FourierGait& gait,
-                            const GaitOptions& options, const GaitDisplacement& result) {
+nlohmann::json gait_summary(const Model& model, const FourierGait& gait, const GaitOptions& options,
+                            const GaitDisplacement& result) {
   nlohmann::json displacement = {{"exact", pose_json(result.exact)},
                                  {"linear", pose_json(result.linear)}};
-  nlohmann::json gaps = {{"exact_minus_linear",
-                          pose_json(result.exact.x() - result.linear.x(),
-                                    result.exact.y() - result.linear.y(),
-                                    wrap_angle(result.exact.theta() - result.linear.theta()))}};
+  nlohmann::json gaps = {
+      {"exact_minus_linear",
+       pose_json(result.exact.x() - result.linear.x(), result.exact.y() - result.linear.y(),
+                 wrap_angle(result.exact.theta() - result.linear.theta()))}};
   if (result.stokes) {
     const Eigen::Vector3d& s = *result.stokes;
     displacement["stokes"] = pose_json(s.x(), s.y(), s.z());

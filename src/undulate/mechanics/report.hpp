@@ -21,8 +21,8 @@ std::vector<std::vector<double>> field_rows(const Field& field);
 nlohmann::json field_summary(const Model& model, const Field& field);
 
 /// gait.json body: displacement.{exact,linear,stokes} (x, y, theta), gaps, speed, solver stats.
-nlohmann::json gait_summary(const Model& model, const FourierGait& gait,
-                            const GaitOptions& options, const GaitDisplacement& result);
+nlohmann::json gait_summary(const Model& model, const FourierGait& gait, const GaitOptions& options,
+                            const GaitDisplacement& result);
 
 /// The loop sampled at `samples` phases, for plots: columns phi, r1, r2, ….
 std::vector<io::Column> loop_columns(const Model& model);

@@ -11,7 +11,9 @@
 namespace undulate::mechanics {
 namespace {
 
-double max_norm(const Eigen::Vector3d& v) { return v.cwiseAbs().maxCoeff(); }
+double max_norm(const Eigen::Vector3d& v) {
+  return v.cwiseAbs().maxCoeff();
+}
 
 // G_q = [[1, 0, −p_y], [0, 1, p_x]]: element velocity per unit body twist.
 Eigen::Matrix<double, 2, 3> twist_to_point(const Eigen::Vector2d& p) {
@@ -31,7 +33,8 @@ void balance(const Law& law, const BodyState& state, const Eigen::Matrix2Xd& sha
     const Eigen::Vector2d v(xi.x - xi.theta * p.y() + shape_part(0, q),
                             xi.y + xi.theta * p.x() + shape_part(1, q));
     const ElementForce f = law.evaluate(v, state.tangent.col(q), state.length(q), epsilon);
-    residual += Eigen::Vector3d(f.force.x(), f.force.y(), p.x() * f.force.y() - p.y() * f.force.x());
+    residual +=
+        Eigen::Vector3d(f.force.x(), f.force.y(), p.x() * f.force.y() - p.y() * f.force.x());
     if (jacobian != nullptr) {
       const auto g = twist_to_point(p);
       *jacobian += g.transpose() * f.jacobian * g;
@@ -60,12 +63,18 @@ double anisotropy(const ForceLaw& law) {
 
 const char* describe(StopReason reason) {
   switch (reason) {
-    case StopReason::linear_solve: return "linear solve";
-    case StopReason::converged: return "converged";
-    case StopReason::zero_shape_velocity: return "zero shape velocity";
-    case StopReason::max_iterations: return "iteration limit reached";
-    case StopReason::stalled: return "no further decrease of the residual (Newton and fallback)";
-    case StopReason::non_finite: return "non-finite residual";
+    case StopReason::linear_solve:
+      return "linear solve";
+    case StopReason::converged:
+      return "converged";
+    case StopReason::zero_shape_velocity:
+      return "zero shape velocity";
+    case StopReason::max_iterations:
+      return "iteration limit reached";
+    case StopReason::stalled:
+      return "no further decrease of the residual (Newton and fallback)";
+    case StopReason::non_finite:
+      return "non-finite residual";
   }
   return "unknown";
 }
@@ -98,9 +107,9 @@ nlohmann::json SolverStats::to_json() const {
           {"worst_relative_residual", worst_residual}};
 }
 
-void force_balance(const ForceLaw& law, const BodyState& state,
-                   const Eigen::Matrix2Xd& shape_part, const Twist& xi, double epsilon,
-                   Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian) {
+void force_balance(const ForceLaw& law, const BodyState& state, const Eigen::Matrix2Xd& shape_part,
+                   const Twist& xi, double epsilon, Eigen::Vector3d& residual,
+                   Eigen::Matrix3d* jacobian) {
   std::visit([&](const auto& l) { balance(l, state, shape_part, xi, epsilon, residual, jacobian); },
              law);
 }
@@ -153,9 +162,9 @@ Twist solve_body_velocity(const ForceLaw& law, const BodyState& state,
       (state.position_jacobian * direction).reshaped(2, state.size());
   const double weight = state.length.sum();
   const double eps = options.regulariser;
-  Twist xi = initial_guess != nullptr ? (*initial_guess) * (1.0 / speed)
-                                      : viscous_solve(ViscousLaw{anisotropy(law)}, state,
-                                                      shape_part);
+  Twist xi = initial_guess != nullptr
+                 ? (*initial_guess) * (1.0 / speed)
+                 : viscous_solve(ViscousLaw{anisotropy(law)}, state, shape_part);
   Eigen::Vector3d residual;
   Eigen::Matrix3d jacobian;
   force_balance(law, state, shape_part, xi, eps, residual, &jacobian);
@@ -243,7 +252,7 @@ Twist solve_body_velocity(const ForceLaw& law, const BodyState& state,
   summary.iterations = iteration;
   if (merit <= options.tolerance) return finish(StopReason::converged);
   return finish(iteration >= 4 * options.max_iterations ? StopReason::max_iterations
-                                                         : StopReason::stalled);
+                                                        : StopReason::stalled);
 }
 
 }  // namespace undulate::mechanics

@@ -59,9 +59,9 @@ struct SolverStats {
 
 /// Net force and torque about the body origin, F(ξ) = Σ_q (f_q, p_q × f_q), for element velocities
 /// v_q = G_q ξ + shape_part_q, and optionally ∂F/∂ξ.
-void force_balance(const ForceLaw& law, const BodyState& state,
-                   const Eigen::Matrix2Xd& shape_part, const Twist& xi, double epsilon,
-                   Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian);
+void force_balance(const ForceLaw& law, const BodyState& state, const Eigen::Matrix2Xd& shape_part,
+                   const Twist& xi, double epsilon, Eigen::Vector3d& residual,
+                   Eigen::Matrix3d* jacobian);
 
 /// Body velocity ξ(r, ṙ) with zero net force and torque (science.md §4) at the shape whose contact
 /// points are `state`. Viscous: one linear solve. Rate-independent: Newton with the analytic
