@@ -40,7 +40,9 @@ TEST_P(SyntheticRecovery, RecoversXiSigmaFrequencyAndDirection) {
     EXPECT_NEAR(a.xi, spec.xi, c.xi_tolerance) << "seed " << seed;
     EXPECT_NEAR(a.frequency_hz, spec.frequency_hz, 0.02) << "seed " << seed;
     EXPECT_NEAR(a.loop.sigma_variance_ratio, a.loop.sigma * a.loop.sigma, 1e-12);
-    if (c.sigma > 0.2) EXPECT_EQ(a.loop.head_to_tail, spec.head_to_tail) << "seed " << seed;
+    if (c.sigma > 0.2) {
+      EXPECT_EQ(a.loop.head_to_tail, spec.head_to_tail) << "seed " << seed;
+    }
     EXPECT_NEAR(a.speed_bl_per_cycle, spec.speed_bl_per_cycle, 0.05) << "seed " << seed;
     EXPECT_GT(a.frames_used, 280);
   }

@@ -261,9 +261,9 @@ Eigen::Vector2d fit_frame_shape(const std::vector<FramePoints>& frames, std::siz
 
 double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOptions& options) {
   UNDULATE_ASSERT(!frames.empty(), "no frames to fit");
-  auto cost_over = [&frames](std::size_t count) {
+  auto cost_over = [&frames](std::size_t frame_budget) {
     const std::size_t stride =
-        std::max<std::size_t>(1, frames.size() / std::max<std::size_t>(count, 1));
+        std::max<std::size_t>(1, frames.size() / std::max<std::size_t>(frame_budget, 1));
     return std::function<double(double)>([&frames, stride](double xi) {
       const auto count = static_cast<int>((frames.size() + stride - 1) / stride);
       std::vector<double> residuals(static_cast<std::size_t>(count));
