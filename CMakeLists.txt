@@ -44,6 +44,8 @@ if(UNDULATE_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+add_subdirectory(examples)
+
 if(UNDULATE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

@@ -136,3 +136,30 @@ TEST(Analysis, BadInputIsAnInputError) {
 
 }  // namespace
 }  // namespace undulate::kinematics
+
+namespace undulate::kinematics {
+namespace {
+
+TEST(RealData, LampreyIsAHeadToTailTravellingWaveOfPlausibleShape) {
+  const std::filesystem::path file =
+      std::filesystem::path(UNDULATE_SHARED_DATA) / "fishmechr_lamprey/lampreydata.csv";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no ../shared/data/real";
+  TrialConfig config;
+  config.fps = 50.0;
+  config.reading.columns.x = "mxmm";
+  config.reading.columns.y = "mymm";
+  const TrialAnalysis a = analyze_tracks(io::read_tracks(file.string(), config.reading), config);
+  EXPECT_EQ(a.frames_used, 78);  // frames 1 and 2 are empty in the file
+  EXPECT_TRUE(a.loop.head_to_tail);
+  EXPECT_GT(a.loop.sigma, 0.7);  // anguilliform: nearly a pure travelling wave
+  EXPECT_GT(a.wavelength, 0.5);
+  EXPECT_LT(a.wavelength, 1.0);
+  EXPECT_GT(a.frequency_hz, 2.0);
+  EXPECT_LT(a.frequency_hz, 6.0);
+  EXPECT_GT(a.body_length, 144.0);  // the data's README: 144–160 mm
+  EXPECT_LT(a.body_length, 160.0);
+  EXPECT_GT(a.speed_bl_per_cycle, 0.2);
+}
+
+}  // namespace
+}  // namespace undulate::kinematics

@@ -46,7 +46,7 @@ const char* name(CurvatureEstimator estimator);
 struct CurvatureOptions {
   CurvatureEstimator estimator = CurvatureEstimator::spline;
   /// λ of the smoothing spline, for positions in BL and s ∈ [0, 1].
-  double spline_smoothing = 1e-5;
+  double spline_smoothing = 3e-4;
   /// Width ν of the blurred segments, in BL.
   double segment_width = 0.01;
   /// Resampling density of the blurred-segment estimator.

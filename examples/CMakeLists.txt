@@ -1,0 +1,2 @@
+add_executable(kinematics_accuracy kinematics_accuracy.cpp)
+target_link_libraries(kinematics_accuracy PRIVATE undulate::kinematics undulate_options)
