@@ -11,7 +11,9 @@
 using namespace undulate::kinematics;
 
 int main() {
-  std::printf("| noise (BL) | sigma | max abs error sigma | sigma_ellipse | xi | kappa rel. RMS, spline | kappa rel. RMS, blurred segment |\n");
+  std::printf(
+      "| noise (BL) | sigma | max abs error sigma | sigma_ellipse | xi | kappa rel. RMS, spline | "
+      "kappa rel. RMS, blurred segment |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (double noise : {0.0, 0.01, 0.02}) {
     for (double sigma : {0.0, 0.5, 1.0}) {
@@ -28,7 +30,8 @@ int main() {
         for (int e = 0; e < 2; ++e) {
           TrialConfig config;
           config.fps = spec.fps;
-          config.curvature.estimator = e == 0 ? CurvatureEstimator::spline : CurvatureEstimator::blurred_segment;
+          config.curvature.estimator =
+              e == 0 ? CurvatureEstimator::spline : CurvatureEstimator::blurred_segment;
           const TrialAnalysis a = analyze_tracks(tracks, config);
           double error = 0, total = 0;
           for (int t = 0; t < a.frames_total; ++t) {

@@ -17,6 +17,55 @@ Eigen::Vector2d synthetic_shape(const SyntheticTrial& spec, int frame) {
           std::sin(a) * local.x() + std::cos(a) * local.y()};
 }
 
+std::array<double, 4> synthetic_footfall_offsets(const SyntheticTrial& spec) {
+  const double hl = spec.footfall_offset;
+  auto wrap = [](double x) { return x - std::floor(x); };
+  return {wrap(hl + spec.limb_phase), wrap(hl + spec.limb_phase + 0.5), wrap(hl), wrap(hl + 0.5)};
+}
+
+double synthetic_left_convexity_phase(const SyntheticTrial& spec, bool fore) {
+  // κ_g(φ) = B_g·w(φ) = C cos φ + S sin φ, maximal at φ = atan2(S, C).
+  const double s = fore ? 0.0 : 1.0;
+  const Eigen::Vector2d basis(std::sin(2 * std::numbers::pi * spec.xi * s),
+                              std::cos(2 * std::numbers::pi * spec.xi * s));
+  SyntheticTrial at = spec;
+  at.frequency_hz = at.fps / 4.0;  // frames 0 and 1 are phases 0 and π/2
+  const double c = basis.dot(synthetic_shape(at, 0));
+  const double sn = basis.dot(synthetic_shape(at, 1));
+  const double phase = std::atan2(sn, c) / (2 * std::numbers::pi);
+  return phase - std::floor(phase);
+}
+
+namespace {
+
+// Position along a stride (fraction u ∈ [0, 1) after footfall) of a foot's world x, in units of
+// the stride length: planted during stance, then a swing with smooth 10 % ramps at each end.
+double foot_progress(double u, double duty) {
+  if (u < duty) return 0.0;
+  const double v = (u - duty) / (1.0 - duty);  // swing fraction
+  constexpr double ramp = 0.1;
+  // Speed profile: sin² ramps over `ramp` at both ends, constant between; integrates to 1.
+  const double plateau = 1.0 - ramp;  // ∫ speed with unit plateau height
+  auto integral = [&](double x) {
+    if (x < ramp)
+      return 0.5 * (x - ramp / std::numbers::pi * std::sin(std::numbers::pi * x / ramp));
+    if (x > 1.0 - ramp) {
+      const double y = 1.0 - x;
+      return plateau - 0.5 * (y - ramp / std::numbers::pi * std::sin(std::numbers::pi * y / ramp));
+    }
+    return 0.5 * ramp + (x - ramp);
+  };
+  return integral(v) / plateau;
+}
+
+}  // namespace
+
+bool synthetic_stance(const SyntheticTrial& spec, int limb, int frame) {
+  const double cycles = spec.frequency_hz * frame / spec.fps;
+  const double u = cycles - synthetic_footfall_offsets(spec)[static_cast<std::size_t>(limb)];
+  return u - std::floor(u) < spec.duty_factor;
+}
+
 io::TrackSet make_synthetic_trial(const SyntheticTrial& spec) {
   constexpr int kFine = 2000;
   const double omega = 2.0 * std::numbers::pi * spec.xi;
@@ -27,9 +76,15 @@ io::TrackSet make_synthetic_trial(const SyntheticTrial& spec) {
   t.source = "synthetic";
   t.format = "synthetic";
   for (int p = 0; p < spec.points; ++p) t.point_names.push_back("p" + std::to_string(p + 1));
-  t.x.resize(spec.frames, spec.points);
-  t.y.resize(spec.frames, spec.points);
-  t.likelihood.resize(spec.frames, spec.points);
+  const int feet = spec.feet ? 4 : 0;
+  if (spec.feet) {
+    for (const char* name : {"FL", "FR", "HL", "HR"}) t.point_names.push_back(name);
+  }
+  t.x.resize(spec.frames, spec.points + feet);
+  t.y.resize(spec.frames, spec.points + feet);
+  t.likelihood.resize(spec.frames, spec.points + feet);
+  const double stride = spec.speed_bl_per_cycle;  // BL per cycle
+  const auto offsets = synthetic_footfall_offsets(spec);
   Eigen::Matrix2Xd body(2, kFine + 1);
   for (int f = 0; f < spec.frames; ++f) {
     t.frames.push_back(f);
@@ -65,6 +120,26 @@ io::TrackSet make_synthetic_trial(const SyntheticTrial& spec) {
       t.x(f, p) = spec.pixels_per_bl * (q.x() + 2.0);
       t.y(f, p) = spec.pixels_per_bl * (spec.y_down ? 2.0 - q.y() : q.y() + 2.0);
       t.likelihood(f, p) = likelihood;
+    }
+    // Feet: planted at footfall half a stance sweep ahead of the girdle's (mean) position, then
+    // swung forward one stride; laterally `limb_length` from the girdle's mean line.
+    for (int limb = 0; limb < feet; ++limb) {
+      const bool fore = limb < 2;
+      const double side = limb % 2 == 0 ? 1.0 : -1.0;
+      const double cycles =
+          spec.frequency_hz * f / spec.fps - offsets[static_cast<std::size_t>(limb)];
+      const double k = std::floor(cycles);
+      const double u = cycles - k;
+      const double girdle_x = (fore ? 0.5 : -0.5);
+      const double x =
+          girdle_x + stride * (k + spec.duty_factor / 2 + offsets[static_cast<std::size_t>(limb)] +
+                               foot_progress(u, spec.duty_factor));
+      Eigen::Vector2d q(x, side * spec.limb_length);
+      if (spec.noise > 0) q += Eigen::Vector2d(noise(rng), noise(rng));
+      const int c = spec.points + limb;
+      t.x(f, c) = spec.pixels_per_bl * (q.x() + 2.0);
+      t.y(f, c) = spec.pixels_per_bl * (spec.y_down ? 2.0 - q.y() : q.y() + 2.0);
+      t.likelihood(f, c) = 0.95;
     }
   }
   return t;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include <Eigen/Core>
@@ -31,7 +32,25 @@ struct SyntheticTrial {
   double pixels_per_bl = 400.0;
   bool y_down = true;
   std::uint32_t seed = 1;
+  /// Four feet FL, FR, HL, HR at the girdles (s = 0 fore, s = 1 hind), `limb_length` BL to the
+  /// side.
+  bool feet = false;
+  double limb_length = 0.1;
+  double duty_factor = 0.5;
+  /// Fraction of a stride by which the same-side fore footfall follows the hind one.
+  double limb_phase = 0.25;
+  /// Phase (fraction of a cycle) of the left hind footfall after the body wave's phase zero.
+  double footfall_offset = 0.0;
 };
+
+/// Stance of a synthetic foot at frame t (true while planted).
+bool synthetic_stance(const SyntheticTrial& spec, int limb, int frame);
+/// Phase (fraction of a cycle) at which the fore (s = 0) or hind (s = 1) girdle is maximally convex
+/// to the left: left feet that touch down then follow the girdle-phase rule (science.md §2.3).
+double synthetic_left_convexity_phase(const SyntheticTrial& spec, bool fore);
+
+/// Footfall offsets (fraction of a cycle) of FL, FR, HL, HR.
+std::array<double, 4> synthetic_footfall_offsets(const SyntheticTrial& spec);
 
 /// Tracked points "p1" … "pN" at uniform arc length, head first.
 io::TrackSet make_synthetic_trial(const SyntheticTrial& spec);
