@@ -37,7 +37,9 @@ struct Quadruped {
   }
 };
 
-double circular_distance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
+double circular_distance(double a, double b) {
+  return std::abs(std::remainder(a - b, 1.0));
+}
 
 struct GaitCase {
   double limb_phase;
@@ -63,7 +65,8 @@ TEST_P(Footfalls, LimbPhaseDutyFactorAndHildebrandClass) {
 
 INSTANTIATE_TEST_SUITE_P(
     Gaits, Footfalls,
-    ::testing::Values(GaitCase{0.0, 0.5, "pace"}, GaitCase{0.25, 0.6, "lateral-sequence singlefoot"},
+    ::testing::Values(GaitCase{0.0, 0.5, "pace"},
+                      GaitCase{0.25, 0.6, "lateral-sequence singlefoot"},
                       GaitCase{0.5, 0.5, "trot"},
                       // B. kadwa / B. taylori: hind leads same-side fore by 38.1 % (paper).
                       GaitCase{0.381, 0.5, "lateral-sequence diagonal couplets"},
@@ -84,9 +87,9 @@ TEST(LimbBodyPhase, FeetFollowingTheGirdlePhaseRuleAreInPhaseAndHalfACycleLaterA
     EXPECT_LT(in.result.limbs[limb].body_phase.rayleigh_p, 0.01);
     EXPECT_EQ(anti.result.limbs[limb].verdict, "anti-phase");
     // Shifting the footfalls by half a cycle shifts the phase by π.
-    EXPECT_NEAR(std::abs(std::remainder(anti.result.limbs[limb].body_phase.mean -
-                                            in.result.limbs[limb].body_phase.mean,
-                                        2 * std::numbers::pi)),
+    EXPECT_NEAR(std::abs(std::remainder(
+                    anti.result.limbs[limb].body_phase.mean - in.result.limbs[limb].body_phase.mean,
+                    2 * std::numbers::pi)),
                 std::numbers::pi, 0.45);
   }
 }

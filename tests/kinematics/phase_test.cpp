@@ -14,11 +14,13 @@ TEST(Hilbert, PhaseOfACosineIsLinearAwayFromTheEndsForAnyLength) {
   for (int n : {256, 301, 997}) {
     Eigen::VectorXd x(n);
     const double f = 7.3 / n;
-    for (int i = 0; i < n; ++i) x(i) = 2.0 + 0.01 * i + std::cos(2 * std::numbers::pi * f * i + 0.7);
+    for (int i = 0; i < n; ++i)
+      x(i) = 2.0 + 0.01 * i + std::cos(2 * std::numbers::pi * f * i + 0.7);
     const Eigen::VectorXd phase = instantaneous_phase(x);
     for (int i = n / 10; i < n - n / 10; i += 7) {
-      EXPECT_NEAR(std::remainder(phase(i) - (2 * std::numbers::pi * f * i + 0.7), 2 * std::numbers::pi),
-                  0.0, 0.08)
+      EXPECT_NEAR(
+          std::remainder(phase(i) - (2 * std::numbers::pi * f * i + 0.7), 2 * std::numbers::pi),
+          0.0, 0.08)
           << "n=" << n << " i=" << i;
     }
     const Eigen::VectorXd frequency = instantaneous_frequency(phase, 100.0);

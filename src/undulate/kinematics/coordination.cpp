@@ -16,7 +16,9 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 const std::array<const char*, 4> kLimbNames = {"FL", "FR", "HL", "HR"};
 
-double wrap_fraction(double x) { return x - std::floor(x); }
+double wrap_fraction(double x) {
+  return x - std::floor(x);
+}
 
 // Centred moving average, ignoring NaN.
 Eigen::Matrix2Xd smooth_positions(const Eigen::Matrix2Xd& p, int window) {
@@ -26,7 +28,8 @@ Eigen::Matrix2Xd smooth_positions(const Eigen::Matrix2Xd& p, int window) {
   for (Eigen::Index t = 0; t < n; ++t) {
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     int count = 0;
-    for (Eigen::Index k = std::max<Eigen::Index>(0, t - half); k <= std::min<Eigen::Index>(n - 1, t + half); ++k) {
+    for (Eigen::Index k = std::max<Eigen::Index>(0, t - half);
+         k <= std::min<Eigen::Index>(n - 1, t + half); ++k) {
       if (p.col(k).allFinite()) {
         sum += p.col(k);
         ++count;
@@ -41,11 +44,16 @@ std::vector<bool> detect_stance(const Eigen::VectorXd& speed, double threshold, 
                                 int min_frames) {
   const auto n = static_cast<int>(speed.size());
   std::vector<bool> stance(static_cast<std::size_t>(n), false);
-  bool state = std::isfinite(speed(0)) && speed(0) < threshold;
+  // Frames before the first measured speed take its state (no footfall is invented there).
+  int first = 0;
+  while (first < n && !std::isfinite(speed(first))) ++first;
+  bool state = first < n && speed(first) < threshold;
   for (int t = 0; t < n; ++t) {
     if (std::isfinite(speed(t))) {
-      if (state && speed(t) > threshold * hysteresis) state = false;
-      else if (!state && speed(t) < threshold) state = true;
+      if (state && speed(t) > threshold * hysteresis)
+        state = false;
+      else if (!state && speed(t) < threshold)
+        state = true;
     }
     stance[static_cast<std::size_t>(t)] = state;
   }
@@ -54,7 +62,8 @@ std::vector<bool> detect_stance(const Eigen::VectorXd& speed, double threshold, 
     int best_start = -1, best_length = min_frames;
     int start = 0;
     for (int t = 1; t <= n; ++t) {
-      if (t < n && stance[static_cast<std::size_t>(t)] == stance[static_cast<std::size_t>(start)]) continue;
+      if (t < n && stance[static_cast<std::size_t>(t)] == stance[static_cast<std::size_t>(start)])
+        continue;
       if (start > 0 && t < n && t - start < best_length) {
         best_length = t - start;
         best_start = start;
@@ -112,7 +121,8 @@ std::string stride_sequence(const Coordination& c, int start, int end) {
 double loop_flatness(const Eigen::Matrix2Xd& w, double* amplitude) {
   const Eigen::Vector2d mean = w.rowwise().mean();
   const Eigen::Matrix2Xd d = w.colwise() - mean;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(d * d.transpose() / std::max<Eigen::Index>(w.cols(), 1));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(d * d.transpose() /
+                                                             std::max<Eigen::Index>(w.cols(), 1));
   const Eigen::Vector2d v = eigen.eigenvalues().cwiseMax(0.0);
   *amplitude = std::sqrt(2.0 * v(1));
   return v(1) > 0 ? std::sqrt(v(0) / v(1)) : 0.0;
@@ -121,15 +131,14 @@ double loop_flatness(const Eigen::Matrix2Xd& w, double* amplitude) {
 }  // namespace
 
 std::string hildebrand_class(double limb_phase) {
-  static const std::array<const char*, 8> names = {
-      "pace",
-      "lateral-sequence lateral couplets",
-      "lateral-sequence singlefoot",
-      "lateral-sequence diagonal couplets",
-      "trot",
-      "diagonal-sequence diagonal couplets",
-      "diagonal-sequence singlefoot",
-      "diagonal-sequence lateral couplets"};
+  static const std::array<const char*, 8> names = {"pace",
+                                                   "lateral-sequence lateral couplets",
+                                                   "lateral-sequence singlefoot",
+                                                   "lateral-sequence diagonal couplets",
+                                                   "trot",
+                                                   "diagonal-sequence diagonal couplets",
+                                                   "diagonal-sequence singlefoot",
+                                                   "diagonal-sequence lateral couplets"};
   const double f = wrap_fraction(limb_phase + 1.0 / 16.0);
   return names[static_cast<std::size_t>(std::min(7.0, std::floor(f * 8.0)))];
 }
@@ -150,12 +159,15 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
     foot_column[l] = static_cast<int>(columns.size());
     columns.push_back(tracks.point(names[l]));
   }
-  const CleanTracks clean = clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down);
+  const CleanTracks clean =
+      clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down);
   const int n = tracks.frame_count();
   const double length = wave.body_length;
-  c.stance_speed = options.stance_speed > 0 ? options.stance_speed : 0.3 * std::abs(wave.speed_bl_per_s);
+  c.stance_speed =
+      options.stance_speed > 0 ? options.stance_speed : 0.3 * std::abs(wave.speed_bl_per_s);
   if (!(c.stance_speed > 0)) {
-    throw InputError(tracks.source + ": coordination: the body does not advance; set a stance speed");
+    throw InputError(tracks.source +
+                     ": coordination: the body does not advance; set a stance speed");
   }
 
   // Girdle convexity: κ at s = 0 and s = 1 from the fitted shape (science.md §2.3, κ_g = B_g·w).
@@ -185,9 +197,12 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
       const int g = fore ? 0 : 3, neighbour = fore ? 1 : 2;
       const Eigen::Vector2d girdle(clean.x(t, g), clean.y(t, g));
       const Eigen::Vector2d head_ward =
-          fore ? Eigen::Vector2d(girdle - Eigen::Vector2d(clean.x(t, neighbour), clean.y(t, neighbour)))
-               : Eigen::Vector2d(Eigen::Vector2d(clean.x(t, neighbour), clean.y(t, neighbour)) - girdle);
-      if (foot.col(t).allFinite() && girdle.allFinite() && head_ward.allFinite() && head_ward.norm() > 0) {
+          fore ? Eigen::Vector2d(girdle -
+                                 Eigen::Vector2d(clean.x(t, neighbour), clean.y(t, neighbour)))
+               : Eigen::Vector2d(Eigen::Vector2d(clean.x(t, neighbour), clean.y(t, neighbour)) -
+                                 girdle);
+      if (foot.col(t).allFinite() && girdle.allFinite() && head_ward.allFinite() &&
+          head_ward.norm() > 0) {
         limb.excursion(t) = (foot.col(t) - girdle).dot(head_ward.normalized()) / length;
       }
     }
@@ -197,25 +212,30 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
     for (int t = h; t + h < n; ++t) {
       speed(t) = (smooth.col(t + h) - smooth.col(t - h)).norm() / (2.0 * h) * wave.fps / length;
     }
-    const int min_frames = options.min_phase_frames > 0
-                               ? options.min_phase_frames
-                               : std::max(2, static_cast<int>(std::lround(0.1 / std::max(wave.loop.frequency, 1e-6))));
+    const int min_frames =
+        options.min_phase_frames > 0
+            ? options.min_phase_frames
+            : std::max(2, static_cast<int>(std::lround(0.1 / std::max(wave.loop.frequency, 1e-6))));
     limb.stance = detect_stance(speed, c.stance_speed, options.hysteresis, min_frames);
     for (int t = 1; t < n; ++t) {
-      if (limb.stance[static_cast<std::size_t>(t)] && !limb.stance[static_cast<std::size_t>(t - 1)]) {
+      if (limb.stance[static_cast<std::size_t>(t)] &&
+          !limb.stance[static_cast<std::size_t>(t - 1)]) {
         limb.footfalls.push_back(t);
       }
     }
     for (std::size_t k = 0; k + 1 < limb.footfalls.size(); ++k) {
       int planted = 0;
-      for (int t = limb.footfalls[k]; t < limb.footfalls[k + 1]; ++t) planted += limb.stance[static_cast<std::size_t>(t)];
-      limb.stride_duty_factors.push_back(static_cast<double>(planted) / (limb.footfalls[k + 1] - limb.footfalls[k]));
+      for (int t = limb.footfalls[k]; t < limb.footfalls[k + 1]; ++t)
+        planted += limb.stance[static_cast<std::size_t>(t)];
+      limb.stride_duty_factors.push_back(static_cast<double>(planted) /
+                                         (limb.footfalls[k + 1] - limb.footfalls[k]));
     }
     if (!limb.stride_duty_factors.empty()) {
       double sum = 0.0;
       for (double d : limb.stride_duty_factors) sum += d;
       limb.duty_factor = sum / static_cast<double>(limb.stride_duty_factors.size());
-      all_duty.insert(all_duty.end(), limb.stride_duty_factors.begin(), limb.stride_duty_factors.end());
+      all_duty.insert(all_duty.end(), limb.stride_duty_factors.begin(),
+                      limb.stride_duty_factors.end());
     }
     // Limb–body phase at each footfall: excursion phase minus the phase of side·κ_girdle.
     Eigen::VectorXd excursion = limb.excursion;
@@ -226,7 +246,8 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
     const Eigen::VectorXd girdle_phase =
         instantaneous_phase(side * (fore ? kappa_fore : kappa_hind));
     std::vector<double> differences;
-    for (int f : limb.footfalls) differences.push_back(std::remainder(limb_phase(f) - girdle_phase(f), kTwoPi));
+    for (int f : limb.footfalls)
+      differences.push_back(std::remainder(limb_phase(f) - girdle_phase(f), kTwoPi));
     limb.body_phase = circular_summary(differences);
     const double m = std::abs(limb.body_phase.mean);
     limb.verdict = limb.body_phase.n < 3 || limb.body_phase.rayleigh_p >= 0.05 ? "not phase-locked"
@@ -258,13 +279,15 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
       s.start_frame = ff[k];
       s.end_frame = ff[k + 1];
       s.duration_s = (s.end_frame - s.start_frame) / wave.fps;
-      const Eigen::Vector2d a = wave.centre_of_mass.col(s.start_frame), b = wave.centre_of_mass.col(s.end_frame);
+      const Eigen::Vector2d a = wave.centre_of_mass.col(s.start_frame),
+                            b = wave.centre_of_mass.col(s.end_frame);
       s.length_bl = a.allFinite() && b.allFinite() ? (b - a).norm() / length : std::nan("");
       for (std::size_t l = 0; l < 4; ++l) {
         s.duty_factors[l] = std::nan("");
         if (!c.limbs[l].present) continue;
         int planted = 0;
-        for (int t = s.start_frame; t < s.end_frame; ++t) planted += c.limbs[l].stance[static_cast<std::size_t>(t)];
+        for (int t = s.start_frame; t < s.end_frame; ++t)
+          planted += c.limbs[l].stance[static_cast<std::size_t>(t)];
         s.duty_factors[l] = static_cast<double>(planted) / (s.end_frame - s.start_frame);
       }
       auto phase_in = [&](std::size_t hind, std::size_t fore) {
@@ -281,7 +304,8 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
       s.limb_phase_right = phase_in(3, 1);
       s.sequence = stride_sequence(c, s.start_frame, s.end_frame);
       ++sequence_counts[s.sequence];
-      s.sigma = loop_flatness(wave.shape.middleCols(s.start_frame, s.end_frame - s.start_frame), &s.amplitude);
+      s.sigma = loop_flatness(wave.shape.middleCols(s.start_frame, s.end_frame - s.start_frame),
+                              &s.amplitude);
       c.strides.push_back(s);
     }
   }
@@ -317,7 +341,9 @@ nlohmann::json coordination_summary(const Coordination& c) {
           {"duty_factor", c.duty_factor},
           {"limb_phase", c.limb_phase},
           {"limb_phase_sd", c.limb_phase_sd},
-          {"limb_phase_definition", "fraction of the hind stride by which the same-side fore footfall follows the hind footfall"},
+          {"limb_phase_definition",
+           "fraction of the hind stride by which the same-side fore footfall follows the hind "
+           "footfall"},
           {"footfall_sequence", c.sequence},
           {"hildebrand_class", c.hildebrand},
           {"strides", c.strides.size()},

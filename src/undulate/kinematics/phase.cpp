@@ -36,7 +36,8 @@ std::vector<std::complex<double>> analytic_signal(const Eigen::VectorXd& signal)
   }
   std::vector<std::complex<double>> analytic;
   fft.inv(analytic, spectrum);
-  for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)] = analytic[static_cast<std::size_t>(i + pad)];
+  for (int i = 0; i < n; ++i)
+    out[static_cast<std::size_t>(i)] = analytic[static_cast<std::size_t>(i + pad)];
   return out;
 }
 
@@ -56,7 +57,8 @@ Eigen::VectorXd instantaneous_frequency(const Eigen::VectorXd& phase, double fps
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
   if (n < 2) return f;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Index a = std::max<Eigen::Index>(i - 1, 0), b = std::min<Eigen::Index>(i + 1, n - 1);
+    const Eigen::Index a = std::max<Eigen::Index>(i - 1, 0),
+                       b = std::min<Eigen::Index>(i + 1, n - 1);
     f(i) = (phase(b) - phase(a)) / static_cast<double>(b - a) * fps / (2.0 * std::numbers::pi);
   }
   return f;
@@ -66,7 +68,8 @@ double rayleigh_p_value(int n, double resultant_length) {
   if (n < 2) return 1.0;
   const double nd = n;
   const double rn = resultant_length * nd;
-  const double p = std::exp(std::sqrt(1.0 + 4.0 * nd + 4.0 * (nd * nd - rn * rn)) - (1.0 + 2.0 * nd));
+  const double p =
+      std::exp(std::sqrt(1.0 + 4.0 * nd + 4.0 * (nd * nd - rn * rn)) - (1.0 + 2.0 * nd));
   return std::clamp(p, 0.0, 1.0);
 }
 
@@ -83,8 +86,9 @@ CircularSummary circular_summary(const std::vector<double>& angles) {
   s /= out.n;
   out.resultant_length = std::hypot(c, s);
   out.mean = std::atan2(s, c);
-  out.standard_deviation = out.resultant_length > 0 ? std::sqrt(-2.0 * std::log(out.resultant_length))
-                                                    : std::numeric_limits<double>::infinity();
+  out.standard_deviation = out.resultant_length > 0
+                               ? std::sqrt(-2.0 * std::log(out.resultant_length))
+                               : std::numeric_limits<double>::infinity();
   out.rayleigh_z = out.n * out.resultant_length * out.resultant_length;
   out.rayleigh_p = rayleigh_p_value(out.n, out.resultant_length);
   return out;
