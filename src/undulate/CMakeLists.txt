@@ -1,5 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(stats)
 add_subdirectory(kinematics)
 add_subdirectory(mechanics)
 add_subdirectory(cli)

@@ -28,7 +28,7 @@ expect_file() {  # expect_file NAME PATH PATTERN
 }
 
 check help 0 "field.*height function" -- "$undulate" --help
-for sub in demo field gait presets; do check "help-$sub" 0 "Usage" -- "$undulate" $sub --help; done
+for sub in analyze batch demo field gait presets; do check "help-$sub" 0 "Usage" -- "$undulate" $sub --help; done
 check version 0 "undulate [0-9]+\.[0-9]+" -- "$undulate" --version
 check no-subcommand 2 "subcommand" -- "$undulate"
 check unknown-option 2 "" -- "$undulate" field purcell-viscous --bogus
@@ -77,6 +77,22 @@ check analyze 0 "\"sigma\"" -- "$undulate" -q analyze $trial --fps 150 --out a
 expect_file analyze-summary a/summary.json "\"sigma_variance_ratio\""
 expect_file analyze-shape a/shape.csv "^frame,time_s,w1,w2,usable"
 expect_file analyze-curvature a/curvature.csv "^frame,time_s,kappa_s0.0000"
+
+# coordination and batch
+printf '[body]\nmidline = [%s]\n[feet]\nfore_left = "FL"\nfore_right = "FR"\nhind_left = "HL"\nhind_right = "HR"\n' \
+  "$(for i in $(seq 1 21); do printf '"p%d",' $i; done | sed 's/,$//')" >feet.toml
+check analyze-feet 0 "" -- "$undulate" -q analyze $trial --fps 150 --config feet.toml --out af
+expect_file analyze-coordination af/summary.json "\"hildebrand_class\": \"lateral-sequence diagonal couplets\""
+expect_file analyze-strides af/strides.csv "^start_frame,end_frame,duration_s,length_bl"
+printf 'path,config,fps,species\n%s,feet.toml,150,A\n%s,,150,A\nwrong_header.csv,,150,B\n%s,,150,B\n' \
+  "$trial" "$trial" "$trial" >manifest.csv
+check batch 0 "" -- "$undulate" -q batch manifest.csv --out b --compare sigma:species
+expect_file batch-trials b/trials.csv "unrecognised header"
+expect_file batch-groups b/groups.csv "^column,group,metric,n,mean,sd"
+expect_file batch-json b/batch.json "\"failed\": 1"
+printf 'file,fps\nx.csv,1\n' >bad_manifest.csv
+check batch-bad-manifest 2 "bad_manifest.csv:1: missing column 'path'" -- "$undulate" batch bad_manifest.csv --out bb
+check batch-bad-compare 2 "no grouping column 'colour'" -- "$undulate" -q batch manifest.csv --out bc --compare sigma:colour
 
 # Deterministic output for the same input.
 "$undulate" -q field serpenoid-coulomb --grid 7 --out d1 && "$undulate" -q field serpenoid-coulomb --grid 7 --out d2

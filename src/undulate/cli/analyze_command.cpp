@@ -9,13 +9,45 @@
 #include "undulate/io/atomic_file.hpp"
 #include "undulate/io/results.hpp"
 #include "undulate/io/tracks.hpp"
-#include "undulate/kinematics/analysis.hpp"
+#include "undulate/kinematics/report.hpp"
 
 namespace undulate::cli {
 namespace {
 
-void write_analysis(const kinematics::TrialAnalysis& a, const std::filesystem::path& out,
+void write_strides(const kinematics::Coordination& c, const std::filesystem::path& target,
+                   const io::RunInfo& run) {
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& s : c.strides) {
+    std::vector<std::string> row = {std::to_string(s.start_frame), std::to_string(s.end_frame),
+                                    io::format_double(s.duration_s),
+                                    io::format_double(s.length_bl)};
+    for (double d : s.duty_factors) row.push_back(io::format_double(d));
+    for (double v : {s.limb_phase_left, s.limb_phase_right, s.sigma, s.amplitude}) {
+      row.push_back(io::format_double(v));
+    }
+    row.push_back(s.sequence);
+    rows.push_back(std::move(row));
+  }
+  io::write_csv_text(target,
+                     {{"start_frame", "1"},
+                      {"end_frame", "1"},
+                      {"duration_s", "s"},
+                      {"length_bl", "BL"},
+                      {"duty_FL", "1"},
+                      {"duty_FR", "1"},
+                      {"duty_HL", "1"},
+                      {"duty_HR", "1"},
+                      {"limb_phase_left", "stride"},
+                      {"limb_phase_right", "stride"},
+                      {"sigma", "1"},
+                      {"amplitude", "1/BL"},
+                      {"sequence", "text"}},
+                     rows, run);
+}
+
+void write_analysis(const kinematics::TrialReport& report, const std::filesystem::path& out,
                     const io::RunInfo& run) {
+  const kinematics::TrialAnalysis& a = report.wave;
   io::ensure_folder(out);
   std::vector<std::vector<double>> shape_rows;
   for (int t = 0; t < a.frames_total; ++t) {
@@ -45,8 +77,9 @@ void write_analysis(const kinematics::TrialAnalysis& a, const std::filesystem::p
   io::write_csv(out / "curvature.csv", columns, matrix_rows(a.curvature), run);
   io::write_csv(out / "curvature_reconstructed.csv", columns, matrix_rows(a.curvature_ellipse),
                 run);
+  if (report.coordination) write_strides(*report.coordination, out / "strides.csv", run);
   nlohmann::json summary = io::provenance(run);
-  summary.update(kinematics::analysis_summary(a));
+  summary.update(kinematics::report_summary(report));
   summary["files"] = {{"shape.csv", "frame, time_s, w1, w2 (1/BL), usable"},
                       {"curvature.csv", "kappa(s, t) measured, 1/BL, columns at s"},
                       {"curvature_reconstructed.csv", "kappa from the fitted ellipse, 1/BL"}};
@@ -95,14 +128,10 @@ Command analyze_command() {
           }
           const kinematics::TrialConfig config = kinematics::read_trial_config(document);
           io::RunInfo run{global.command_line, document.resolved()};
-          const kinematics::TrialAnalysis analysis =
-              io::looks_like_curvature_matrix(args->tracks)
-                  ? kinematics::analyze_curvature(io::read_curvature_matrix(args->tracks), config,
-                                                  args->tracks)
-                  : kinematics::analyze_tracks(io::read_tracks(args->tracks, config.reading),
-                                               config);
+          const kinematics::TrialReport report = kinematics::run_trial(args->tracks, config);
+          const kinematics::TrialAnalysis& analysis = report.wave;
           const std::filesystem::path out = args->out;
-          write_analysis(analysis, out, run);
+          write_analysis(report, out, run);
           for (const auto& w : analysis.warnings) std::cerr << "undulate: warning: " << w << '\n';
           std::cout << nlohmann::json{{"xi", analysis.xi},
                                       {"sigma", analysis.loop.sigma},

@@ -47,5 +47,6 @@ Command gait_command();
 Command presets_command();
 Command demo_command();
 Command analyze_command();
+Command batch_command();
 
 }  // namespace undulate::cli

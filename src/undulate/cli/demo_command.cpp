@@ -6,7 +6,7 @@
 #include "undulate/io/atomic_file.hpp"
 #include "undulate/io/results.hpp"
 #include "undulate/io/tracks.hpp"
-#include "undulate/kinematics/analysis.hpp"
+#include "undulate/kinematics/report.hpp"
 #include "undulate/kinematics/synthetic.hpp"
 
 namespace undulate::cli {
@@ -46,15 +46,26 @@ Command demo_command() {
                 kinematics::SyntheticTrial spec;
                 spec.xi = 0.65;
                 spec.sigma = 0.5;
-                spec.noise = 0.01;
+                spec.noise = 0.005;
                 spec.dropout = 0.02;
+                spec.feet = true;
+                spec.limb_phase = 0.381;  // B. kadwa: hind leads same-side fore by 38.1 %
                 const std::string tracks = (root / "synthetic_trial_dlc.csv").string();
+                std::string midline;
+                for (int p = 1; p <= spec.points; ++p) {
+                  midline += (p > 1 ? ", \"p" : "\"p") + std::to_string(p) + "\"";
+                }
                 io::write_deeplabcut_csv(tracks, kinematics::make_synthetic_trial(spec));
                 io::ConfigDocument document = io::ConfigDocument::parse(
-                    "[tracks]\nfps = " + io::format_double(spec.fps) + "\n", "demo trial");
+                    "[tracks]\nfps = " + io::format_double(spec.fps) + "\n[body]\nmidline = [" +
+                        midline +
+                        "]\n[feet]\nfore_left = \"FL\"\n"
+                        "fore_right = \"FR\"\nhind_left = \"HL\"\nhind_right = \"HR\"\n",
+                    "demo trial");
                 const auto config = kinematics::read_trial_config(document);
                 io::RunInfo run{global.command_line, document.resolved()};
-                const auto analysis = kinematics::analyze_tracks(io::read_tracks(tracks), config);
+                const auto report = kinematics::run_trial(tracks, config);
+                const auto& analysis = report.wave;
                 io::ensure_folder(root / "synthetic-trial");
                 nlohmann::json result = io::provenance(run);
                 result.update(kinematics::analysis_summary(analysis));

@@ -35,21 +35,44 @@ nlohmann::json describe_columns(const std::vector<Column>& columns) {
   return list;
 }
 
-void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
-               const std::vector<std::vector<double>>& rows, const RunInfo& run) {
+namespace {
+
+std::string quoted(const std::string& cell) {
+  if (cell.find_first_of(",\"\n") == std::string::npos) return cell;
+  std::string out = "\"";
+  for (char c : cell) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+void write_csv_text(const std::filesystem::path& target, const std::vector<Column>& columns,
+                    const std::vector<std::vector<std::string>>& rows, const RunInfo& run) {
   AtomicFile file(target);
   std::ostream& out = file.stream();
   out << "# undulate " << kVersion << "\n# command: " << run.command_line << "\n# units:";
   for (const auto& c : columns) out << ' ' << c.name << '[' << c.unit << ']';
   out << '\n';
-  for (std::size_t j = 0; j < columns.size(); ++j) out << (j ? "," : "") << columns[j].name;
+  for (std::size_t j = 0; j < columns.size(); ++j) out << (j ? "," : "") << quoted(columns[j].name);
   out << '\n';
   for (const auto& row : rows) {
     UNDULATE_ASSERT(row.size() == columns.size(), "CSV row width differs from the header");
-    for (std::size_t j = 0; j < row.size(); ++j) out << (j ? "," : "") << format_double(row[j]);
+    for (std::size_t j = 0; j < row.size(); ++j) out << (j ? "," : "") << quoted(row[j]);
     out << '\n';
   }
   file.commit();
+}
+
+void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
+               const std::vector<std::vector<double>>& rows, const RunInfo& run) {
+  std::vector<std::vector<std::string>> text;
+  text.reserve(rows.size());
+  for (const auto& row : rows) {
+    std::vector<std::string> cells;
+    for (double v : row) cells.push_back(format_double(v));
+    text.push_back(std::move(cells));
+  }
+  write_csv_text(target, columns, text, run);
 }
 
 }  // namespace undulate::io

@@ -33,6 +33,10 @@ void write_json(const std::filesystem::path& target, const nlohmann::json& docum
 void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
                const std::vector<std::vector<double>>& rows, const RunInfo& run);
 
+/// The same for a table of text cells (quoted where they hold commas or quotes).
+void write_csv_text(const std::filesystem::path& target, const std::vector<Column>& columns,
+                    const std::vector<std::vector<std::string>>& rows, const RunInfo& run);
+
 /// The columns and units as JSON, for the JSON file that describes a CSV.
 nlohmann::json describe_columns(const std::vector<Column>& columns);
 

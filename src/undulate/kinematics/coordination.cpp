@@ -206,8 +206,12 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
         limb.excursion(t) = (foot.col(t) - girdle).dot(head_ward.normalized()) / length;
       }
     }
-    const Eigen::Matrix2Xd smooth = smooth_positions(foot, options.speed_window);
-    const int h = std::max(options.speed_window / 2, 1);
+    const int cycle_frames =
+        static_cast<int>(std::lround(1.0 / std::max(wave.loop.frequency, 1e-6)));
+    const int window =
+        options.speed_window > 0 ? options.speed_window : std::max(3, (cycle_frames / 10) | 1);
+    const Eigen::Matrix2Xd smooth = smooth_positions(foot, window);
+    const int h = 1;
     Eigen::VectorXd speed = Eigen::VectorXd::Constant(n, std::nan(""));
     for (int t = h; t + h < n; ++t) {
       speed(t) = (smooth.col(t + h) - smooth.col(t - h)).norm() / (2.0 * h) * wave.fps / length;

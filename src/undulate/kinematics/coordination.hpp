@@ -14,19 +14,6 @@
 
 namespace undulate::kinematics {
 
-/// Settings of the footfall and phase analysis (docs/coordination.md).
-struct CoordinationOptions {
-  /// A foot is in stance while its speed is below this (BL/s); 0 = 0.3 × the body's forward speed.
-  double stance_speed = 0.0;
-  /// It leaves stance only above stance_speed × hysteresis.
-  double hysteresis = 1.5;
-  /// Stance or swing runs shorter than this many frames are merged into their neighbours;
-  /// 0 = a tenth of the body-wave cycle.
-  int min_phase_frames = 0;
-  /// Foot positions are smoothed over this many frames (centred moving average) before speeds.
-  int speed_window = 3;
-};
-
 /// Hildebrand's symmetrical-gait class from the limb phase (hind → same-side fore footfall, as a
 /// fraction of the stride): eight bands of 1/8 centred on 0 (pace), 1/8 (lateral-sequence lateral
 /// couplets), 1/4 (lateral-sequence singlefoot), 3/8 (lateral-sequence diagonal couplets), 1/2

@@ -49,6 +49,17 @@ TrialConfig read_trial_config(io::ConfigDocument& document) {
       analysis.number("lowpass_harmonics", c.loop.lowpass_harmonics, Bounds::positive());
   c.loop.noise_correction = analysis.boolean("noise_correction", c.loop.noise_correction);
   analysis.finish();
+
+  const io::ConfigTable coordination = root.table("coordination");
+  c.coordination.stance_speed =
+      coordination.number("stance_speed", c.coordination.stance_speed, Bounds::non_negative());
+  c.coordination.hysteresis =
+      coordination.number("hysteresis", c.coordination.hysteresis, Bounds::at_least(1.0));
+  c.coordination.min_phase_frames =
+      coordination.integer("min_phase_frames", c.coordination.min_phase_frames, 0, 100000);
+  c.coordination.speed_window =
+      coordination.integer("speed_window", c.coordination.speed_window, 0, 1001);
+  coordination.finish();
   root.finish();
   return c;
 }

@@ -18,6 +18,20 @@ struct Feet {
   }
 };
 
+/// Settings of the footfall and phase analysis (docs/coordination.md).
+struct CoordinationOptions {
+  /// A foot is in stance while its speed is below this (BL/s); 0 = 0.3 × the body's forward speed.
+  double stance_speed = 0.0;
+  /// It leaves stance only above stance_speed × hysteresis.
+  double hysteresis = 1.5;
+  /// Stance or swing runs shorter than this many frames are merged into their neighbours;
+  /// 0 = a tenth of the body-wave cycle.
+  int min_phase_frames = 0;
+  /// Foot positions are smoothed over this many frames (centred moving average) before speeds;
+  /// 0 = a tenth of the body-wave cycle (odd, at least 3).
+  int speed_window = 0;
+};
+
 /// How to read and analyse one tracked trial (science.md §6; schema in docs/kinematics.md).
 struct TrialConfig {
   /// Midline body parts head → tail; empty = every part in file order.
@@ -41,6 +55,7 @@ struct TrialConfig {
   CurvatureOptions curvature;
   WaveFitOptions wave;
   LoopOptions loop;
+  CoordinationOptions coordination;
   io::TrackReadOptions reading;
 };
 

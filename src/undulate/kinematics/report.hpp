@@ -1,0 +1,33 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "undulate/kinematics/analysis.hpp"
+#include "undulate/kinematics/coordination.hpp"
+#include "undulate/kinematics/trial.hpp"
+
+namespace undulate::kinematics {
+
+/// One analysed trial: the body wave, and the coordination block when feet are configured.
+struct TrialReport {
+  TrialAnalysis wave;
+  std::optional<Coordination> coordination;
+};
+
+/// Reads a tracks file (or a curvature matrix) and runs the whole analysis.
+TrialReport run_trial(const std::string& path, const TrialConfig& config);
+
+/// summary.json body (wave values with units; "coordination" when present).
+nlohmann::json report_summary(const TrialReport& report);
+
+/// The scalar values of a trial by name, for batch tables (NaN where not available).
+std::vector<std::pair<std::string, double>> report_metrics(const TrialReport& report);
+/// The text values of a trial by name (direction, footfall sequence, Hildebrand class).
+std::vector<std::pair<std::string, std::string>> report_labels(const TrialReport& report);
+
+}  // namespace undulate::kinematics
