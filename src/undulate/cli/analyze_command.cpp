@@ -117,10 +117,8 @@ Command analyze_command() {
         app.add_option("--out", args->out, "output folder")->capture_default_str();
         app.add_flag("--figures", args->figures, "draw kappa(s,t) and the (w1, w2) loop (PNG)");
         return [args, &global] {
-          io::ConfigDocument document = args->config.empty()
-                                            ? io::ConfigDocument::parse("", "trial defaults")
-                                            : io::ConfigDocument::from_file(args->config);
-          for (const auto& o : args->overrides) document.set(o);
+          io::ConfigDocument document =
+              kinematics::open_trial_document(args->config, args->overrides);
           if (args->fps) document.set("tracks.fps=" + io::format_double(*args->fps));
           if (args->pcutoff) document.set("tracks.pcutoff=" + io::format_double(*args->pcutoff));
           if (!args->individual.empty()) {

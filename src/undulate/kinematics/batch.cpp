@@ -8,16 +8,14 @@
 
 #include "undulate/core/error.hpp"
 #include "undulate/io/csv_reader.hpp"
+#include "undulate/io/results.hpp"
 
 namespace undulate::kinematics {
 namespace {
 
 TrialReport run_one(const ManifestTrial& trial, const std::vector<std::string>& overrides) {
-  io::ConfigDocument document = trial.config.empty()
-                                    ? io::ConfigDocument::parse("", "trial defaults")
-                                    : io::ConfigDocument::from_file(trial.config);
-  for (const auto& o : overrides) document.set(o);
-  if (trial.fps) document.set("tracks.fps=" + std::to_string(*trial.fps));
+  io::ConfigDocument document = open_trial_document(trial.config, overrides);
+  if (trial.fps) document.set("tracks.fps=" + io::format_double(*trial.fps));
   return run_trial(trial.path, read_trial_config(document));
 }
 

@@ -2,6 +2,14 @@
 
 namespace undulate::kinematics {
 
+io::ConfigDocument open_trial_document(const std::string& path,
+                                       const std::vector<std::string>& overrides) {
+  io::ConfigDocument document = path.empty() ? io::ConfigDocument::parse("", "trial defaults")
+                                             : io::ConfigDocument::from_file(path);
+  for (const auto& assignment : overrides) document.set(assignment);
+  return document;
+}
+
 TrialConfig read_trial_config(io::ConfigDocument& document) {
   using io::Bounds;
   TrialConfig c;

@@ -59,6 +59,10 @@ struct TrialConfig {
   io::TrackReadOptions reading;
 };
 
+/// The trial TOML at `path` (an empty path gives the defaults) with `--set` overrides applied.
+io::ConfigDocument open_trial_document(const std::string& path,
+                                       const std::vector<std::string>& overrides);
+
 /// Reads a trial config; InputError with the key path and line for bad values or unknown keys.
 TrialConfig read_trial_config(io::ConfigDocument& document);
 
