@@ -11,6 +11,7 @@ endfunction()
 undulate_test(core_test core/se2_test.cpp core/lie_integrator_test.cpp)
 undulate_test(io_test io/config_test.cpp io/results_test.cpp io/csv_reader_test.cpp io/tracks_test.cpp)
 undulate_test(stats_test stats/hypothesis_test.cpp)
+undulate_test(fuzz_test io/fuzz_test.cpp)
 undulate_test(kinematics_test kinematics/analysis_test.cpp kinematics/estimators_test.cpp
               kinematics/coordination_test.cpp kinematics/phase_test.cpp kinematics/batch_test.cpp)
 undulate_test(mechanics_test mechanics/body_test.cpp mechanics/force_law_test.cpp
