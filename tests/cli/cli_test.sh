@@ -84,6 +84,9 @@ printf '[body]\nmidline = [%s]\n[feet]\nfore_left = "FL"\nfore_right = "FR"\nhin
 check analyze-feet 0 "" -- "$undulate" -q analyze $trial --fps 150 --config feet.toml --out af
 expect_file analyze-coordination af/summary.json "\"hildebrand_class\": \"lateral-sequence diagonal couplets\""
 expect_file analyze-strides af/strides.csv "^start_frame,end_frame,duration_s,length_bl"
+expect_file analyze-phases af/phases.csv "^frame,time_s,phase_fore_girdle,phase_hind_girdle"
+# the measured loop feeds the mechanics
+check gait-from-analysis 0 "\"exact\"" -- "$undulate" -q gait serpenoid-viscous --gait file:a/shape.csv --steps 100 --out ga
 printf 'path,config,fps,species\n%s,feet.toml,150,A\n%s,,150,A\nwrong_header.csv,,150,B\n%s,,150,B\n' \
   "$trial" "$trial" "$trial" >manifest.csv
 check batch 0 "" -- "$undulate" -q batch manifest.csv --out b --compare sigma:species

@@ -45,6 +45,44 @@ void write_strides(const kinematics::Coordination& c, const std::filesystem::pat
                      rows, run);
 }
 
+// Per-frame phases (rad), instantaneous frequencies (Hz), foot excursions (BL) and stance flags.
+void write_phases(const kinematics::TrialAnalysis& a, const kinematics::Coordination& c,
+                  const std::filesystem::path& target, const io::RunInfo& run) {
+  std::vector<io::Column> columns = {{"frame", "1"},
+                                     {"time_s", "s"},
+                                     {"phase_fore_girdle", "rad"},
+                                     {"phase_hind_girdle", "rad"},
+                                     {"phase_w1", "rad"},
+                                     {"phase_w2", "rad"},
+                                     {"frequency_fore_girdle", "Hz"},
+                                     {"frequency_hind_girdle", "Hz"}};
+  for (const auto& limb : c.limbs) {
+    if (!limb.present) continue;
+    columns.push_back({"excursion_" + limb.name, "BL"});
+    columns.push_back({"stance_" + limb.name, "1"});
+  }
+  const Eigen::VectorXd fore = kinematics::instantaneous_frequency(c.fore_girdle_phase, a.fps);
+  const Eigen::VectorXd hind = kinematics::instantaneous_frequency(c.hind_girdle_phase, a.fps);
+  std::vector<std::vector<double>> rows;
+  for (int t = 0; t < a.frames_total; ++t) {
+    std::vector<double> row = {static_cast<double>(a.frames[static_cast<std::size_t>(t)]),
+                               a.time(t),
+                               c.fore_girdle_phase(t),
+                               c.hind_girdle_phase(t),
+                               c.w1_phase(t),
+                               c.w2_phase(t),
+                               fore(t),
+                               hind(t)};
+    for (const auto& limb : c.limbs) {
+      if (!limb.present) continue;
+      row.push_back(limb.excursion(t));
+      row.push_back(limb.stance[static_cast<std::size_t>(t)] ? 1.0 : 0.0);
+    }
+    rows.push_back(std::move(row));
+  }
+  io::write_csv(target, columns, rows, run);
+}
+
 void write_analysis(const kinematics::TrialReport& report, const std::filesystem::path& out,
                     const io::RunInfo& run) {
   const kinematics::TrialAnalysis& a = report.wave;
@@ -77,7 +115,10 @@ void write_analysis(const kinematics::TrialReport& report, const std::filesystem
   io::write_csv(out / "curvature.csv", columns, matrix_rows(a.curvature), run);
   io::write_csv(out / "curvature_reconstructed.csv", columns, matrix_rows(a.curvature_ellipse),
                 run);
-  if (report.coordination) write_strides(*report.coordination, out / "strides.csv", run);
+  if (report.coordination) {
+    write_strides(*report.coordination, out / "strides.csv", run);
+    write_phases(a, *report.coordination, out / "phases.csv", run);
+  }
   nlohmann::json summary = io::provenance(run);
   summary.update(kinematics::report_summary(report));
   summary["files"] = {{"shape.csv", "frame, time_s, w1, w2 (1/BL), usable"},

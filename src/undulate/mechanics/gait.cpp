@@ -282,11 +282,17 @@ FourierGait read_measured_loop(const std::string& path, int harmonics) {
   const io::CsvDocument csv = io::read_csv(path);
   const std::size_t c1 = csv.column("w1");
   const std::size_t c2 = csv.column("w2");
-  Eigen::MatrixXd samples(2, static_cast<Eigen::Index>(csv.rows.size()));
+  // `undulate analyze` marks interpolated frames usable = 0: they are left out.
+  const bool flagged =
+      std::find(csv.header.begin(), csv.header.end(), "usable") != csv.header.end();
+  const std::size_t cu = flagged ? csv.column("usable") : 0;
+  std::vector<Eigen::Vector2d> kept;
   for (std::size_t i = 0; i < csv.rows.size(); ++i) {
-    samples(0, static_cast<Eigen::Index>(i)) = csv.number(i, c1);
-    samples(1, static_cast<Eigen::Index>(i)) = csv.number(i, c2);
+    if (flagged && csv.number(i, cu) == 0.0) continue;
+    kept.emplace_back(csv.number(i, c1), csv.number(i, c2));
   }
+  Eigen::MatrixXd samples(2, static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t i = 0; i < kept.size(); ++i) samples.col(static_cast<Eigen::Index>(i)) = kept[i];
   return fit_measured_loop(samples, harmonics, path);
 }
 
