@@ -52,6 +52,8 @@ def main():
     usable = shape[:, 4] > 0
     fig, ax = plt.subplots(figsize=(5, 5), constrained_layout=True)
     ax.plot(shape[usable, 2], shape[usable, 3], ".", ms=3, alpha=0.5, label="frames")
+    ax.plot(shape[:, 5], shape[:, 6], "-", color="orange", lw=2, label="fitted ellipse")
+    ax.legend(loc="upper right")
     xi = summary["xi"]["value"]
     ax.set_title("ξ = %.3f, σ = %.2f (ellipse %.2f), %s" % (
         xi, summary["sigma"]["value"], summary["sigma_ellipse"]["value"], summary["direction"]))

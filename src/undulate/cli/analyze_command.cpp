@@ -91,10 +91,17 @@ void write_analysis(const kinematics::TrialReport& report, const std::filesystem
   for (int t = 0; t < a.frames_total; ++t) {
     shape_rows.push_back({static_cast<double>(a.frames[static_cast<std::size_t>(t)]), a.time(t),
                           a.shape(0, t), a.shape(1, t),
-                          a.usable[static_cast<std::size_t>(t)] ? 1.0 : 0.0});
+                          a.usable[static_cast<std::size_t>(t)] ? 1.0 : 0.0,
+                          a.loop.ellipse_trajectory(0, t), a.loop.ellipse_trajectory(1, t)});
   }
   io::write_csv(out / "shape.csv",
-                {{"frame", "1"}, {"time_s", "s"}, {"w1", "1/BL"}, {"w2", "1/BL"}, {"usable", "1"}},
+                {{"frame", "1"},
+                 {"time_s", "s"},
+                 {"w1", "1/BL"},
+                 {"w2", "1/BL"},
+                 {"usable", "1"},
+                 {"w1_ellipse", "1/BL"},
+                 {"w2_ellipse", "1/BL"}},
                 shape_rows, run);
   std::vector<io::Column> columns = {{"frame", "1"}, {"time_s", "s"}};
   for (Eigen::Index k = 0; k < a.s_grid.size(); ++k) {
