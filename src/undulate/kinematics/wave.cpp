@@ -219,23 +219,6 @@ Eigen::Vector2d fit_shape_to_points(const Eigen::Matrix2Xd& points, const Eigen:
   return x.tail<2>();
 }
 
-double fit_xi_to_chords(const std::vector<ChordAngles>& frames, const WaveFitOptions& options) {
-  UNDULATE_ASSERT(!frames.empty(), "no frames to fit");
-  const std::size_t stride =
-      std::max<std::size_t>(1, frames.size() / static_cast<std::size_t>(options.coarse_frames));
-  auto cost = [&](std::size_t step) {
-    return [&frames, step](double xi) {
-      double total = 0.0;
-      for (std::size_t t = 0; t < frames.size(); t += step)
-        total += chord_residual(frames[t], xi, nullptr);
-      return total;
-    };
-  };
-  const auto coarse = cost(stride);
-  const auto fine = cost(1);
-  return minimise_xi<std::function<double(double)>>(coarse, fine, options);
-}
-
 Eigen::Vector2d robust_start(const std::vector<FramePoints>& frames, std::size_t t, double xi) {
   constexpr std::size_t kHalfWindow = 3;
   const std::size_t from = t >= kHalfWindow ? t - kHalfWindow : 0;

@@ -40,11 +40,6 @@ Eigen::Vector2d fit_shape_to_points(const Eigen::Matrix2Xd& points, const Eigen:
                                     double xi, const Eigen::Vector2d& start,
                                     double* residual = nullptr);
 
-/// ξ minimising Σ_t min_{θ₀,w} ‖θ_t − θ₀ − w·B̄‖² (the projection criterion of science.md §6 on
-/// tangent angles, which needs one differentiation fewer than curvature): grid search, then
-/// golden-section refinement to 1e-4.
-double fit_xi_to_chords(const std::vector<ChordAngles>& frames, const WaveFitOptions& options);
-
 /// One frame's markers for the position fit, with its chord angles (the fit's starting point).
 struct FramePoints {
   Eigen::Matrix2Xd points;
