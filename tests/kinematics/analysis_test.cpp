@@ -163,3 +163,45 @@ TEST(RealData, LampreyIsAHeadToTailTravellingWaveOfPlausibleShape) {
 
 }  // namespace
 }  // namespace undulate::kinematics
+
+namespace undulate::kinematics {
+namespace {
+
+// Every real time series in ../shared/data/real runs end to end with sensible values.
+TEST(RealData, EveryTimeSeriesSampleRunsEndToEnd) {
+  const std::filesystem::path real = UNDULATE_SHARED_DATA;
+  if (!std::filesystem::is_directory(real)) GTEST_SKIP() << "no ../shared/data/real";
+  const std::vector<std::pair<std::string, double>> samples = {
+      {"fishmechr_prickleback_sleap/XMUC02_Trial1_sleap-1.csv", 60.0},
+      {"deepdanio_zebrafish_larvae_dlc/01101DLC_resnet50_larvae_ERMar8shuffle1_1000000.csv",
+       1000.0},
+      {"deepdanio_zebrafish_larvae_dlc/01105DLC_resnet50_larvae_ERMar8shuffle1_1000000.csv",
+       1000.0},
+      {"deepdanio_zebrafish_larvae_dlc/01128DLC_resnet50_larvae_ERMar8shuffle1_1000000.csv",
+       1000.0},
+      {"sleap_formats/predictions.analysis.h5", 30.0},
+  };
+  for (const auto& [file, fps] : samples) {
+    TrialConfig config;
+    config.fps = fps;
+    const TrialAnalysis a = analyze_tracks(io::read_tracks((real / file).string()), config);
+    EXPECT_GT(a.frames_used, a.frames_total / 2) << file;
+    EXPECT_GT(a.xi, config.wave.xi_min) << file;
+    EXPECT_LT(a.xi, config.wave.xi_max) << file;
+    EXPECT_GE(a.loop.sigma, 0.0) << file;
+    EXPECT_LE(a.loop.sigma, 1.0) << file;
+    EXPECT_GT(a.frequency_hz, 0.0) << file;
+    EXPECT_LT(a.frequency_hz, fps / 2) << file;
+    EXPECT_TRUE(std::isfinite(a.body_length)) << file;
+  }
+  // The zebrafish larvae are 3.7 mm ≈ 165–171 px (the data's README).
+  TrialConfig config;
+  config.fps = 1000.0;
+  const TrialAnalysis fish =
+      analyze_tracks(io::read_tracks((real / samples[1].first).string()), config);
+  EXPECT_GT(fish.body_length, 160.0);
+  EXPECT_LT(fish.body_length, 175.0);
+}
+
+}  // namespace
+}  // namespace undulate::kinematics
