@@ -116,6 +116,10 @@ TEST(Analysis, CurvatureMatrixInputRecoversTheWave) {
   EXPECT_NEAR(a.xi, spec.xi, 1e-3);
   EXPECT_NEAR(a.loop.sigma, 0.6, 1e-3);
   EXPECT_NEAR(a.r2_projection, 1.0, 1e-9);
+  // A curvature matrix has no positions: no length or speed rather than a made-up zero.
+  EXPECT_TRUE(std::isnan(a.body_length));
+  EXPECT_TRUE(std::isnan(a.speed_bl_per_s));
+  EXPECT_EQ(analysis_summary(a)["speed_bl_per_s"]["value"].dump(), "null");
 }
 
 TEST(Analysis, BadInputIsAnInputError) {

@@ -209,7 +209,7 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
     const Eigen::Vector2d heading = heading_sum.normalized();
     const double forward = (a.centre_of_mass.col(last) - a.centre_of_mass.col(first)).dot(heading);
     a.speed_bl_per_s = forward / a.body_length / duration;
-    a.speed_bl_per_cycle = a.frequency_hz > 0 ? a.speed_bl_per_s / a.frequency_hz : 0.0;
+    if (a.frequency_hz > 0) a.speed_bl_per_cycle = a.speed_bl_per_s / a.frequency_hz;
   }
   return a;
 }

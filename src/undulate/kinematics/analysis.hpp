@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,10 +34,11 @@ struct TrialAnalysis {
   /// against κ rebuilt from the fitted ellipse.
   double r2_projection = 0.0;
   double r2_ellipse = 0.0;
-  /// Median body length (input units) and forward speed.
-  double body_length = 0.0;
-  double speed_bl_per_s = 0.0;
-  double speed_bl_per_cycle = 0.0;
+  /// Median body length (input units) and forward speed; NaN (null in JSON) where the input has
+  /// no positions (a curvature matrix) or the trial no measurable duration or frequency.
+  double body_length = std::numeric_limits<double>::quiet_NaN();
+  double speed_bl_per_s = std::numeric_limits<double>::quiet_NaN();
+  double speed_bl_per_cycle = std::numeric_limits<double>::quiet_NaN();
   std::vector<long> frames;
   Eigen::VectorXd time;
   std::vector<bool> usable;
