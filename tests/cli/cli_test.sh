@@ -28,7 +28,7 @@ expect_file() {  # expect_file NAME PATH PATTERN
 }
 
 check help 0 "field.*height function" -- "$undulate" --help
-for sub in analyze batch demo field gait presets; do check "help-$sub" 0 "Usage" -- "$undulate" $sub --help; done
+for sub in analyze batch demo field gait presets sweep; do check "help-$sub" 0 "Usage" -- "$undulate" $sub --help; done
 check version 0 "undulate [0-9]+\.[0-9]+" -- "$undulate" --version
 check no-subcommand 2 "subcommand" -- "$undulate"
 check unknown-option 2 "" -- "$undulate" field purcell-viscous --bogus
@@ -77,6 +77,13 @@ check analyze 0 "\"sigma\"" -- "$undulate" -q analyze $trial --fps 150 --out a
 expect_file analyze-summary a/summary.json "\"sigma_variance_ratio\""
 expect_file analyze-shape a/shape.csv "^frame,time_s,w1,w2,usable"
 expect_file analyze-curvature a/curvature.csv "^frame,time_s,kappa_s0.0000"
+
+# sweeps over a gait field and over a model key
+check sweep-gait 0 "\"sigma\":1" -- "$undulate" -q sweep serpenoid-granular --gait ellipse:a=6,direction=cw --vary sigma=0:1:3 --steps 100 --out sw
+expect_file sweep-csv sw/sweep.csv "^sigma,exact_x,exact_y,exact_theta"
+check sweep-model 0 "" -- "$undulate" -q sweep purcell-viscous --gait circle:r=0.5 --vary substrate.drag_ratio=1:3:3 --steps 100 --out sw2
+check sweep-bad-vary 2 "--vary sigma=0:1:: expected KEY=START:STOP:COUNT" -- "$undulate" sweep serpenoid-granular --gait circle:r=1 --vary sigma=0:1:
+check sweep-bad-value 2 "sigma: must be in \[0, 1\]" -- "$undulate" -q sweep serpenoid-granular --gait ellipse:a=6 --vary sigma=0:2:3 --out sw3
 
 # coordination and batch
 printf '[body]\nmidline = [%s]\n[feet]\nfore_left = "FL"\nfore_right = "FR"\nhind_left = "HL"\nhind_right = "HR"\n' \

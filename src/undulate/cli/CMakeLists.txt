@@ -1,10 +1,10 @@
-add_library(undulate_cli command.cpp analyze_command.cpp batch_command.cpp field_command.cpp gait_command.cpp presets_command.cpp
+add_library(undulate_cli command.cpp analyze_command.cpp batch_command.cpp field_command.cpp gait_command.cpp presets_command.cpp sweep_command.cpp
                          demo_command.cpp figures.cpp
                          mechanics_output.cpp)
 add_library(undulate::cli ALIAS undulate_cli)
 target_link_libraries(undulate_cli PUBLIC undulate::mechanics undulate::kinematics undulate::stats undulate::io
                                           CLI11::CLI11
-                                   PRIVATE undulate_options)
+                                   PRIVATE undulate_options OpenMP::OpenMP_CXX)
 
 add_executable(undulate main.cpp)
 target_link_libraries(undulate PRIVATE undulate::cli undulate_options)

@@ -48,5 +48,6 @@ Command presets_command();
 Command demo_command();
 Command analyze_command();
 Command batch_command();
+Command sweep_command();
 
 }  // namespace undulate::cli

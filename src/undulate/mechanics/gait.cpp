@@ -296,6 +296,32 @@ FourierGait read_measured_loop(const std::string& path, int harmonics) {
   return fit_measured_loop(samples, harmonics, path);
 }
 
+std::string with_gait_field(const std::string& spec, const std::string& key,
+                            const std::string& value) {
+  const auto colon = spec.find(':');
+  std::string out = colon == std::string::npos ? spec + ":" : spec.substr(0, colon + 1);
+  const std::string rest = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  bool replaced = false;
+  std::size_t start = 0;
+  bool first = true;
+  while (start <= rest.size()) {
+    const auto comma = rest.find(',', start);
+    std::string item = rest.substr(start, comma - start);
+    if (item.rfind(key + "=", 0) == 0) {
+      item = key + "=" + value;
+      replaced = true;
+    }
+    if (!item.empty()) {
+      out += (first ? "" : ",") + item;
+      first = false;
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (!replaced) out += (first ? "" : ",") + key + "=" + value;
+  return out;
+}
+
 FourierGait parse_gait(const std::string& spec) {
   const auto colon = spec.find(':');
   const std::string kind = spec.substr(0, colon);

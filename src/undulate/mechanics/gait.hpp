@@ -59,4 +59,8 @@ FourierGait read_measured_loop(const std::string& path, int harmonics);
 /// InputError naming the SPEC and the field for bad input.
 FourierGait parse_gait(const std::string& spec);
 
+/// The SPEC with field `key` set to `value` (replaced, or appended when absent), for sweeps.
+std::string with_gait_field(const std::string& spec, const std::string& key,
+                            const std::string& value);
+
 }  // namespace undulate::mechanics
