@@ -100,7 +100,8 @@ TEST(Gait, WithGaitFieldReplacesOrAppends) {
   EXPECT_EQ(with_gait_field("ellipse:a=6,sigma=0.5", "sigma", "0.9"), "ellipse:a=6,sigma=0.9");
   EXPECT_EQ(with_gait_field("ellipse:a=6", "angle", "45"), "ellipse:a=6,angle=45");
   EXPECT_EQ(with_gait_field("circle", "r", "2"), "circle:r=2");
-  EXPECT_NEAR(parse_gait(with_gait_field("sinusoid:A=1,psi=90", "psi", "0")).signed_area(), 0.0, 1e-15);
+  EXPECT_NEAR(parse_gait(with_gait_field("sinusoid:A=1,psi=90", "psi", "0")).signed_area(), 0.0,
+              1e-15);
 }
 
 TEST(Gait, BadSpecsNameTheField) {
