@@ -18,6 +18,10 @@ struct Case {
   double xi_tolerance;
 };
 
+void PrintTo(const Case& c, std::ostream* out) {
+  *out << "sigma " << c.sigma << ", noise " << c.noise << " BL";
+}
+
 class SyntheticRecovery : public ::testing::TestWithParam<Case> {};
 
 // Issue targets: 21 points, 300 frames; 1 % noise: σ ± 0.03, ξ ± 0.02; 2 %: σ ± 0.05, ξ ± 0.03.

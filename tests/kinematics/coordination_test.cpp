@@ -47,6 +47,10 @@ struct GaitCase {
   const char* hildebrand;
 };
 
+void PrintTo(const GaitCase& c, std::ostream* out) {
+  *out << "limb phase " << c.limb_phase << ", duty " << c.duty << " (" << c.hildebrand << ")";
+}
+
 class Footfalls : public ::testing::TestWithParam<GaitCase> {};
 
 // Tolerances: limb phase ± 0.04 of a stride, duty factor ± 0.04 (a frame is 1/75 of a stride).
