@@ -5,10 +5,10 @@
 #include <map>
 #include <numbers>
 
-#include <Eigen/Eigenvalues>
 
 #include "undulate/core/error.hpp"
 #include "undulate/kinematics/clean.hpp"
+#include "undulate/kinematics/wave.hpp"
 
 namespace undulate::kinematics {
 namespace {
@@ -121,11 +121,10 @@ std::string stride_sequence(const Coordination& c, int start, int end) {
 double loop_flatness(const Eigen::Matrix2Xd& w, double* amplitude) {
   const Eigen::Vector2d mean = w.rowwise().mean();
   const Eigen::Matrix2Xd d = w.colwise() - mean;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(d * d.transpose() /
-                                                             std::max<Eigen::Index>(w.cols(), 1));
-  const Eigen::Vector2d v = eigen.eigenvalues().cwiseMax(0.0);
+  Eigen::Vector2d v;
+  const double sigma = pca_flatness(d * d.transpose() / std::max<Eigen::Index>(w.cols(), 1), &v);
   *amplitude = std::sqrt(2.0 * v(1));
-  return v(1) > 0 ? std::sqrt(v(0) / v(1)) : 0.0;
+  return sigma;
 }
 
 }  // namespace

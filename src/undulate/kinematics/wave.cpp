@@ -306,6 +306,15 @@ double r_squared(const Eigen::MatrixXd& kappa, const Eigen::MatrixXd& model,
   return spread > 0 ? 1.0 - residual / spread : 0.0;
 }
 
+double pca_flatness(const Eigen::Matrix2d& covariance, Eigen::Vector2d* eigenvalues,
+                    Eigen::Matrix2d* axes) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance);
+  const Eigen::Vector2d v = eigen.eigenvalues().cwiseMax(0.0);  // ascending
+  if (eigenvalues != nullptr) *eigenvalues = v;
+  if (axes != nullptr) *axes = eigen.eigenvectors();
+  return v(1) > 0 ? std::sqrt(v(0) / v(1)) : 0.0;
+}
+
 LoopShape analyse_loop(const Eigen::Matrix2Xd& w, const std::vector<bool>& usable,
                        const LoopOptions& options) {
   const auto n = static_cast<int>(w.cols());
@@ -330,16 +339,9 @@ LoopShape analyse_loop(const Eigen::Matrix2Xd& w, const std::vector<bool>& usabl
     }
     return Eigen::Matrix2d(c / std::max(used - 1, 1));
   };
-  auto flatness = [](const Eigen::Matrix2d& c, Eigen::Vector2d* values, Eigen::Matrix2d* vectors) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(c);
-    const Eigen::Vector2d v = eigen.eigenvalues().cwiseMax(0.0);  // ascending
-    if (values != nullptr) *values = v;
-    if (vectors != nullptr) *vectors = eigen.eigenvectors();
-    return v(1) > 0 ? std::sqrt(v(0) / v(1)) : 0.0;
-  };
   const Eigen::Matrix2d raw = covariance(w, mean);
   Eigen::Matrix2d axes;
-  out.sigma_raw = flatness(raw, nullptr, &axes);
+  out.sigma_raw = pca_flatness(raw, nullptr, &axes);
 
   // Dominant frequency of the major-axis projection.
   const Eigen::VectorXd major = (w.colwise() - mean).transpose() * axes.col(1);
@@ -378,7 +380,7 @@ LoopShape analyse_loop(const Eigen::Matrix2Xd& w, const std::vector<bool>& usabl
   Eigen::Matrix2d corrected = covariance(smooth, smooth_mean);
   if (options.noise_correction) corrected -= kept * noise;
   Eigen::Vector2d values;
-  out.sigma = flatness(corrected, &values, nullptr);
+  out.sigma = pca_flatness(corrected, &values, nullptr);
   out.sigma_variance_ratio = values(1) > 0 ? values(0) / values(1) : 0.0;
 
   // Ellipse at the dominant frequency: w(t) ≈ c + a cos 2πft + b sin 2πft.

@@ -100,6 +100,11 @@ struct LoopShape {
   Eigen::Matrix2Xd ellipse_trajectory;
 };
 
+/// √(λ₂/λ₁) of a 2×2 covariance (0 when λ₁ = 0); optionally its eigenvalues (ascending, clamped
+/// at 0) and eigenvectors.
+double pca_flatness(const Eigen::Matrix2d& covariance, Eigen::Vector2d* eigenvalues = nullptr,
+                    Eigen::Matrix2d* axes = nullptr);
+
 struct LoopOptions {
   /// Low-pass cutoff in multiples of the dominant frequency.
   double lowpass_harmonics = 3.0;
