@@ -5,7 +5,6 @@
 #include <map>
 #include <numbers>
 
-
 #include "undulate/core/error.hpp"
 #include "undulate/kinematics/clean.hpp"
 #include "undulate/kinematics/wave.hpp"
