@@ -5,9 +5,14 @@
 #include "undulate/mechanics/connection.hpp"
 #include "undulate/mechanics/displacement.hpp"
 #include "undulate/mechanics/field.hpp"
+#include "undulate/mechanics_io/gait_spec.hpp"
+#include "undulate/mechanics_io/model_file.hpp"
 
 namespace undulate::mechanics {
 namespace {
+
+using mechanics_io::load_model;
+using mechanics_io::parse_gait;
 
 void field_101(benchmark::State& state, const char* preset) {
   const Model model = load_model(preset, {});

@@ -12,7 +12,9 @@
 #include "undulate/kinematics/batch.hpp"
 #include "undulate/kinematics/trial.hpp"
 #include "undulate/mechanics/gait.hpp"
-#include "undulate/mechanics/model.hpp"
+#include "undulate/mechanics_io/gait_spec.hpp"
+#include "undulate/mechanics_io/model_file.hpp"
+#include "undulate/mechanics_io/presets.hpp"
 
 namespace undulate {
 namespace {
@@ -83,12 +85,12 @@ TEST(Fuzz, TrackReaders) {
 }
 
 TEST(Fuzz, ModelTrialAndManifestFiles) {
-  const std::string model = mechanics::model_presets().front().toml;
+  const std::string model = mechanics_io::model_presets().front().toml;
   fuzz(
       model,
       [](const std::string& text) {
         auto doc = io::ConfigDocument::parse(text, "fuzz.toml");
-        mechanics::read_model(doc);
+        mechanics_io::read_model(doc);
       },
       800);
   const std::string trial =
@@ -109,7 +111,7 @@ TEST(Fuzz, GaitSpecs) {
   for (const std::string seed :
        {"ellipse:a=6,sigma=0.5,angle=45,direction=cw", "sinusoid:A=0.8,psi=90",
         "fourier:c0=0;0,a1=1;0,b1=0;1", "circle:r=1,cx=2"}) {
-    fuzz(seed, [](const std::string& text) { mechanics::parse_gait(text); });
+    fuzz(seed, [](const std::string& text) { mechanics_io::parse_gait(text); });
   }
 }
 

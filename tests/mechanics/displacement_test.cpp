@@ -10,6 +10,7 @@
 namespace undulate::mechanics {
 namespace {
 
+using testing::parse_gait;
 using testing::preset;
 
 GaitDisplacement run(const Model& model, const std::string& spec, int steps = 400) {

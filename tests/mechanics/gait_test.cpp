@@ -10,10 +10,13 @@
 #include <gtest/gtest.h>
 
 #include "undulate/core/error.hpp"
+#include "undulate/mechanics_io/gait_spec.hpp"
 
 namespace undulate::mechanics {
 namespace {
 
+using mechanics_io::parse_gait;
+using mechanics_io::with_gait_field;
 using ::testing::HasSubstr;
 
 std::string error_of(const std::string& spec) {

@@ -11,29 +11,35 @@ namespace {
 
 using testing::preset;
 
-BodyState state_at(const Model& model, const Eigen::VectorXd& r) {
-  BodyState state;
-  model.body.evaluate(r, state);
-  return state;
+// The trunk alone, each point weighing its length (`model` must outlive the result).
+ContactState state_at(const Model& model, const Eigen::VectorXd& r) {
+  BodyState body;
+  model.body.evaluate(r, body);
+  return single_group(model.law, body);
+}
+
+ShapeMotion motion_of(const ContactState& state, const Eigen::VectorXd& r_dot) {
+  ShapeMotion motion;
+  shape_motion(state, r_dot, motion);
+  return motion;
 }
 
 TEST(Solver, ForceBalanceJacobianMatchesFiniteDifferences) {
   for (const char* name : {"serpenoid-coulomb", "serpenoid-granular"}) {
     const Model model = preset(name);
-    const BodyState state = state_at(model, Eigen::Vector2d(3.0, -2.0));
-    const Eigen::Matrix2Xd shape_part =
-        (state.position_jacobian * Eigen::Vector2d(0.6, 0.8)).reshaped(2, state.size());
+    const ContactState state = state_at(model, Eigen::Vector2d(3.0, -2.0));
+    const ShapeMotion shape_part = motion_of(state, Eigen::Vector2d(0.6, 0.8));
     const Twist xi{0.05, -0.02, 0.3};
     Eigen::Vector3d f;
     Eigen::Matrix3d j;
-    force_balance(model.law, state, shape_part, xi, 1e-2, f, &j);
+    force_balance(state, shape_part, xi, 1e-2, f, &j);
     const double h = 1e-7;
     for (int c = 0; c < 3; ++c) {
       Eigen::Vector3d d = Eigen::Vector3d::Zero();
       d(c) = h;
       Eigen::Vector3d fp, fm;
-      force_balance(model.law, state, shape_part, xi + Twist::from_vector(d), 1e-2, fp, nullptr);
-      force_balance(model.law, state, shape_part, xi - Twist::from_vector(d), 1e-2, fm, nullptr);
+      force_balance(state, shape_part, xi + Twist::from_vector(d), 1e-2, fp, nullptr);
+      force_balance(state, shape_part, xi - Twist::from_vector(d), 1e-2, fm, nullptr);
       EXPECT_NEAR((j.col(c) - (fp - fm) / (2 * h)).norm(), 0.0, 1e-5) << name;
     }
   }
@@ -42,52 +48,49 @@ TEST(Solver, ForceBalanceJacobianMatchesFiniteDifferences) {
 TEST(Solver, NonlinearSolveBalancesForcesAndIsHomogeneous) {
   for (const char* name : {"serpenoid-coulomb", "serpenoid-granular"}) {
     const Model model = preset(name);
-    const BodyState state = state_at(model, Eigen::Vector2d(4.0, 1.0));
+    const ContactState state = state_at(model, Eigen::Vector2d(4.0, 1.0));
     const Eigen::Vector2d r_dot(-0.3, 0.9);
     SolverSummary summary;
-    const Twist xi = solve_body_velocity(model.law, state, r_dot, model.solver, summary);
+    const Twist xi = solve_body_velocity(state, r_dot, model.solver, summary);
     ASSERT_TRUE(summary.converged) << describe(summary.reason);
     EXPECT_LE(summary.residual, model.solver.tolerance);
     EXPECT_LT(summary.iterations, 30);
-    const Twist doubled = solve_body_velocity(model.law, state, 2.0 * r_dot, model.solver, summary);
+    const Twist doubled = solve_body_velocity(state, 2.0 * r_dot, model.solver, summary);
     EXPECT_NEAR((doubled.vector() - 2.0 * xi.vector()).norm(), 0.0, 1e-10);
     // The residual, recomputed independently at the unit direction, vanishes.
-    const Eigen::Matrix2Xd shape_part =
-        (state.position_jacobian * (r_dot / r_dot.norm())).reshaped(2, state.size());
+    const ShapeMotion shape_part = motion_of(state, r_dot / r_dot.norm());
     Eigen::Vector3d f;
-    force_balance(model.law, state, shape_part, xi * (1.0 / r_dot.norm()), model.solver.regulariser,
-                  f, nullptr);
+    force_balance(state, shape_part, xi * (1.0 / r_dot.norm()), model.solver.regulariser, f,
+                  nullptr);
     EXPECT_LT(f.cwiseAbs().maxCoeff(), 1e-10);
   }
 }
 
 TEST(Solver, ReportsAFailureInsteadOfReturningSilently) {
   const Model model = preset("serpenoid-granular", {"solver.max_iterations=1"});
-  const BodyState state = state_at(model, Eigen::Vector2d(6.0, -5.0));
+  const ContactState state = state_at(model, Eigen::Vector2d(6.0, -5.0));
   SolverSummary summary;
-  solve_body_velocity(model.law, state, Eigen::Vector2d(1.0, 0.0), model.solver, summary);
+  solve_body_velocity(state, Eigen::Vector2d(1.0, 0.0), model.solver, summary);
   EXPECT_FALSE(summary.converged);
   EXPECT_GT(summary.residual, model.solver.tolerance);
 }
 
 TEST(Solver, ViscousSolveEqualsTheLinearConnection) {
   const Model model = preset("serpenoid-viscous");
-  const BodyState state = state_at(model, Eigen::Vector2d(2.0, 5.0));
+  const ContactState state = state_at(model, Eigen::Vector2d(2.0, 5.0));
   const Eigen::Vector2d r_dot(0.7, -0.4);
   SolverSummary summary;
-  const Twist xi = solve_body_velocity(model.law, state, r_dot, model.solver, summary);
+  const Twist xi = solve_body_velocity(state, r_dot, model.solver, summary);
   EXPECT_EQ(summary.reason, StopReason::linear_solve);
-  const Eigen::Vector3d via_connection =
-      viscous_connection(std::get<ViscousLaw>(model.law), state) * r_dot;
+  const Eigen::Vector3d via_connection = linear_connection(state) * r_dot;
   EXPECT_NEAR((xi.vector() - via_connection).norm(), 0.0, 1e-14);
 }
 
 TEST(Solver, ZeroShapeVelocityGivesZeroTwist) {
   const Model model = preset("serpenoid-granular");
-  const BodyState state = state_at(model, Eigen::Vector2d(1.0, 1.0));
+  const ContactState state = state_at(model, Eigen::Vector2d(1.0, 1.0));
   SolverSummary summary;
-  const Twist xi =
-      solve_body_velocity(model.law, state, Eigen::Vector2d::Zero(), model.solver, summary);
+  const Twist xi = solve_body_velocity(state, Eigen::Vector2d::Zero(), model.solver, summary);
   EXPECT_TRUE(summary.converged);
   EXPECT_EQ(xi.vector().norm(), 0.0);
 }

@@ -2,7 +2,7 @@ add_library(undulate_cli command.cpp analyze_command.cpp batch_command.cpp field
                          demo_command.cpp figures.cpp
                          mechanics_output.cpp)
 add_library(undulate::cli ALIAS undulate_cli)
-target_link_libraries(undulate_cli PUBLIC undulate::mechanics undulate::kinematics undulate::stats undulate::io
+target_link_libraries(undulate_cli PUBLIC undulate::mechanics_io undulate::kinematics undulate::stats undulate::io
                                           CLI11::CLI11
                                    PRIVATE undulate_options OpenMP::OpenMP_CXX)
 

@@ -5,7 +5,8 @@
 #include "undulate/cli/figures.hpp"
 #include "undulate/cli/mechanics_output.hpp"
 #include "undulate/core/error.hpp"
-#include "undulate/mechanics/report.hpp"
+#include "undulate/io/atomic_file.hpp"
+#include "undulate/mechanics_io/report.hpp"
 
 namespace undulate::cli {
 
@@ -27,16 +28,17 @@ Command field_command() {
                          "draw the vector field and height function (PNG, matplotlib)");
             return [args, &global] {
               io::RunInfo run{global.command_line, {}};
-              const auto model =
-                  mechanics::load_model(args->model.model, args->model.overrides, &run.parameters);
+              const auto model = mechanics_io::load_model(args->model.model, args->model.overrides,
+                                                          &run.parameters);
               const auto grid = default_grid(model, args->grid);
               run.parameters["grid"] = {{"r1", grid.r1}, {"r2", grid.r2}, {"points", grid.points1}};
               const std::filesystem::path out = args->model.out;
               std::vector<std::string> plot_args = {out.string()};
+              io::ensure_folder(out);
               if (!args->gait.empty()) {
-                const auto gait = mechanics::parse_gait(args->gait);
-                io::write_csv(out / "gait_loop.csv", mechanics::loop_columns(model),
-                              mechanics::loop_rows(gait, 200), run);
+                const auto gait = mechanics_io::parse_gait(args->gait);
+                io::write_csv(out / "gait_loop.csv", mechanics_io::loop_columns(model),
+                              mechanics_io::loop_rows(model, gait, 200), run);
                 plot_args.push_back((out / "gait_loop.csv").string());
               }
               run_field(model, grid, out, run, global);

@@ -2,7 +2,7 @@
 
 #include "undulate/io/atomic_file.hpp"
 #include "undulate/io/progress.hpp"
-#include "undulate/mechanics/report.hpp"
+#include "undulate/mechanics_io/report.hpp"
 
 namespace undulate::cli {
 
@@ -21,9 +21,9 @@ mechanics::Field run_field(const mechanics::Model& model, const mechanics::Field
       model, grid, mechanics::ConnectionOptions{}, [&progress] { progress.advance(); });
   progress.finish();
   nlohmann::json document = io::provenance(run);
-  document.update(mechanics::field_summary(model, field));
-  io::write_csv(out / "field.csv", mechanics::field_columns(model), mechanics::field_rows(field),
-                run);
+  document.update(mechanics_io::field_summary(model, field));
+  io::write_csv(out / "field.csv", mechanics_io::field_columns(model),
+                mechanics_io::field_rows(model, field), run);
   io::write_json(out / "field.json", document);
   return field;
 }
@@ -35,10 +35,10 @@ nlohmann::json run_gait(const mechanics::Model& model, const mechanics::FourierG
   mechanics::MechanicsWorkspace workspace;
   const auto result = mechanics::gait_displacement(model, gait, options, workspace);
   nlohmann::json document = io::provenance(run);
-  const nlohmann::json summary = mechanics::gait_summary(model, gait, options, result);
+  const nlohmann::json summary = mechanics_io::gait_summary(model, gait, options, result);
   document.update(summary);
-  io::write_csv(out / "gait_loop.csv", mechanics::loop_columns(model),
-                mechanics::loop_rows(gait, 200), run);
+  io::write_csv(out / "gait_loop.csv", mechanics_io::loop_columns(model),
+                mechanics_io::loop_rows(model, gait, 200), run);
   io::write_json(out / "gait.json", document);
   return summary;
 }

@@ -6,6 +6,8 @@
 #include "undulate/cli/command.hpp"
 #include "undulate/mechanics/displacement.hpp"
 #include "undulate/mechanics/field.hpp"
+#include "undulate/mechanics_io/gait_spec.hpp"
+#include "undulate/mechanics_io/model_file.hpp"
 
 namespace undulate::cli {
 

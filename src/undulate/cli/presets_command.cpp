@@ -3,7 +3,7 @@
 
 #include "undulate/cli/command.hpp"
 #include "undulate/core/error.hpp"
-#include "undulate/mechanics/model.hpp"
+#include "undulate/mechanics_io/presets.hpp"
 
 namespace undulate::cli {
 
@@ -15,7 +15,7 @@ Command presets_command() {
         CLI::App* show = app.add_subcommand("show", "print a preset as a TOML model file");
         show->add_option("NAME", *name, "preset name")->required();
         return [name, show] {
-          const auto& presets = mechanics::model_presets();
+          const auto& presets = mechanics_io::model_presets();
           if (!show->parsed()) {
             for (const auto& p : presets) std::cout << p.name << "\t" << p.description << '\n';
             return;

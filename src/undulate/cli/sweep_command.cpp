@@ -1,53 +1,23 @@
-#include <exception>
 #include <iostream>
 #include <memory>
-#include <mutex>
 
 #include "undulate/cli/command.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
-#include "undulate/io/csv_reader.hpp"
 #include "undulate/io/progress.hpp"
 #include "undulate/io/results.hpp"
-#include "undulate/mechanics/displacement.hpp"
+#include "undulate/mechanics_io/model_file.hpp"
+#include "undulate/mechanics_io/sweep.hpp"
 
 namespace undulate::cli {
-namespace {
-
-// KEY=START:STOP:COUNT → the values (COUNT ≥ 2, evenly spaced, both ends included).
-std::pair<std::string, std::vector<double>> parse_vary(const std::string& text) {
-  const std::string label = "--vary " + text;
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(label + ": expected KEY=START:STOP:COUNT");
-  const std::string key = text.substr(0, eq);
-  const std::string range = text.substr(eq + 1);
-  const auto c1 = range.find(':');
-  const auto c2 = c1 == std::string::npos ? std::string::npos : range.find(':', c1 + 1);
-  double start = 0, stop = 0, count = 0;
-  if (c2 == std::string::npos || !io::parse_double(range.substr(0, c1), start) ||
-      !io::parse_double(range.substr(c1 + 1, c2 - c1 - 1), stop) ||
-      !io::parse_double(range.substr(c2 + 1), count)) {
-    throw InputError(label + ": expected KEY=START:STOP:COUNT with numbers");
-  }
-  if (count < 2 || count > 100000 || count != std::floor(count)) {
-    throw InputError(label + ": COUNT must be a whole number from 2 to 100000");
-  }
-  std::vector<double> values;
-  for (int i = 0; i < static_cast<int>(count); ++i)
-    values.push_back(start + (stop - start) * i / (count - 1));
-  return {key, values};
-}
-
-}  // namespace
 
 Command sweep_command() {
-  return {"sweep", "gait displacement over a range of one gait or model parameter",
+  return {"sweep", "gait displacement over a grid of gait fields and model keys (resumable)",
           [](CLI::App& app, const GlobalOptions& global) {
             struct Arguments {
               ModelArguments model;
               std::string gait;
-              std::string vary;
+              std::vector<std::string> vary;
               int steps = 400;
             };
             auto args = std::make_shared<Arguments>();
@@ -55,78 +25,86 @@ Command sweep_command() {
             app.add_option("--gait", args->gait, "base gait SPEC (see `undulate gait --help`)")
                 ->required();
             app.add_option("--vary", args->vary,
-                           "KEY=START:STOP:COUNT; KEY a gait field (sigma, psi, a, angle, …) or a "
-                           "model key path (substrate.drag_ratio, body.spatial_frequency, …)")
-                ->required();
+                           "KEY=START:STOP:COUNT or KEY=v1,v2,...; KEY a gait field (sigma, psi, "
+                           "a, angle, ...) or a model key path (limbs.gamma, "
+                           "body.spatial_frequency, ...); repeat for a grid of every combination")
+                ->required()
+                ->allow_extra_args(false);
             app.add_option("--steps", args->steps, "integration steps per cycle")
                 ->check(CLI::Range(2, 1000000))
                 ->capture_default_str();
             return [args, &global] {
-              const auto [key, values] = parse_vary(args->vary);
-              const bool model_key = key.find('.') != std::string::npos;
+              mechanics_io::SweepSpec spec;
+              spec.model = args->model.model;
+              spec.overrides = args->model.overrides;
+              spec.gait = args->gait;
+              for (const auto& text : args->vary) {
+                spec.axes.push_back(mechanics_io::parse_sweep_axis(text));
+              }
+              spec.options.integration.steps = args->steps;
+              spec.options.estimate_error = false;
+
               io::RunInfo run{global.command_line, {}};
-              mechanics::load_model(args->model.model, args->model.overrides, &run.parameters);
-              run.parameters["sweep"] = {
-                  {"key", key}, {"values", values}, {"gait", args->gait}, {"steps", args->steps}};
-              mechanics::GaitOptions options;
-              options.integration.steps = args->steps;
-              options.estimate_error = false;
-              std::vector<std::vector<double>> rows(values.size());
-              // Per value, so the error reported is that of the first failing value in order.
-              std::vector<std::exception_ptr> failures(values.size());
-              io::Progress progress("sweep " + key, values.size(), !global.quiet);
-              const auto count = static_cast<int>(values.size());
-#pragma omp parallel for schedule(dynamic, 1)
-              for (int i = 0; i < count; ++i) {
-                try {
-                  const std::string value = io::format_double(values[static_cast<std::size_t>(i)]);
-                  std::vector<std::string> overrides = args->model.overrides;
-                  if (model_key) overrides.push_back(key + "=" + value);
-                  const auto model = mechanics::load_model(args->model.model, overrides);
-                  const auto gait = mechanics::parse_gait(
-                      model_key ? args->gait : mechanics::with_gait_field(args->gait, key, value));
-                  mechanics::MechanicsWorkspace workspace;
-                  const auto d = mechanics::gait_displacement(model, gait, options, workspace);
-                  const double nan = std::numeric_limits<double>::quiet_NaN();
-                  rows[static_cast<std::size_t>(i)] = {values[static_cast<std::size_t>(i)],
-                                                       d.exact.x(),
-                                                       d.exact.y(),
-                                                       d.exact.theta(),
-                                                       d.linear.x(),
-                                                       d.linear.y(),
-                                                       d.linear.theta(),
-                                                       d.stokes ? d.stokes->x() : nan,
-                                                       d.stokes ? d.stokes->y() : nan,
-                                                       d.stokes ? d.stokes->z() : nan,
-                                                       std::hypot(d.exact.x(), d.exact.y())};
-                } catch (...) {
-                  failures[static_cast<std::size_t>(i)] = std::current_exception();
-                }
-                progress.advance();
+              mechanics_io::load_model(spec.model, spec.overrides, &run.parameters);
+              nlohmann::json axes = nlohmann::json::array();
+              for (const auto& axis : spec.axes) {
+                axes.push_back({{"key", axis.key}, {"values", axis.values}});
               }
-              progress.finish();
-              for (const auto& failure : failures) {
-                if (failure) std::rethrow_exception(failure);
-              }
+              run.parameters["sweep"] = {{"axes", axes},
+                                         {"order", "the last axis varies fastest"},
+                                         {"gait", spec.gait},
+                                         {"steps", spec.options.integration.steps}};
+
               const std::filesystem::path out = args->model.out;
               io::ensure_folder(out);
-              const std::vector<io::Column> columns = {
-                  {key, "as the parameter"},         {"exact_x", "BL/cycle"},
-                  {"exact_y", "BL/cycle"},           {"exact_theta", "rad/cycle"},
-                  {"linear_x", "BL/cycle"},          {"linear_y", "BL/cycle"},
-                  {"linear_theta", "rad/cycle"},     {"stokes_x", "BL/cycle"},
-                  {"stokes_y", "BL/cycle"},          {"stokes_theta", "rad/cycle"},
-                  {"speed_bl_per_cycle", "BL/cycle"}};
-              io::write_csv(out / "sweep.csv", columns, rows, run);
-              nlohmann::json summary = io::provenance(run);
-              std::size_t best = 0;
-              for (std::size_t i = 1; i < rows.size(); ++i) {
-                if (rows[i][1] > rows[best][1]) best = i;
+              const std::filesystem::path journal = out / ".sweep-journal";
+              io::Progress progress("sweep", spec.size(), !global.quiet);
+              const auto rows = mechanics_io::run_sweep(spec, run.parameters.dump(), journal,
+                                                        [&progress] { progress.advance(); });
+              progress.finish();
+
+              const auto columns = mechanics_io::sweep_columns(spec);
+              std::vector<std::vector<std::string>> cells;
+              std::size_t best = rows.size();
+              std::size_t failed = 0;
+              const std::size_t exact_x = spec.axes.size();
+              for (std::size_t i = 0; i < rows.size(); ++i) {
+                cells.push_back(rows[i].cells);
+                if (!rows[i].ok) {
+                  ++failed;
+                  continue;
+                }
+                if (best == rows.size() ||
+                    std::stod(rows[i].cells[exact_x]) > std::stod(rows[best].cells[exact_x])) {
+                  best = i;
+                }
               }
-              summary["best_forward"] = {{key, rows[best][0]}, {"exact_x", rows[best][1]}};
+              io::write_csv_text(out / "sweep.csv", columns, cells, run);
+              nlohmann::json summary = io::provenance(run);
+              summary["points"] = rows.size();
+              summary["failed_points"] = failed;
               summary["columns"] = io::describe_columns(columns);
+              nlohmann::json best_json = nullptr;
+              if (best < rows.size()) {
+                best_json = nlohmann::json::object();
+                for (std::size_t c = 0; c < columns.size() - 1; ++c) {
+                  best_json[columns[c].name] = std::stod(rows[best].cells[c]);
+                }
+              }
+              summary["best_forward"] = best_json;
               io::write_json(out / "sweep.json", summary);
-              std::cout << summary["best_forward"].dump() << '\n';
+              std::filesystem::remove(journal);
+              std::cout << best_json.dump() << '\n';
+              if (failed > 0) {
+                for (const auto& row : rows) {
+                  if (!row.ok) {
+                    throw ComputationError(
+                        std::to_string(failed) + " of " + std::to_string(rows.size()) +
+                        " sweep points failed (see the status column of " +
+                        (out / "sweep.csv").string() + "); first: " + row.status);
+                  }
+                }
+              }
             };
           }};
 }

@@ -1,5 +1,5 @@
-add_library(undulate_mechanics body.cpp force_law.cpp rft.cpp solver.cpp model.cpp connection.cpp
-                               gait.cpp displacement.cpp field.cpp report.cpp)
+add_library(undulate_mechanics body.cpp force_law.cpp rft.cpp contact.cpp solver.cpp model.cpp
+                               connection.cpp gait.cpp displacement.cpp field.cpp)
 add_library(undulate::mechanics ALIAS undulate_mechanics)
-target_link_libraries(undulate_mechanics PUBLIC undulate::core undulate::io
+target_link_libraries(undulate_mechanics PUBLIC undulate::core
                                          PRIVATE undulate_options OpenMP::OpenMP_CXX)

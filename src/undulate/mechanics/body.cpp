@@ -1,5 +1,6 @@
 #include "undulate/mechanics/body.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -69,8 +70,9 @@ void gauss_legendre(int points, std::vector<double>& nodes, std::vector<double>&
 }
 
 Body::Body(Eigen::MatrixXd heading_map, Eigen::VectorXd segment_length, BodyFrame frame,
-           int points_per_segment)
-    : heading_map_(std::move(heading_map)),
+           int points_per_segment, std::vector<CurvatureMode> modes)
+    : modes_(std::move(modes)),
+      heading_map_(std::move(heading_map)),
       segment_length_(std::move(segment_length)),
       frame_(frame) {
   gauss_legendre(points_per_segment, node_, weight_);
@@ -86,7 +88,7 @@ Body Body::curvature_backbone(std::vector<CurvatureMode> modes, int elements, Bo
     for (int j = 0; j < m; ++j) map(k, j) = modes[static_cast<std::size_t>(j)].integral(s);
   }
   return Body(std::move(map), Eigen::VectorXd::Constant(elements, 1.0 / elements), frame,
-              points_per_element);
+              points_per_element, std::move(modes));
 }
 
 Body Body::link_chain(const std::vector<double>& lengths, const Eigen::MatrixXd& joint_basis,
@@ -99,10 +101,32 @@ Body Body::link_chain(const std::vector<double>& lengths, const Eigen::MatrixXd&
   for (int k = 0; k < n; ++k) length(k) = lengths[static_cast<std::size_t>(k)] / total;
   Eigen::MatrixXd map = Eigen::MatrixXd::Zero(n, joint_basis.cols());
   for (int k = 1; k < n; ++k) map.row(k) = map.row(k - 1) + joint_basis.row(k - 1);
-  return Body(std::move(map), std::move(length), frame, points_per_link);
+  return Body(std::move(map), std::move(length), frame, points_per_link, {});
 }
 
-void Body::evaluate(const Eigen::VectorXd& r, BodyState& state) const {
+MaterialPoint Body::material_point(double s, int link) const {
+  UNDULATE_ASSERT(s >= 0.0 && s <= 1.0 && link < segment_count(), "material point off the body");
+  MaterialPoint point;
+  double start = 0.0;
+  int k = 0;
+  if (link >= 0) {
+    for (; k < link; ++k) start += segment_length_(k);
+  } else {
+    while (k < segment_count() - 1 && s > start + segment_length_(k)) start += segment_length_(k++);
+  }
+  point.segment = k;
+  point.offset = std::clamp(s - start, 0.0, segment_length_(k));
+  point.heading_row = heading_map_.row(k);
+  if (!modes_.empty()) {
+    for (std::size_t j = 0; j < modes_.size(); ++j) {
+      point.heading_row(static_cast<Eigen::Index>(j)) = modes_[j].integral(s);
+    }
+  }
+  return point;
+}
+
+void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
+                    const std::vector<MaterialPoint>& material_points) const {
   UNDULATE_ASSERT(r.size() == shape_dim(), "shape has the wrong dimension");
   const int n = segment_count();
   const int q_count = static_cast<int>(node_.size());
@@ -112,6 +136,8 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state) const {
   state.tangent.resize(2, points);
   state.length.resize(points);
   state.position_jacobian.resize(2 * points, m);
+  state.nodes.resize(2, n + 1);
+  state.material.resize(material_points.size());
   auto& jacobian = state.position_jacobian;
   const Eigen::VectorXd heading = heading_map_ * r;
 
@@ -131,6 +157,21 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state) const {
     const double c = std::cos(heading(k));
     const double s = std::sin(heading(k));
     const double length = segment_length_(k);
+    state.nodes.col(k) = head_end;
+    for (std::size_t i = 0; i < material_points.size(); ++i) {
+      const MaterialPoint& point = material_points[i];
+      if (point.segment != k) continue;
+      MaterialFrame& frame = state.material[i];
+      frame.position = head_end - point.offset * Eigen::Vector2d(c, s);
+      frame.heading = point.heading_row.dot(r);
+      frame.heading_jacobian = point.heading_row;
+      frame.position_jacobian.resize(2, m);
+      for (int j = 0; j < m; ++j) {
+        const double d = heading_map_(k, j);
+        frame.position_jacobian(0, j) = head_jacobian(0, j) + point.offset * s * d;
+        frame.position_jacobian(1, j) = head_jacobian(1, j) - point.offset * c * d;
+      }
+    }
     for (int q = 0; q < q_count; ++q) {
       const int index = k * q_count + q;
       const double u = length * node_[static_cast<std::size_t>(q)];
@@ -177,10 +218,27 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state) const {
     }
     arc += length;
   }
+  state.nodes.col(n) = head_end;
 
   // p_b = R(−φ)(p − o); ∂p_b/∂r = R(−φ)(∂p/∂r − ∂o/∂r) − J p_b ∂φ/∂r, J the 90° rotation.
   const double c = std::cos(frame_heading);
   const double s = std::sin(frame_heading);
+  auto to_body = [&](const Eigen::Vector2d& world) {
+    const Eigen::Vector2d d = world - origin;
+    return Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  };
+  for (int k = 0; k <= n; ++k) state.nodes.col(k) = to_body(state.nodes.col(k));
+  for (MaterialFrame& frame : state.material) {
+    frame.position = to_body(frame.position);
+    frame.heading -= frame_heading;
+    frame.heading_jacobian -= frame_jacobian.row(2);
+    for (int j = 0; j < m; ++j) {
+      const double a = frame.position_jacobian(0, j) - frame_jacobian(0, j);
+      const double b = frame.position_jacobian(1, j) - frame_jacobian(1, j);
+      frame.position_jacobian(0, j) = c * a + s * b + frame.position.y() * frame_jacobian(2, j);
+      frame.position_jacobian(1, j) = -s * a + c * b - frame.position.x() * frame_jacobian(2, j);
+    }
+  }
   for (int index = 0; index < points; ++index) {
     const Eigen::Vector2d d = state.position.col(index) - origin;
     const Eigen::Vector2d p(c * d.x() + s * d.y(), -s * d.x() + c * d.y());

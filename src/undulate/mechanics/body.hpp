@@ -36,6 +36,24 @@ struct BodyFrame {
   double s = 0.5;
 };
 
+/// A material point of the body (a girdle): on segment `segment`, `offset` BL behind that segment's
+/// head end, with heading θ = heading_row · r (exact for a curvature backbone, the link's heading
+/// on a chain).
+struct MaterialPoint {
+  int segment = 0;
+  double offset = 0.0;
+  Eigen::RowVectorXd heading_row;
+};
+
+/// A material point's position and heading in the body frame at one shape, with their shape
+/// Jacobians (∂p/∂r, 2 × m; ∂θ/∂r, 1 × m).
+struct MaterialFrame {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double heading = 0.0;
+  Eigen::Matrix2Xd position_jacobian;
+  Eigen::RowVectorXd heading_jacobian;
+};
+
 /// Contact points of a body at one shape, all in the body frame. Point q stands for `length[q]`
 /// BL of body; velocities are v_q = (ξx − ξθ p_y, ξy + ξθ p_x) + (∂p_q/∂r) ṙ.
 struct BodyState {
@@ -45,6 +63,10 @@ struct BodyState {
   Eigen::VectorXd length;
   /// Rows 2q, 2q+1: ∂p_q/∂r (2 × m per point).
   Eigen::MatrixXd position_jacobian;
+  /// The segments' end points, head first (segment count + 1 columns).
+  Eigen::Matrix2Xd nodes;
+  /// The requested material points, in the order asked for.
+  std::vector<MaterialFrame> material;
 
   int size() const { return static_cast<int>(length.size()); }
 };
@@ -70,13 +92,23 @@ class Body {
   const Eigen::VectorXd& segment_lengths() const { return segment_length_; }
   const BodyFrame& frame() const { return frame_; }
 
-  /// Fills `state` with the contact points at shape r (allocates only on the first call).
-  void evaluate(const Eigen::VectorXd& r, BodyState& state) const;
+  /// The curvature basis of a backbone (empty for a link chain).
+  const std::vector<CurvatureMode>& modes() const { return modes_; }
+
+  /// The material point at arc length s ∈ [0, 1] BL from the head; on a chain, `link` (0-based)
+  /// picks the link when s lies on a joint (−1: the link containing s, the head link at a joint).
+  MaterialPoint material_point(double s, int link = -1) const;
+
+  /// Fills `state` with the contact points at shape r and the frames of `material_points`
+  /// (allocates only on the first call).
+  void evaluate(const Eigen::VectorXd& r, BodyState& state,
+                const std::vector<MaterialPoint>& material_points = {}) const;
 
  private:
   Body(Eigen::MatrixXd heading_map, Eigen::VectorXd segment_length, BodyFrame frame,
-       int points_per_segment);
+       int points_per_segment, std::vector<CurvatureMode> modes);
 
+  std::vector<CurvatureMode> modes_;
   Eigen::MatrixXd heading_map_;
   Eigen::VectorXd segment_length_;
   BodyFrame frame_;

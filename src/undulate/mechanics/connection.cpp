@@ -22,7 +22,7 @@ Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::
                      MechanicsWorkspace& workspace, const Twist* initial_guess) {
   SolverSummary summary;
   const Twist xi =
-      solve_body_velocity(model.law, workspace.state, r_dot, model.solver, summary, initial_guess);
+      solve_body_velocity(workspace.contacts, r_dot, model.solver, summary, initial_guess);
   workspace.stats.add(summary);
   if (!summary.converged) {
     std::ostringstream message;
@@ -49,12 +49,12 @@ Eigen::Vector3d connection_column(const Model& model, const Eigen::VectorXd& r, 
 
 Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& r,
                                      MechanicsWorkspace& workspace, const Eigen::Matrix3Xd* hint) {
-  if (const auto* viscous = std::get_if<ViscousLaw>(&model.law)) {
+  if (model.is_linear()) {
     SolverSummary summary;
     summary.converged = true;
     summary.reason = StopReason::linear_solve;
     workspace.stats.add(summary);
-    return viscous_connection(*viscous, workspace.state);
+    return linear_connection(workspace.contacts);
   }
   Eigen::Matrix3Xd a(3, r.size());
   for (int j = 0; j < r.size(); ++j) {
@@ -68,14 +68,16 @@ Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& 
 }  // namespace
 
 Twist body_velocity(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
-                    MechanicsWorkspace& workspace, const Twist* initial_guess) {
-  model.body.evaluate(r, workspace.state);
+                    MechanicsWorkspace& workspace, const Twist* initial_guess,
+                    std::optional<double> phase) {
+  evaluate_contacts(model, r, phase, workspace);
   return solve_at_state(model, r, r_dot, workspace, initial_guess);
 }
 
 Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
-                                  MechanicsWorkspace& workspace, const Eigen::Matrix3Xd* hint) {
-  model.body.evaluate(r, workspace.state);
+                                  MechanicsWorkspace& workspace, const Eigen::Matrix3Xd* hint,
+                                  std::optional<double> phase) {
+  evaluate_contacts(model, r, phase, workspace);
   return connection_at_state(model, r, workspace, hint);
 }
 
@@ -90,10 +92,10 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
     for (int side = 0; side < 2; ++side) {
       Eigen::VectorXd shifted = r;
       shifted(axis) += side == 0 ? h : -h;
-      if (std::holds_alternative<ViscousLaw>(model.law)) {
+      if (model.is_linear()) {
         sides[side] = local_connection(model, shifted, workspace).col(column);
       } else {
-        model.body.evaluate(shifted, workspace.state);
+        evaluate_contacts(model, shifted, std::nullopt, workspace);
         const Eigen::Vector3d hint = connection_at_r.col(column);
         sides[side] = connection_column(model, shifted, column, workspace, &hint);
       }
@@ -112,9 +114,9 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
 double linearity_error(const Model& model, const Eigen::VectorXd& r,
                        const Eigen::Matrix3Xd& connection_at_r, const ConnectionOptions& options,
                        MechanicsWorkspace& workspace) {
-  if (!is_rate_independent(model.law) || options.linearity_directions <= 0) return 0.0;
+  if (model.is_linear() || options.linearity_directions <= 0) return 0.0;
   UNDULATE_ASSERT(r.size() == 2, "the linearity diagnostic samples 2-D shape directions");
-  model.body.evaluate(r, workspace.state);
+  evaluate_contacts(model, r, std::nullopt, workspace);
   double worst = 0.0;
   for (int k = 0; k < options.linearity_directions; ++k) {
     // Directions between the axes, where superposition of the columns is actually tested.

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+
 #include <Eigen/Core>
 
 #include "undulate/mechanics/model.hpp"
@@ -15,22 +17,20 @@ struct ConnectionOptions {
   int linearity_directions = 4;
 };
 
-/// Scratch space reused across evaluations on one thread (Pinocchio-style model/data split).
-struct MechanicsWorkspace {
-  BodyState state;
-  SolverStats stats;
-};
-
-/// Body velocity ξ(r, ṙ) at shape r; ComputationError naming r and ṙ if the solve fails.
+/// Body velocity ξ(r, ṙ) at shape r (and gait phase fraction `phase`, which contact schedules
+/// need); ComputationError naming r and ṙ if the solve fails.
 Twist body_velocity(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
-                    MechanicsWorkspace& workspace, const Twist* initial_guess = nullptr);
+                    MechanicsWorkspace& workspace, const Twist* initial_guess = nullptr,
+                    std::optional<double> phase = std::nullopt);
 
 /// Local connection A(r), 3 × m, with ξ ≈ A(r) ṙ: A_j = ½[ξ(r, e_j) − ξ(r, −e_j)] (science.md §4;
 /// exact for linear laws, where A = −K⁻¹C). Note GSP writes ξ = −Aṙ: undulate's A is −A_GSP.
-/// `hint`, a nearby connection, warm-starts the nonlinear solves.
+/// `hint`, a nearby connection, warm-starts the nonlinear solves. Leaves the shape's contact
+/// state in `workspace`.
 Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
                                   MechanicsWorkspace& workspace,
-                                  const Eigen::Matrix3Xd* hint = nullptr);
+                                  const Eigen::Matrix3Xd* hint = nullptr,
+                                  std::optional<double> phase = std::nullopt);
 
 /// Height function (constraint curvature) at a 2-D shape, science.md §1:
 /// H = dA + [A₁, A₂], dA = ∂A₂/∂r₁ − ∂A₁/∂r₂, by central differences of A (not of a grid).

@@ -19,7 +19,8 @@ Pose integrate_exact(const Model& model, const FourierGait& gait,
     const double speed = r_dot.norm();
     const bool warm = previous_speed > 0.0 && speed > 0.0;
     const Twist guess = previous * (warm ? speed / previous_speed : 0.0);
-    previous = body_velocity(model, gait.shape(phi), r_dot, workspace, warm ? &guess : nullptr);
+    previous = body_velocity(model, gait.shape(phi), r_dot, workspace, warm ? &guess : nullptr,
+                             phi / kTwoPi);
     previous_speed = speed;
     return previous;
   };
@@ -30,19 +31,51 @@ Pose integrate_linear(const Model& model, const FourierGait& gait,
                       const LieIntegrationOptions& integration, MechanicsWorkspace& workspace) {
   Eigen::Matrix3Xd previous;
   auto velocity = [&](double phi) {
-    const Eigen::Matrix3Xd a =
-        local_connection(model, gait.shape(phi), workspace, previous.size() ? &previous : nullptr);
+    const Eigen::Matrix3Xd a = local_connection(
+        model, gait.shape(phi), workspace, previous.size() ? &previous : nullptr, phi / kTwoPi);
     previous = a;
     return Twist::from_vector(a * gait.velocity(phi));
   };
   return integrate_body_velocity(velocity, 0.0, kTwoPi, integration);
 }
 
+constexpr int kTipoverSamples = 1000;
+
 }  // namespace
+
+LoopContacts loop_contacts(const Model& model, const FourierGait& gait, int samples,
+                           MechanicsWorkspace& workspace) {
+  LoopContacts out;
+  for (int i = 0; i <= samples; ++i) {
+    const double phi = kTwoPi * i / samples;
+    evaluate_contacts(model, gait.shape(phi), phi / kTwoPi, workspace);
+    out.phase.push_back(phi);
+    out.contact.push_back(workspace.contact);
+    out.tipover.push_back(tips_over(model, workspace));
+  }
+  return out;
+}
+
+double tipover_fraction(const Model& model, const FourierGait& gait, int samples,
+                        MechanicsWorkspace& workspace) {
+  if (model.limbs.empty()) return 0.0;
+  int tipped = 0;
+  for (int i = 0; i < samples; ++i) {
+    const double phi = kTwoPi * i / samples;
+    evaluate_contacts(model, gait.shape(phi), phi / kTwoPi, workspace);
+    tipped += tips_over(model, workspace) ? 1 : 0;
+  }
+  return static_cast<double>(tipped) / samples;
+}
 
 Eigen::Vector3d stokes_estimate(const Model& model, const FourierGait& gait,
                                 const GaitOptions& options, MechanicsWorkspace& workspace) {
   UNDULATE_ASSERT(gait.shape_dim() == 2, "the Stokes estimate needs a 2-D shape space");
+  if (model.limbs.depends_on_phase()) {
+    throw InputError(model.name +
+                     ": the contact schedule depends on the gait's phase, so the model has no "
+                     "height function and no Stokes estimate; use a shape rule");
+  }
   std::vector<double> nodes;
   std::vector<double> weights;
   gauss_legendre(options.stokes_radial, nodes, weights);
@@ -89,10 +122,18 @@ GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
                   std::abs(wrap_angle(out.exact.theta() - half.theta()))}) /
         factor;
   }
-  out.linear = is_rate_independent(model.law)
-                   ? integrate_linear(model, gait, options.integration, workspace)
-                   : out.exact;
-  if (gait.shape_dim() == 2) out.stokes = stokes_estimate(model, gait, options, workspace);
+  out.linear =
+      model.is_linear() ? out.exact : integrate_linear(model, gait, options.integration, workspace);
+  if (gait.shape_dim() != 2) {
+    out.stokes_unavailable = "the Stokes estimate needs a 2-D shape space";
+  } else if (model.limbs.depends_on_phase()) {
+    out.stokes_unavailable =
+        "the contact schedule depends on the gait's phase: there is no height function to "
+        "integrate (only the exact and linear integrations use schedules)";
+  } else {
+    out.stokes = stokes_estimate(model, gait, options, workspace);
+  }
+  out.tipover_fraction = tipover_fraction(model, gait, kTipoverSamples, workspace);
   out.stats = workspace.stats;
   workspace.stats.merge(before);
   return out;

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -29,12 +31,31 @@ struct GaitDisplacement {
   Pose exact;
   /// The same integration with ξ = A(r)ṙ.
   Pose linear;
-  /// ∬H dr₁dr₂ over the enclosed region (2-D shapes only), components (x, y, θ).
+  /// ∬H dr₁dr₂ over the enclosed region (2-D shapes with shape-dependent contact only),
+  /// components (x, y, θ).
   std::optional<Eigen::Vector3d> stokes;
+  /// Why `stokes` is absent, when it is.
+  std::string stokes_unavailable;
+  /// Share of the cycle's phase during which the pose tips over (science.md §2.4).
+  double tipover_fraction = 0.0;
   /// Estimated error of `exact` (max over x, y, θ), from step halving.
   double exact_error_estimate = 0.0;
   SolverStats stats;
 };
+
+/// The contact state along a loop at `samples` + 1 equally spaced phases φ = 0 … 2π.
+struct LoopContacts {
+  std::vector<double> phase;
+  /// c_i per leg (Model::limbs order) at each phase.
+  std::vector<Eigen::VectorXd> contact;
+  std::vector<bool> tipover;
+};
+LoopContacts loop_contacts(const Model& model, const FourierGait& gait, int samples,
+                           MechanicsWorkspace& workspace);
+
+/// Share of the phase during which the pose tips over, sampled at `samples` equally spaced phases.
+double tipover_fraction(const Model& model, const FourierGait& gait, int samples,
+                        MechanicsWorkspace& workspace);
 
 GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
                                    const GaitOptions& options, MechanicsWorkspace& workspace);

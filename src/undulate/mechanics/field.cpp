@@ -23,6 +23,11 @@ Field compute_field(const Model& model, const FieldGrid& grid, const ConnectionO
     throw InputError(model.name + ": a field needs a 2-D shape space, the model has " +
                      std::to_string(model.body.shape_dim()) + " shape coordinates");
   }
+  if (model.limbs.depends_on_phase()) {
+    throw InputError(model.name +
+                     ": the contact schedule depends on the gait's phase, so the model has no "
+                     "field; use a shape rule (girdle-phase or half-plane)");
+  }
   UNDULATE_ASSERT(grid.points1 >= 2 && grid.points2 >= 2, "a field grid needs 2 points per axis");
   Field field;
   field.grid = grid;
@@ -41,6 +46,8 @@ Field compute_field(const Model& model, const FieldGrid& grid, const ConnectionO
       try {
         const Eigen::Matrix3Xd a = local_connection(model, point.shape, workspace);
         point.connection = a;
+        point.contact = workspace.contact;
+        point.tipover = tips_over(model, workspace);
         point.height = height_function(model, point.shape, a, options, workspace);
         point.linearity_error = linearity_error(model, point.shape, a, options, workspace);
       } catch (const ComputationError& error) {

@@ -29,6 +29,9 @@ struct FieldPoint {
   Eigen::Matrix<double, 3, 2> connection = Eigen::Matrix<double, 3, 2>::Zero();
   HeightFunction height;
   double linearity_error = 0.0;
+  /// c_i of each leg (Model::limbs order) and whether the pose tips over (science.md §2.4).
+  Eigen::VectorXd contact;
+  bool tipover = false;
 };
 
 struct Field {
@@ -42,7 +45,8 @@ struct Field {
 /// A(r), H(r) (with its dA and bracket parts) and the linearity diagnostic on every grid point, in
 /// parallel on all cores; deterministic (each point is computed independently). `on_point` is
 /// called once per finished point from any thread (progress). A failed solve throws
-/// ComputationError naming the shape (the first failing point in grid order).
+/// ComputationError naming the shape (the first failing point in grid order); InputError for a
+/// model whose contact follows the gait's phase (a schedule).
 Field compute_field(const Model& model, const FieldGrid& grid, const ConnectionOptions& options,
                     const std::function<void()>& on_point = {});
 

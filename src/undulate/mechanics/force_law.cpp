@@ -2,19 +2,20 @@
 
 namespace undulate::mechanics {
 
-bool is_rate_independent(const ForceLaw& law) {
-  return !std::holds_alternative<ViscousLaw>(law);
+std::string law_name(const ForceLaw& law) {
+  return std::visit([](const auto& l) { return std::string(l.name()); }, law);
 }
 
-std::string law_name(const ForceLaw& law) {
-  switch (law.index()) {
-    case 0:
-      return "viscous";
-    case 1:
-      return "coulomb";
-    default:
-      return "granular";
-  }
+bool is_linear(const ForceLaw& law) {
+  return std::visit([](const auto& l) { return l.is_linear(); }, law);
+}
+
+bool is_load_proportional(const ForceLaw& law) {
+  return std::visit([](const auto& l) { return l.is_load_proportional(); }, law);
+}
+
+ForceLaw isotropic(const ForceLaw& law) {
+  return std::visit([](const auto& l) { return ForceLaw(l.isotropic()); }, law);
 }
 
 ElementForce element_force(const ForceLaw& law, const Eigen::Vector2d& v, const Eigen::Vector2d& t,

@@ -27,11 +27,22 @@ inline void regularised_direction(const Eigen::Vector2d& v, double epsilon, Eige
 struct ViscousLaw {
   double drag_ratio = 2.0;
 
+  static constexpr const char* name() { return "viscous"; }
+  static constexpr bool is_linear() { return true; }
+  /// A fluid's drag is per length of body, whatever weight the body rests on it with.
+  static constexpr bool is_load_proportional() { return false; }
+  /// The same law with its tangential coefficient in every direction.
+  ViscousLaw isotropic() const { return {1.0}; }
+  /// ∂f/∂v for unit weight; the exact drag matrix (the law is linear).
+  Eigen::Matrix2d linear_drag(const Eigen::Vector2d& t) const {
+    const Eigen::Vector2d n(-t.y(), t.x());
+    return -(t * t.transpose() + drag_ratio * n * n.transpose());
+  }
+
   ElementForce evaluate(const Eigen::Vector2d& v, const Eigen::Vector2d& t, double weight,
                         double /*epsilon*/) const {
-    const Eigen::Vector2d n(-t.y(), t.x());
     ElementForce out;
-    out.jacobian = -weight * (t * t.transpose() + drag_ratio * n * n.transpose());
+    out.jacobian = weight * linear_drag(t);
     out.force = out.jacobian * v;
     return out;
   }
@@ -43,6 +54,18 @@ struct CoulombLaw {
   double mu_t = 2.0;
   double mu_f = 1.0;
   double mu_b = 1.5;
+
+  static constexpr const char* name() { return "coulomb"; }
+  static constexpr bool is_linear() { return false; }
+  static constexpr bool is_load_proportional() { return true; }
+  /// The same law with the forward coefficient μ_f in every direction.
+  CoulombLaw isotropic() const { return {mu_f, mu_f, mu_f}; }
+  /// A linear drag with the law's forward and lateral coefficients, per unit weight: the
+  /// solver's starting guess, never its answer.
+  Eigen::Matrix2d linear_drag(const Eigen::Vector2d& t) const {
+    const Eigen::Vector2d n(-t.y(), t.x());
+    return -(mu_f * t * t.transpose() + mu_t * n * n.transpose());
+  }
 
   ElementForce evaluate(const Eigen::Vector2d& v, const Eigen::Vector2d& t, double weight,
                         double epsilon) const {
@@ -65,6 +88,19 @@ struct GranularLaw {
   double c_f = 0.28;
   double gamma0 = 4.06;
 
+  static constexpr const char* name() { return "granular"; }
+  static constexpr bool is_linear() { return false; }
+  static constexpr bool is_load_proportional() { return true; }
+  /// The same law with its forward resistance C_F in every direction (C_S = 0).
+  GranularLaw isotropic() const { return {0.0, c_f, gamma0}; }
+  /// A linear drag with the law's forward (C_F) and broadside (C_S sin β₀(90°) + C_F)
+  /// resistances, per unit weight: the solver's starting guess, never its answer.
+  Eigen::Matrix2d linear_drag(const Eigen::Vector2d& t) const {
+    const Eigen::Vector2d n(-t.y(), t.x());
+    const double broadside = c_s * gamma0 / std::sqrt(1.0 + gamma0 * gamma0) + c_f;
+    return -(c_f * t * t.transpose() + broadside * n * n.transpose());
+  }
+
   ElementForce evaluate(const Eigen::Vector2d& v, const Eigen::Vector2d& t, double weight,
                         double epsilon) const {
     const Eigen::Vector2d n(-t.y(), t.x());
@@ -84,9 +120,14 @@ struct GranularLaw {
 
 using ForceLaw = std::variant<ViscousLaw, CoulombLaw, GranularLaw>;
 
-/// True for the rate-independent (nonlinear, degree-1 homogeneous) laws.
-bool is_rate_independent(const ForceLaw& law);
+/// "viscous", "coulomb" or "granular".
 std::string law_name(const ForceLaw& law);
+/// Linear in the velocity (viscous); the others are rate independent (degree-0 homogeneous in v).
+bool is_linear(const ForceLaw& law);
+/// Whether a contact's weight is its supported load (ground) rather than its length (fluid).
+bool is_load_proportional(const ForceLaw& law);
+/// The law with its anisotropy removed (a foot's default law, docs/mechanics.md "Limbs").
+ForceLaw isotropic(const ForceLaw& law);
 
 /// Evaluates any law (dispatch for tests and one-off use; the solver dispatches once per solve).
 ElementForce element_force(const ForceLaw& law, const Eigen::Vector2d& v, const Eigen::Vector2d& t,

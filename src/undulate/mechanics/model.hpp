@@ -1,11 +1,14 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "undulate/io/config.hpp"
+#include <Eigen/Core>
+
 #include "undulate/mechanics/body.hpp"
+#include "undulate/mechanics/contact.hpp"
 #include "undulate/mechanics/force_law.hpp"
 #include "undulate/mechanics/solver.hpp"
 
@@ -18,37 +21,41 @@ struct FieldWindow {
   int points = 51;
 };
 
-/// A locomotor model: a body, the substrate's force law on its contact points and solver settings.
-/// Contact weights are the points' body length (uniform load, total weight 1).
+/// A locomotor model, a pure description: a body whose trunk rests on a substrate with force law
+/// `law`, optional limbs with their own law, contact rule and weight share, and solver settings
+/// (docs/mechanics.md). Reading one from a file is the model-file layer's job (undulate/models).
 struct Model {
   std::string name;
   Body body;
+  /// The substrate's law on the trunk.
   ForceLaw law;
+  /// No legs: a limbless body, the trunk carrying all the weight.
+  Limbs limbs;
   SolverOptions solver;
   FieldWindow field;
   /// Unit of the shape coordinates: "rad" (joint angles) or "1/BL" (curvature amplitudes).
   std::string shape_unit;
+
+  /// Linear when every contact group's law is (then A = −K⁻¹C exactly).
+  bool is_linear() const;
 };
 
-/// Builds a model from a TOML document (schema in docs/model-files.md). Every error is an
-/// InputError naming the key path and line; unknown keys are errors. Records every value used,
-/// defaults included, in `document.resolved()`.
-Model read_model(io::ConfigDocument& document);
-
-/// A built-in model: `undulate presets show NAME` prints `toml`.
-struct Preset {
-  std::string name;
-  std::string description;
-  std::string toml;
+/// Scratch space reused across evaluations on one thread (Pinocchio-style model/data split).
+struct MechanicsWorkspace {
+  BodyState body;
+  /// c_i per leg at the last evaluated shape.
+  Eigen::VectorXd contact;
+  ContactState contacts;
+  SolverStats stats;
 };
-const std::vector<Preset>& model_presets();
 
-/// Opens MODEL as a file when one exists at that path, else as a preset name; InputError if
-/// neither.
-io::ConfigDocument open_model_document(const std::string& name_or_path);
+/// Evaluates the body, the legs' contact values and every contact group at shape r (and gait
+/// phase fraction `phase` ∈ [0, 1), which contact schedules need) into `workspace`.
+void evaluate_contacts(const Model& model, const Eigen::VectorXd& r, std::optional<double> phase,
+                       MechanicsWorkspace& workspace);
 
-/// Opens, applies `--set` overrides, and reads a model.
-Model load_model(const std::string& name_or_path, const std::vector<std::string>& overrides,
-                 nlohmann::json* resolved_parameters = nullptr);
+/// Whether the model tips over at the shape last evaluated into `workspace` (science.md §2.4);
+/// false for a limbless model.
+bool tips_over(const Model& model, const MechanicsWorkspace& workspace);
 
 }  // namespace undulate::mechanics

@@ -23,16 +23,14 @@ Eigen::Matrix<double, 2, 3> twist_to_point(const Eigen::Vector2d& p) {
 }
 
 template <class Law>
-void balance(const Law& law, const BodyState& state, const Eigen::Matrix2Xd& shape_part,
-             const Twist& xi, double epsilon, Eigen::Vector3d& residual,
-             Eigen::Matrix3d* jacobian) {
-  residual.setZero();
-  if (jacobian != nullptr) jacobian->setZero();
-  for (int q = 0; q < state.size(); ++q) {
-    const Eigen::Vector2d p = state.position.col(q);
-    const Eigen::Vector2d v(xi.x - xi.theta * p.y() + shape_part(0, q),
-                            xi.y + xi.theta * p.x() + shape_part(1, q));
-    const ElementForce f = law.evaluate(v, state.tangent.col(q), state.length(q), epsilon);
+void accumulate(const Law& law, const ContactGroup& group, const Eigen::Matrix2Xd& motion,
+                const Twist& xi, double epsilon, Eigen::Vector3d& residual,
+                Eigen::Matrix3d* jacobian) {
+  for (int q = 0; q < group.size(); ++q) {
+    const Eigen::Vector2d p = group.position.col(q);
+    const Eigen::Vector2d v(xi.x - xi.theta * p.y() + motion(0, q),
+                            xi.y + xi.theta * p.x() + motion(1, q));
+    const ElementForce f = law.evaluate(v, group.tangent.col(q), group.weight(q), epsilon);
     residual +=
         Eigen::Vector3d(f.force.x(), f.force.y(), p.x() * f.force.y() - p.y() * f.force.x());
     if (jacobian != nullptr) {
@@ -42,21 +40,39 @@ void balance(const Law& law, const BodyState& state, const Eigen::Matrix2Xd& sha
   }
 }
 
-// Linear viscous solve ξ = −K⁻¹ c for an arbitrary anisotropy (also the Newton initial guess).
-Twist viscous_solve(const ViscousLaw& law, const BodyState& state,
-                    const Eigen::Matrix2Xd& shape_part) {
-  Eigen::Vector3d offset;
-  Eigen::Matrix3d stiffness;
-  balance(law, state, shape_part, Twist{}, 0.0, offset, &stiffness);
-  return Twist::from_vector(-stiffness.partialPivLu().solve(offset));
+// K = ∂F/∂ξ and C = ∂F/∂ṙ of the laws' linear drags (exact for linear laws, a starting guess
+// for the others); `motion`, if given, replaces C by C ṙ.
+void linear_balance(const ContactState& contacts, const ShapeMotion* motion,
+                    Eigen::Matrix3d& stiffness, Eigen::Matrix3Xd& coupling) {
+  stiffness.setZero();
+  const auto m = contacts.groups.front().position_jacobian.cols();
+  coupling = Eigen::Matrix3Xd::Zero(3, motion != nullptr ? 1 : m);
+  for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
+    const ContactGroup& group = contacts.groups[k];
+    std::visit(
+        [&](const auto& law) {
+          for (int q = 0; q < group.size(); ++q) {
+            const auto g = twist_to_point(group.position.col(q));
+            const Eigen::Matrix<double, 3, 2> gd =
+                g.transpose() * (group.weight(q) * law.linear_drag(group.tangent.col(q)));
+            stiffness.noalias() += gd * g;
+            if (motion != nullptr) {
+              coupling.col(0).noalias() += gd * (*motion)[k].col(q);
+            } else {
+              coupling.noalias() += gd * group.position_jacobian.middleRows(2 * q, 2);
+            }
+          }
+        },
+        *group.law);
+  }
 }
 
-double anisotropy(const ForceLaw& law) {
-  if (const auto* c = std::get_if<CoulombLaw>(&law)) return c->mu_t / c->mu_f;
-  if (const auto* g = std::get_if<GranularLaw>(&law)) {
-    return (g->c_s * g->gamma0 / std::sqrt(1.0 + g->gamma0 * g->gamma0) + g->c_f) / g->c_f;
-  }
-  return std::get<ViscousLaw>(law).drag_ratio;
+// ξ = −K⁻¹ C ṙ with the laws' linear drags.
+Twist linear_solve(const ContactState& contacts, const ShapeMotion& motion) {
+  Eigen::Matrix3d stiffness;
+  Eigen::Matrix3Xd coupling;
+  linear_balance(contacts, &motion, stiffness, coupling);
+  return Twist::from_vector(-stiffness.partialPivLu().solve(coupling.col(0)));
 }
 
 }  // namespace
@@ -97,46 +113,40 @@ void SolverStats::merge(const SolverStats& other) {
   worst_residual = std::max(worst_residual, other.worst_residual);
 }
 
-nlohmann::json SolverStats::to_json() const {
-  return {{"solves", solves},
-          {"mean_iterations",
-           solves ? static_cast<double>(iterations) / static_cast<double>(solves) : 0.0},
-          {"max_iterations", max_iterations},
-          {"fallbacks", fallbacks},
-          {"failures", failures},
-          {"worst_relative_residual", worst_residual}};
-}
-
-void force_balance(const ForceLaw& law, const BodyState& state, const Eigen::Matrix2Xd& shape_part,
-                   const Twist& xi, double epsilon, Eigen::Vector3d& residual,
-                   Eigen::Matrix3d* jacobian) {
-  std::visit([&](const auto& l) { balance(l, state, shape_part, xi, epsilon, residual, jacobian); },
-             law);
-}
-
-Eigen::Matrix3Xd viscous_connection(const ViscousLaw& law, const BodyState& state) {
-  const int m = static_cast<int>(state.position_jacobian.cols());
-  Eigen::Matrix3d stiffness = Eigen::Matrix3d::Zero();
-  Eigen::Matrix3Xd coupling = Eigen::Matrix3Xd::Zero(3, m);
-  for (int q = 0; q < state.size(); ++q) {
-    const auto g = twist_to_point(state.position.col(q));
-    const Eigen::Vector2d t = state.tangent.col(q);
-    const Eigen::Vector2d n(-t.y(), t.x());
-    const Eigen::Matrix2d drag =
-        -state.length(q) * (t * t.transpose() + law.drag_ratio * n * n.transpose());
-    const Eigen::Matrix<double, 3, 2> gd = g.transpose() * drag;
-    stiffness.noalias() += gd * g;
-    for (int j = 0; j < m; ++j) {
-      coupling.col(j).noalias() += gd * Eigen::Vector2d(state.position_jacobian(2 * q, j),
-                                                        state.position_jacobian(2 * q + 1, j));
-    }
+void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_velocity,
+                  ShapeMotion& motion) {
+  motion.resize(contacts.groups.size());
+  for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
+    const ContactGroup& group = contacts.groups[k];
+    motion[k] = (group.position_jacobian * shape_velocity).reshaped(2, group.size());
   }
+}
+
+void force_balance(const ContactState& contacts, const ShapeMotion& motion, const Twist& xi,
+                   double epsilon, Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian) {
+  residual.setZero();
+  if (jacobian != nullptr) jacobian->setZero();
+  for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
+    const ContactGroup& group = contacts.groups[k];
+    std::visit(
+        [&](const auto& law) {
+          accumulate(law, group, motion[k], xi, epsilon, residual, jacobian);
+        },
+        *group.law);
+  }
+}
+
+Eigen::Matrix3Xd linear_connection(const ContactState& contacts) {
+  UNDULATE_ASSERT(contacts.is_linear(), "the exact linear connection needs linear laws");
+  Eigen::Matrix3d stiffness;
+  Eigen::Matrix3Xd coupling;
+  linear_balance(contacts, nullptr, stiffness, coupling);
   return -stiffness.partialPivLu().solve(coupling);
 }
 
-Twist solve_body_velocity(const ForceLaw& law, const BodyState& state,
-                          const Eigen::VectorXd& shape_velocity, const SolverOptions& options,
-                          SolverSummary& summary, const Twist* initial_guess) {
+Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& shape_velocity,
+                          const SolverOptions& options, SolverSummary& summary,
+                          const Twist* initial_guess) {
   summary = SolverSummary{};
   const double speed = shape_velocity.norm();
   if (speed == 0.0) {
@@ -144,30 +154,27 @@ Twist solve_body_velocity(const ForceLaw& law, const BodyState& state,
     summary.reason = StopReason::zero_shape_velocity;
     return {};
   }
-  if (const auto* viscous = std::get_if<ViscousLaw>(&law)) {
-    const Eigen::Matrix2Xd shape_part =
-        (state.position_jacobian * shape_velocity).reshaped(2, state.size());
-    const Twist xi = viscous_solve(*viscous, state, shape_part);
+  const double weight = contacts.total_weight();
+  ShapeMotion motion;
+  if (contacts.is_linear()) {
+    shape_motion(contacts, shape_velocity, motion);
+    const Twist xi = linear_solve(contacts, motion);
     Eigen::Vector3d residual;
-    force_balance(law, state, shape_part, xi, 0.0, residual, nullptr);
+    force_balance(contacts, motion, xi, 0.0, residual, nullptr);
     summary.converged = true;
     summary.reason = StopReason::linear_solve;
-    summary.residual = max_norm(residual) / (state.length.sum() * speed);
+    summary.residual = max_norm(residual) / (weight * speed);
     return xi;
   }
 
   // Rate-independent laws are homogeneous of degree 1 in ṙ: solve for the unit direction.
-  const Eigen::VectorXd direction = shape_velocity / speed;
-  const Eigen::Matrix2Xd shape_part =
-      (state.position_jacobian * direction).reshaped(2, state.size());
-  const double weight = state.length.sum();
+  shape_motion(contacts, shape_velocity / speed, motion);
   const double eps = options.regulariser;
-  Twist xi = initial_guess != nullptr
-                 ? (*initial_guess) * (1.0 / speed)
-                 : viscous_solve(ViscousLaw{anisotropy(law)}, state, shape_part);
+  Twist xi =
+      initial_guess != nullptr ? (*initial_guess) * (1.0 / speed) : linear_solve(contacts, motion);
   Eigen::Vector3d residual;
   Eigen::Matrix3d jacobian;
-  force_balance(law, state, shape_part, xi, eps, residual, &jacobian);
+  force_balance(contacts, motion, xi, eps, residual, &jacobian);
   double merit = max_norm(residual) / weight;
 
   auto finish = [&](StopReason reason) {
@@ -199,7 +206,7 @@ Twist solve_body_velocity(const ForceLaw& law, const BodyState& state,
     Eigen::Matrix3d trial_jacobian;
     for (int halving = 0; halving < 30; ++halving, alpha *= 0.5) {
       const Twist trial = xi + Twist::from_vector(alpha * step);
-      force_balance(law, state, shape_part, trial, eps, trial_residual, &trial_jacobian);
+      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian);
       if (trial_residual.norm() <= (1.0 - 1e-4 * alpha) * norm0) {
         xi = trial;
         accepted = true;
@@ -235,7 +242,7 @@ Twist solve_body_velocity(const ForceLaw& law, const BodyState& state,
       const Twist trial = xi + Twist::from_vector(-damped.ldlt().solve(gradient));
       Eigen::Vector3d trial_residual;
       Eigen::Matrix3d trial_jacobian;
-      force_balance(law, state, shape_part, trial, eps, trial_residual, &trial_jacobian);
+      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian);
       if (trial_residual.norm() < residual.norm()) {
         xi = trial;
         residual = trial_residual;

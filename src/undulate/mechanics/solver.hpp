@@ -3,11 +3,9 @@
 #include <string>
 
 #include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "undulate/core/se2.hpp"
-#include "undulate/mechanics/body.hpp"
-#include "undulate/mechanics/force_law.hpp"
+#include "undulate/mechanics/contact.hpp"
 
 namespace undulate::mechanics {
 
@@ -54,24 +52,28 @@ struct SolverStats {
 
   void add(const SolverSummary& summary);
   void merge(const SolverStats& other);
-  nlohmann::json to_json() const;
 };
 
-/// Net force and torque about the body origin, F(ξ) = Σ_q (f_q, p_q × f_q), for element velocities
-/// v_q = G_q ξ + shape_part_q, and optionally ∂F/∂ξ.
-void force_balance(const ForceLaw& law, const BodyState& state, const Eigen::Matrix2Xd& shape_part,
-                   const Twist& xi, double epsilon, Eigen::Vector3d& residual,
-                   Eigen::Matrix3d* jacobian);
+/// Velocities of the contact points due to the shape change alone, (∂p/∂r) ṙ: one 2 × n block
+/// per contact group.
+using ShapeMotion = std::vector<Eigen::Matrix2Xd>;
+void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_velocity,
+                  ShapeMotion& motion);
 
-/// Body velocity ξ(r, ṙ) with zero net force and torque (science.md §4) at the shape whose contact
-/// points are `state`. Viscous: one linear solve. Rate-independent: Newton with the analytic
-/// Jacobian and a backtracking line search, then Levenberg–Marquardt if Newton stalls. Never
-/// hides a failure: `summary.converged` is false and `summary.reason` says why.
-Twist solve_body_velocity(const ForceLaw& law, const BodyState& state,
-                          const Eigen::VectorXd& shape_velocity, const SolverOptions& options,
-                          SolverSummary& summary, const Twist* initial_guess = nullptr);
+/// Net force and torque about the body origin over every group, F(ξ) = Σ_q (f_q, p_q × f_q), for
+/// point velocities v_q = G_q ξ + motion_q, and optionally ∂F/∂ξ.
+void force_balance(const ContactState& contacts, const ShapeMotion& motion, const Twist& xi,
+                   double epsilon, Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian);
 
-/// Exact local connection of a linear (viscous) law, A = −K⁻¹C with K = ∂F/∂ξ, C = ∂F/∂ṙ.
-Eigen::Matrix3Xd viscous_connection(const ViscousLaw& law, const BodyState& state);
+/// Body velocity ξ(r, ṙ) with zero net force and torque (science.md §4) for the contact groups
+/// of one shape. Linear laws: one linear solve. Otherwise: Newton with the analytic Jacobian and
+/// a backtracking line search, then Levenberg–Marquardt if Newton stalls. Never hides a failure:
+/// `summary.converged` is false and `summary.reason` says why.
+Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& shape_velocity,
+                          const SolverOptions& options, SolverSummary& summary,
+                          const Twist* initial_guess = nullptr);
+
+/// Exact local connection of a linear model, A = −K⁻¹C with K = ∂F/∂ξ, C = ∂F/∂ṙ.
+Eigen::Matrix3Xd linear_connection(const ContactState& contacts);
 
 }  // namespace undulate::mechanics

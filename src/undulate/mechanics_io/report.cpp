@@ -1,9 +1,11 @@
-#include "undulate/mechanics/report.hpp"
+#include "undulate/mechanics_io/report.hpp"
 
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
-namespace undulate::mechanics {
+namespace undulate::mechanics_io {
+
 namespace {
 
 nlohmann::json pose_json(double x, double y, double theta) {
@@ -14,7 +16,68 @@ nlohmann::json pose_json(const Pose& g) {
   return pose_json(g.x(), g.y(), g.theta());
 }
 
+std::vector<io::Column> contact_columns(const Model& model) {
+  std::vector<io::Column> columns;
+  if (model.limbs.empty()) return columns;
+  for (const auto& leg : model.limbs.legs) columns.push_back({"contact_" + leg.name, "1"});
+  columns.push_back({"tipover", "1 (0 or 1)"});
+  return columns;
+}
+
+void append_contacts(std::vector<double>& row, const Eigen::VectorXd& contact, bool tipover) {
+  if (contact.size() == 0) return;
+  row.insert(row.end(), contact.data(), contact.data() + contact.size());
+  row.push_back(tipover ? 1.0 : 0.0);
+}
+
+nlohmann::json law_json(const mechanics::ForceLaw& law) {
+  return std::visit(
+      [](const auto& l) {
+        using Law = std::decay_t<decltype(l)>;
+        nlohmann::json out = {{"law", l.name()}};
+        if constexpr (std::is_same_v<Law, mechanics::ViscousLaw>) {
+          out["drag_ratio"] = l.drag_ratio;
+        } else if constexpr (std::is_same_v<Law, mechanics::CoulombLaw>) {
+          out.update({{"mu_t", l.mu_t}, {"mu_f", l.mu_f}, {"mu_b", l.mu_b}});
+        } else {
+          out.update({{"c_s", l.c_s}, {"c_f", l.c_f}, {"gamma0", l.gamma0}});
+        }
+        return out;
+      },
+      law);
+}
+
 }  // namespace
+
+nlohmann::json solver_stats_json(const mechanics::SolverStats& stats) {
+  return {{"solves", stats.solves},
+          {"mean_iterations",
+           stats.solves ? static_cast<double>(stats.iterations) / static_cast<double>(stats.solves)
+                        : 0.0},
+          {"max_iterations", stats.max_iterations},
+          {"fallbacks", stats.fallbacks},
+          {"failures", stats.failures},
+          {"worst_relative_residual", stats.worst_residual}};
+}
+
+nlohmann::json limbs_json(const Model& model) {
+  const mechanics::Limbs& limbs = model.limbs;
+  if (limbs.empty()) return nullptr;
+  nlohmann::json legs = nlohmann::json::array();
+  for (const auto& leg : limbs.legs) {
+    legs.push_back({{"name", leg.name},
+                    {"girdle", leg.girdle},
+                    {"side", leg.side > 0 ? "left" : "right"},
+                    {"length_bl", leg.length}});
+  }
+  return {{"legs", legs},
+          {"contact_rule", mechanics::name(limbs.rule)},
+          {"contact_width", limbs.contact_width},
+          {"gamma", limbs.weight_share},
+          {"belly_width_bl", limbs.belly_width},
+          {"foot_law", law_json(limbs.foot_law)},
+          {"trunk_law", law_json(model.law)}};
+}
 
 nlohmann::json conventions_json() {
   return {
@@ -26,7 +89,7 @@ nlohmann::json conventions_json() {
   };
 }
 
-std::vector<io::Column> field_columns(const Model& model) {
+std::vector<io::Column> connection_columns(const Model& model) {
   const std::string& r = model.shape_unit;
   const std::string a_lin = "BL/(" + r + ")";
   const std::string a_rot = "rad/(" + r + ")";
@@ -51,7 +114,13 @@ std::vector<io::Column> field_columns(const Model& model) {
           {"linearity_error", "1"}};
 }
 
-std::vector<std::vector<double>> field_rows(const Field& field) {
+std::vector<io::Column> field_columns(const Model& model) {
+  std::vector<io::Column> columns = connection_columns(model);
+  for (auto& column : contact_columns(model)) columns.push_back(std::move(column));
+  return columns;
+}
+
+std::vector<std::vector<double>> field_rows(const Model& model, const Field& field) {
   std::vector<std::vector<double>> rows;
   rows.reserve(field.points.size());
   for (const auto& p : field.points) {
@@ -61,11 +130,14 @@ std::vector<std::vector<double>> field_rows(const Field& field) {
                     h.total.x(), h.total.y(), h.total.z(), h.exterior_derivative.x(),
                     h.exterior_derivative.y(), h.exterior_derivative.z(), h.bracket.x(),
                     h.bracket.y(), p.linearity_error});
+    if (!model.limbs.empty()) append_contacts(rows.back(), p.contact, p.tipover);
   }
   return rows;
 }
 
 nlohmann::json field_summary(const Model& model, const Field& field) {
+  long tipped = 0;
+  for (const auto& point : field.points) tipped += point.tipover ? 1 : 0;
   return {
       {"model", model.name},
       {"law", law_name(model.law)},
@@ -76,12 +148,14 @@ nlohmann::json field_summary(const Model& model, const Field& field) {
         {"points", {field.grid.points1, field.grid.points2}},
         {"order", "r1 varies fastest"}}},
       {"conventions", conventions_json()},
-      {"solver", field.stats.to_json()},
+      {"solver", solver_stats_json(field.stats)},
       {"linearity",
        {{"worst_relative_error", field.worst_linearity_error},
         {"at_shape", {field.worst_linearity_shape.x(), field.worst_linearity_shape.y()}},
         {"definition", "max over sampled unit directions u of |xi(r,u) - A(r)u| / |xi(r,u)|"}}},
       {"columns", io::describe_columns(field_columns(model))},
+      {"limbs", limbs_json(model)},
+      {"tipover_points", tipped},
   };
 }
 
@@ -100,6 +174,7 @@ nlohmann::json gait_summary(const Model& model, const FourierGait& gait, const G
         pose_json(result.exact.x() - s.x(), result.exact.y() - s.y(), result.exact.theta() - s.z());
   } else {
     displacement["stokes"] = nullptr;
+    displacement["stokes_unavailable"] = result.stokes_unavailable;
   }
   const double speed = std::hypot(result.exact.x(), result.exact.y());
   nlohmann::json loop = {{"description", gait.description()},
@@ -119,6 +194,8 @@ nlohmann::json gait_summary(const Model& model, const FourierGait& gait, const G
           {"gaps", gaps},
           {"speed_bl_per_cycle", speed},
           {"forward_bl_per_cycle", result.exact.x()},
+          {"tipover_fraction", result.tipover_fraction},
+          {"limbs", limbs_json(model)},
           {"integration",
            {{"scheme", name(options.integration.scheme)},
             {"order", order(options.integration.scheme)},
@@ -129,7 +206,7 @@ nlohmann::json gait_summary(const Model& model, const FourierGait& gait, const G
            {{"radial_gauss_points", options.stokes_radial},
             {"phase_points", options.stokes_angular},
             {"derivative_step", options.connection.derivative_step}}},
-          {"solver", result.stats.to_json()}};
+          {"solver", solver_stats_json(result.stats)}};
 }
 
 std::vector<io::Column> loop_columns(const Model& model) {
@@ -137,19 +214,25 @@ std::vector<io::Column> loop_columns(const Model& model) {
   for (int i = 0; i < model.body.shape_dim(); ++i) {
     columns.push_back({"r" + std::to_string(i + 1), model.shape_unit});
   }
+  for (auto& column : contact_columns(model)) columns.push_back(std::move(column));
   return columns;
 }
 
-std::vector<std::vector<double>> loop_rows(const FourierGait& gait, int samples) {
+std::vector<std::vector<double>> loop_rows(const Model& model, const FourierGait& gait,
+                                           int samples) {
+  mechanics::MechanicsWorkspace workspace;
+  const mechanics::LoopContacts contacts =
+      mechanics::loop_contacts(model, gait, samples, workspace);
   std::vector<std::vector<double>> rows;
   for (int i = 0; i <= samples; ++i) {
-    const double phi = 2.0 * std::numbers::pi * i / samples;
-    const Eigen::VectorXd r = gait.shape(phi);
-    std::vector<double> row = {phi};
+    const auto k = static_cast<std::size_t>(i);
+    const Eigen::VectorXd r = gait.shape(contacts.phase[k]);
+    std::vector<double> row = {contacts.phase[k]};
     row.insert(row.end(), r.data(), r.data() + r.size());
+    append_contacts(row, contacts.contact[k], contacts.tipover[k]);
     rows.push_back(std::move(row));
   }
   return rows;
 }
 
-}  // namespace undulate::mechanics
+}  // namespace undulate::mechanics_io

@@ -1,11 +1,15 @@
-#include "undulate/mechanics/model.hpp"
+#include "undulate/mechanics_io/model_file.hpp"
+
+#include "undulate/mechanics_io/presets.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "undulate/core/error.hpp"
 
-namespace undulate::mechanics {
+namespace undulate::mechanics_io {
+
+using mechanics::Model;
 namespace {
 
 using ::testing::HasSubstr;
@@ -54,4 +58,4 @@ TEST(Model, OpenByPresetNameOrFileAndRecordResolvedParameters) {
 }
 
 }  // namespace
-}  // namespace undulate::mechanics
+}  // namespace undulate::mechanics_io

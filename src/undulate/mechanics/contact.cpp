@@ -1,0 +1,230 @@
+#include "undulate/mechanics/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "undulate/core/error.hpp"
+
+namespace undulate::mechanics {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Convex hull, counter-clockwise, without collinear points (Andrew's monotone chain).
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (points.size() < 3) return points;
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (const auto& p : points) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0.0) --k;
+    hull[k++] = p;
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                           const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  const double length2 = d.squaredNorm();
+  const double t = length2 > 0.0 ? std::clamp((p - a).dot(d) / length2, 0.0, 1.0) : 0.0;
+  return (a + t * d - p).norm();
+}
+
+// Whether p lies in the convex polygon `hull` (ccw), within `tolerance`.
+bool inside(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p, double tolerance) {
+  if (hull.empty()) return false;
+  if (hull.size() == 1) return (hull[0] - p).norm() <= tolerance;
+  if (hull.size() == 2) return distance_to_segment(p, hull[0], hull[1]) <= tolerance;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d& a = hull[i];
+    const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
+    if (cross(a, b, p) < -tolerance * (b - a).norm()) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+double smooth_contact(double u, double width) {
+  return 0.5 * (1.0 + std::tanh(u / width));
+}
+
+const char* name(ContactRule rule) {
+  switch (rule) {
+    case ContactRule::girdle_phase:
+      return "girdle-phase";
+    case ContactRule::half_plane:
+      return "half-plane";
+    case ContactRule::schedule:
+      return "schedule";
+  }
+  return "unknown";
+}
+
+ShapeSwitch girdle_phase_switch(const std::vector<CurvatureMode>& modes, double girdle_s,
+                                double side) {
+  if (modes.size() != 2 || modes[0].kind != CurvatureMode::Kind::sine ||
+      modes[1].kind != CurvatureMode::Kind::cosine || modes[0].parameter != modes[1].parameter) {
+    throw InputError(
+        "the girdle-phase contact rule needs a serpenoid backbone (b1 = sin 2 pi xi s, b2 = cos 2 "
+        "pi xi s)");
+  }
+  const double a = kTwoPi * modes[0].parameter * girdle_s;
+  ShapeSwitch out;
+  out.row = Eigen::RowVector2d(side * std::cos(a), -side * std::sin(a));
+  return out;
+}
+
+ShapeSwitch half_plane_switch(const std::string& leg_name, double sign) {
+  const bool counter_diagonal = leg_name == "FL" || leg_name == "HR";
+  const double s = counter_diagonal ? sign : -sign;
+  ShapeSwitch out;
+  out.row = Eigen::RowVector2d(s, -s);
+  return out;
+}
+
+void contact_values(const Limbs& limbs, const Eigen::VectorXd& r, std::optional<double> phase,
+                    Eigen::VectorXd& values) {
+  values.resize(static_cast<Eigen::Index>(limbs.legs.size()));
+  for (std::size_t i = 0; i < limbs.legs.size(); ++i) {
+    const Leg& leg = limbs.legs[i];
+    const auto index = static_cast<Eigen::Index>(i);
+    if (const auto* shape = std::get_if<ShapeSwitch>(&leg.contact)) {
+      values(index) = smooth_contact(shape->row.dot(r), limbs.contact_width);
+      continue;
+    }
+    if (!phase) {
+      throw InputError(
+          "the contact schedule depends on the gait's phase, not on the shape: fields, the "
+          "linear connection and the Stokes estimate need a shape rule (girdle-phase or "
+          "half-plane)");
+    }
+    const auto& schedule = std::get<PhaseSchedule>(leg.contact);
+    // u > 0 on the stance arc, scaled so that u is the distance to the nearest switch, in cycles.
+    const double half = 0.5 * schedule.duty;
+    const double u =
+        (std::cos(kTwoPi * (*phase - schedule.touchdown - half)) - std::cos(kTwoPi * half)) /
+        (kTwoPi * std::sin(kTwoPi * half));
+    values(index) = smooth_contact(u, limbs.contact_width);
+  }
+}
+
+LoadShare load_share(const Limbs& limbs, const Eigen::VectorXd& contact) {
+  LoadShare share;
+  share.feet = Eigen::VectorXd::Zero(contact.size());
+  const double total = contact.sum();
+  if (total <= 0.0) return share;
+  const double feet = limbs.weight_share * std::min(1.0, total);
+  share.feet = contact * (feet / total);
+  share.trunk = 1.0 - feet;
+  return share;
+}
+
+double ContactState::total_weight() const {
+  double total = 0.0;
+  for (const auto& group : groups) total += group.weight.sum();
+  return total;
+}
+
+bool ContactState::is_linear() const {
+  return std::all_of(groups.begin(), groups.end(),
+                     [](const ContactGroup& group) { return mechanics::is_linear(*group.law); });
+}
+
+ContactState single_group(const ForceLaw& law, const BodyState& body) {
+  ContactState contacts;
+  assemble_contacts(law, Limbs{}, body, LoadShare{}, contacts);
+  return contacts;
+}
+
+void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const BodyState& body,
+                       const LoadShare& share, ContactState& contacts) {
+  const std::size_t count = limbs.empty() ? 1 : 2;
+  contacts.groups.resize(count);
+  ContactGroup& trunk = contacts.groups[0];
+  trunk.law = &trunk_law;
+  trunk.position = body.position;
+  trunk.tangent = body.tangent;
+  trunk.weight = body.length * (is_load_proportional(trunk_law) ? share.trunk : 1.0);
+  trunk.position_jacobian = body.position_jacobian;
+  if (count == 1) return;
+
+  UNDULATE_ASSERT(body.material.size() == limbs.girdles.size(), "one frame per girdle");
+  ContactGroup& feet = contacts.groups[1];
+  const auto legs = static_cast<int>(limbs.legs.size());
+  const auto m = body.position_jacobian.cols();
+  feet.law = &limbs.foot_law;
+  feet.position.resize(2, legs);
+  feet.tangent.resize(2, legs);
+  feet.position_jacobian.resize(2 * legs, m);
+  feet.weight = share.feet;
+  for (int i = 0; i < legs; ++i) {
+    const Leg& leg = limbs.legs[static_cast<std::size_t>(i)];
+    const MaterialFrame& girdle = body.material[static_cast<std::size_t>(leg.girdle)];
+    const Eigen::Vector2d t(std::cos(girdle.heading), std::sin(girdle.heading));
+    const Eigen::Vector2d n(-t.y(), t.x());
+    const double reach = leg.side * leg.length;
+    feet.position.col(i) = girdle.position + reach * n;
+    feet.tangent.col(i) = t;
+    // ∂n/∂θ = −t: bending the girdle sweeps the foot.
+    feet.position_jacobian.middleRows(2 * i, 2) =
+        girdle.position_jacobian - reach * t * girdle.heading_jacobian;
+  }
+}
+
+bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd& feet,
+               const Eigen::VectorXd& contact) {
+  std::vector<Eigen::Vector2d> stance;
+  for (Eigen::Index i = 0; i < contact.size(); ++i) {
+    if (contact(i) >= 0.5) stance.emplace_back(feet.col(i));
+  }
+  const double gamma = stance.empty() ? 0.0 : limbs.weight_share;
+
+  // The footprint: each segment's rectangle of width b about the midline; the centre of mass of
+  // the uniform midline.
+  const int segments = static_cast<int>(body.nodes.cols()) - 1;
+  const int per_segment = body.size() / segments;
+  const double half_width = 0.5 * limbs.belly_width;
+  std::vector<Eigen::Vector2d> footprint;
+  footprint.reserve(static_cast<std::size_t>(4 * segments));
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double length = 0.0;
+  for (int k = 0; k < segments; ++k) {
+    const Eigen::Vector2d t = body.tangent.col(k * per_segment);
+    const Eigen::Vector2d n(-t.y(), t.x());
+    const double l = (body.nodes.col(k + 1) - body.nodes.col(k)).norm();
+    centre += 0.5 * l * (body.nodes.col(k) + body.nodes.col(k + 1));
+    length += l;
+    for (int end = 0; end < 2; ++end) {
+      footprint.emplace_back(body.nodes.col(k + end) + half_width * n);
+      footprint.emplace_back(body.nodes.col(k + end) - half_width * n);
+    }
+  }
+  centre /= length;
+
+  const std::vector<Eigen::Vector2d> belly = convex_hull(std::move(footprint));
+  std::vector<Eigen::Vector2d> sums;
+  if (stance.empty()) {
+    sums = belly;
+  } else {
+    for (const auto& foot : convex_hull(stance)) {
+      for (const auto& b : belly) sums.emplace_back(gamma * foot + (1.0 - gamma) * b);
+    }
+  }
+  return !inside(convex_hull(std::move(sums)), centre, 1e-12);
+}
+
+}  // namespace undulate::mechanics

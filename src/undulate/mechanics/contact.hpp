@@ -1,0 +1,130 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "undulate/mechanics/body.hpp"
+#include "undulate/mechanics/force_law.hpp"
+
+namespace undulate::mechanics {
+
+/// The smoothed contact switch c = ½(1 + tanh(u / width)) ∈ [0, 1] (science.md §2.3).
+double smooth_contact(double u, double width);
+
+/// A leg whose contact is a rule on the shape: down where u = row · r > 0 (girdle-phase and
+/// half-plane rules; docs/mechanics.md "Limbs").
+struct ShapeSwitch {
+  Eigen::RowVectorXd row;
+};
+
+/// A leg whose contact follows the gait's phase τ = φ/2π: down from `touchdown` for `duty` of a
+/// cycle (both fractions of a cycle), smoothed on the circle.
+struct PhaseSchedule {
+  double touchdown = 0.0;
+  double duty = 0.5;
+};
+
+using ContactFunction = std::variant<ShapeSwitch, PhaseSchedule>;
+
+/// A leg (science.md §2.3): a foot rigid with its girdle, `length` BL along `side` × the girdle's
+/// left normal (side +1 left, −1 right).
+struct Leg {
+  /// "FL", "FR", "HL" or "HR".
+  std::string name;
+  /// Index into Limbs::girdles (a girdle carries a left and a right leg).
+  int girdle = 0;
+  double side = 1.0;
+  double length = 0.17;
+  ContactFunction contact;
+};
+
+enum class ContactRule { girdle_phase, half_plane, schedule };
+const char* name(ContactRule rule);
+
+/// The limbs of a model and the share of the weight they carry (science.md §2.3–2.4).
+struct Limbs {
+  /// The girdles' material points (fore, hind): what each evaluation asks the body for.
+  std::vector<MaterialPoint> girdles;
+  std::vector<Leg> legs;
+  ContactRule rule = ContactRule::girdle_phase;
+  /// Smoothing width of the contact switch, in u's units: the shape unit for shape rules, a
+  /// fraction of a cycle for schedules.
+  double contact_width = 0.5;
+  /// γ, the share of the weight the stance feet carry; the trunk carries the rest.
+  double weight_share = 0.0;
+  ForceLaw foot_law = CoulombLaw{1.0, 1.0, 1.0};
+  /// Width b of the belly's footprint for the tip-over test (BL).
+  double belly_width = 0.1;
+
+  bool empty() const { return legs.empty(); }
+  /// True for schedules: contact then needs the gait's phase, not only the shape.
+  bool depends_on_phase() const { return rule == ContactRule::schedule; }
+};
+
+/// The girdle-phase rule's switch for a leg at `girdle_s` on a serpenoid backbone
+/// (b₁ = sin 2πξs, b₂ = cos 2πξs): the left foot is down where
+/// u = cos(2πξs_g) w₁ − sin(2πξs_g) w₂ > 0, the right foot where u < 0 (science.md §2.3).
+/// InputError unless the basis is such a pair.
+ShapeSwitch girdle_phase_switch(const std::vector<CurvatureMode>& modes, double girdle_s,
+                                double side);
+
+/// The half-plane rule's switch (robot, science.md §2.3): FL and HR down where
+/// sign·(r₁ − r₂) > 0, FR and HL where it is < 0.
+ShapeSwitch half_plane_switch(const std::string& leg_name, double sign);
+
+/// c_i for every leg at shape r and gait phase fraction `phase` (needed by schedules;
+/// InputError without it).
+void contact_values(const Limbs& limbs, const Eigen::VectorXd& r, std::optional<double> phase,
+                    Eigen::VectorXd& values);
+
+/// How the weight (total 1) is shared at one contact state: the feet carry
+/// γ_eff = γ·min(1, Σc), split by c_i; the trunk carries 1 − γ_eff, uniformly along its length.
+struct LoadShare {
+  Eigen::VectorXd feet;
+  double trunk = 1.0;
+};
+LoadShare load_share(const Limbs& limbs, const Eigen::VectorXd& contact);
+
+/// Contact points that share one force law, at one shape, in the body frame. Point q carries
+/// `weight[q]` (its length for per-length laws, its load for load-proportional ones).
+struct ContactGroup {
+  const ForceLaw* law = nullptr;
+  Eigen::Matrix2Xd position;
+  Eigen::Matrix2Xd tangent;
+  Eigen::VectorXd weight;
+  /// Rows 2q, 2q+1: ∂p_q/∂r.
+  Eigen::MatrixXd position_jacobian;
+
+  int size() const { return static_cast<int>(weight.size()); }
+};
+
+/// Every contact group of a model at one shape: the solver's input.
+struct ContactState {
+  std::vector<ContactGroup> groups;
+
+  double total_weight() const;
+  /// True when every group's law is linear.
+  bool is_linear() const;
+};
+
+/// One group: the body's points under `law`, each weighing its length (a limbless model).
+ContactState single_group(const ForceLaw& law, const BodyState& body);
+
+/// Fills `contacts` with the trunk group (weights from `share` and the law's kind) and, when
+/// there are legs, the feet group (one point per leg at its foot). `body` must hold the frames of
+/// `limbs.girdles`.
+void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const BodyState& body,
+                       const LoadShare& share, ContactState& contacts);
+
+/// Tip-over (science.md §2.4): true when no loads ≥ 0 on the stance feet (c ≥ ½) summing to γ,
+/// together with 1 − γ anywhere on the belly's footprint (the midline strip of width b), put the
+/// centre of pressure on the centre of mass. Exact: the test is whether the centre of mass lies
+/// in γ·hull(stance feet) ⊕ (1 − γ)·hull(footprint). Without stance feet the belly carries all.
+bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd& feet,
+               const Eigen::VectorXd& contact);
+
+}  // namespace undulate::mechanics

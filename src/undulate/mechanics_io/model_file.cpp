@@ -1,0 +1,275 @@
+#include "undulate/mechanics_io/model_file.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "undulate/core/error.hpp"
+#include "undulate/mechanics_io/presets.hpp"
+
+namespace undulate::mechanics_io {
+namespace {
+
+using io::Bounds;
+using io::ConfigTable;
+using namespace mechanics;
+
+BodyFrame read_frame(const ConfigTable& body, bool chain, const Eigen::VectorXd& link_lengths) {
+  const int links = static_cast<int>(link_lengths.size());
+  const std::string fallback = chain && links % 2 == 1 ? "link-centre" : "com-mean";
+  const std::string kind =
+      body.string("frame", fallback,
+                  chain ? std::vector<std::string>{"com-mean", "material-point", "link-centre"}
+                        : std::vector<std::string>{"com-mean", "material-point"});
+  // Both are read whatever the frame, so switching frames with --set needs no other edit.
+  const double s = body.number("frame_s", 0.5, Bounds::closed(0.0, 1.0));
+  const int link = chain ? body.integer("frame_link", (links + 1) / 2, 1, links) : 0;
+  BodyFrame frame;
+  if (kind == "com-mean") return frame;
+  frame.kind = BodyFrame::Kind::material_point;
+  if (kind == "material-point") {
+    frame.s = s;
+    return frame;
+  }
+  double start = 0.0;
+  for (int k = 0; k < link - 1; ++k) start += link_lengths(k);
+  frame.s = start + 0.5 * link_lengths(link - 1);
+  return frame;
+}
+
+Body read_backbone(const ConfigTable& body, std::string& unit) {
+  unit = "1/BL";
+  const int elements = body.integer("elements", 64, 2, 100000);
+  const int points = body.integer("points_per_element", 1, 1, 16);
+  std::vector<CurvatureMode> modes;
+  if (body.has("modes")) {
+    for (const auto& mode : body.tables("modes")) {
+      const std::string kind = mode.string("kind", "sin", {"sin", "cos", "power"});
+      if (kind == "power") {
+        modes.push_back(
+            {CurvatureMode::Kind::power, mode.number("power", 0.0, Bounds::non_negative())});
+      } else {
+        modes.push_back({kind == "sin" ? CurvatureMode::Kind::sine : CurvatureMode::Kind::cosine,
+                         mode.number("frequency", 1.0, Bounds::positive())});
+      }
+      mode.finish();
+    }
+    if (modes.empty()) body.fail("modes", "the curvature basis is empty");
+  } else {
+    modes = serpenoid_modes(body.number("spatial_frequency", 1.0, Bounds::positive()));
+  }
+  const BodyFrame frame = read_frame(body, false, Eigen::VectorXd());
+  return Body::curvature_backbone(std::move(modes), elements, frame, points);
+}
+
+Body read_chain(const ConfigTable& body, std::string& unit) {
+  unit = "rad";
+  const int links = body.integer("links", 3, 2, 10000);
+  std::vector<double> lengths = body.numbers(
+      "lengths", std::vector<double>(static_cast<std::size_t>(links), 1.0), Bounds::positive());
+  if (static_cast<int>(lengths.size()) != links) {
+    body.fail("lengths", "has " + std::to_string(lengths.size()) + " entries for " +
+                             std::to_string(links) + " links");
+  }
+  Eigen::MatrixXd basis = Eigen::MatrixXd::Identity(links - 1, links - 1);
+  if (body.has("joint_basis")) {
+    const auto rows = body.matrix("joint_basis");
+    if (static_cast<int>(rows.size()) != links - 1 || rows.front().empty()) {
+      body.fail("joint_basis", "needs one row per joint (" + std::to_string(links - 1) + ")");
+    }
+    basis.resize(links - 1, static_cast<int>(rows.front().size()));
+    for (int i = 0; i < basis.rows(); ++i) {
+      for (int j = 0; j < basis.cols(); ++j) {
+        basis(i, j) = rows[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      }
+    }
+  }
+  Eigen::VectorXd normalised(links);
+  double total = 0.0;
+  for (double l : lengths) total += l;
+  for (int k = 0; k < links; ++k) normalised(k) = lengths[static_cast<std::size_t>(k)] / total;
+  const int points = body.integer("points_per_link", 2, 1, 64);
+  const BodyFrame frame = read_frame(body, true, normalised);
+  return Body::link_chain(lengths, basis, frame, points);
+}
+
+ForceLaw read_law(const ConfigTable& substrate, const std::string& law) {
+  if (law == "viscous") return ViscousLaw{substrate.number("drag_ratio", 2.0, Bounds::positive())};
+  if (law == "coulomb") {
+    return CoulombLaw{substrate.number("mu_t", 2.0, Bounds::positive()),
+                      substrate.number("mu_f", 1.0, Bounds::positive()),
+                      substrate.number("mu_b", 1.5, Bounds::positive())};
+  }
+  return GranularLaw{substrate.number("c_s", 0.51, Bounds::non_negative()),
+                     substrate.number("c_f", 0.28, Bounds::positive()),
+                     substrate.number("gamma0", 4.06, Bounds::non_negative())};
+}
+
+ForceLaw read_law(const ConfigTable& substrate) {
+  return read_law(substrate,
+                  substrate.string("law", "viscous", {"viscous", "coulomb", "granular"}));
+}
+
+// A girdle: on a backbone at arc length KEY_s; on a chain on link KEY_link (1-based) at
+// `girdle_position` of its length from the link's head end.
+MaterialPoint read_girdle(const ConfigTable& limbs, const Body& body, bool chain,
+                          const std::string& which, double default_s, double& s) {
+  if (!chain) {
+    s = limbs.number(which + "_s", default_s, Bounds::closed(0.0, 1.0));
+    return body.material_point(s);
+  }
+  const int links = body.segment_count();
+  const int link = limbs.integer(which + "_link", default_s == 0.0 ? 1 : links, 1, links) - 1;
+  const double position = limbs.number("girdle_position", 0.5, Bounds::closed(0.0, 1.0));
+  double start = 0.0;
+  for (int k = 0; k < link; ++k) start += body.segment_lengths()(k);
+  s = start + position * body.segment_lengths()(link);
+  return body.material_point(s, link);
+}
+
+// Touchdown phases of a schedule: FL at `fore_touchdown`, the hind leg on the same side
+// `limb_phase` of a cycle earlier (it leads), the right legs half a cycle after the left; each
+// can be given directly.
+double read_touchdown(const ConfigTable& schedule, const std::string& leg) {
+  const double fore = schedule.number("fore_touchdown", 0.0, Bounds::closed(0.0, 1.0));
+  const double lead = schedule.number("limb_phase", 0.25, Bounds::closed(0.0, 1.0));
+  double fallback = leg[0] == 'F' ? fore : fore - lead;
+  if (leg[1] == 'R') fallback += 0.5;
+  fallback -= std::floor(fallback);
+  return schedule.number(leg, fallback, Bounds::closed(0.0, 1.0));
+}
+
+Limbs read_limbs(const ConfigTable& limbs_table, const Body& body, bool chain,
+                 const ForceLaw& substrate_law) {
+  Limbs limbs;
+  const std::string girdles = limbs_table.string("girdles", "both", {"both", "fore", "hind"});
+  const std::string rule = limbs_table.string("contact", chain ? "half-plane" : "girdle-phase",
+                                              {"girdle-phase", "half-plane", "schedule"});
+  limbs.rule = rule == "girdle-phase" ? ContactRule::girdle_phase
+               : rule == "half-plane" ? ContactRule::half_plane
+                                      : ContactRule::schedule;
+  const double default_width = limbs.rule == ContactRule::girdle_phase ? 0.5
+                               : limbs.rule == ContactRule::half_plane ? 0.1
+                                                                       : 0.02;
+  limbs.contact_width = limbs_table.number("contact_width", default_width, Bounds::positive());
+  limbs.weight_share = limbs_table.number("gamma", 0.17, Bounds::closed(0.0, 1.0));
+  limbs.belly_width = limbs_table.number("belly_width", 0.1, Bounds::non_negative());
+  const double length = limbs_table.number("length", 0.17, Bounds::non_negative());
+  const double sign = limbs.rule == ContactRule::half_plane
+                          ? limbs_table.number("half_plane_sign", 1.0, Bounds::closed(-1.0, 1.0))
+                          : 1.0;
+  if (sign == 0.0) limbs_table.fail("half_plane_sign", "must be +1 or -1");
+
+  const ConfigTable schedule = limbs_table.table("schedule");
+  const double duty = limbs.rule == ContactRule::schedule
+                          ? schedule.number("duty_factor", 0.5, Bounds{0.0, 1.0, true, true})
+                          : 0.5;
+
+  const ConfigTable foot = limbs_table.table("foot");
+  const std::string foot_law =
+      foot.string("law", "isotropic", {"isotropic", "viscous", "coulomb", "granular"});
+  limbs.foot_law = foot_law == "isotropic" ? isotropic(substrate_law) : read_law(foot, foot_law);
+  foot.finish();
+
+  for (const std::string which : {"fore", "hind"}) {
+    if (girdles != "both" && girdles != which) continue;
+    const auto girdle = static_cast<int>(limbs.girdles.size());
+    double s = 0.0;
+    limbs.girdles.push_back(
+        read_girdle(limbs_table, body, chain, which, which == "fore" ? 0.0 : 1.0, s));
+    for (const double side : {1.0, -1.0}) {
+      Leg leg;
+      leg.name = std::string(1, static_cast<char>(std::toupper(which[0]))) + (side > 0 ? "L" : "R");
+      leg.girdle = girdle;
+      leg.side = side;
+      leg.length = length;
+      if (limbs.rule == ContactRule::schedule) {
+        leg.contact = PhaseSchedule{read_touchdown(schedule, leg.name), duty};
+      } else if (limbs.rule == ContactRule::half_plane) {
+        leg.contact = half_plane_switch(leg.name, sign);
+      } else {
+        try {
+          leg.contact = girdle_phase_switch(body.modes(), s, side);
+        } catch (const InputError& error) {
+          limbs_table.fail("contact", error.what());
+        }
+      }
+      limbs.legs.push_back(std::move(leg));
+    }
+  }
+  schedule.finish();
+  return limbs;
+}
+
+std::array<double, 2> read_range(const ConfigTable& table, std::string_view key,
+                                 std::array<double, 2> fallback) {
+  const auto values = table.numbers(key, {fallback[0], fallback[1]});
+  if (values.size() != 2 || !(values[0] < values[1])) {
+    table.fail(key, "expected [lower, upper] with lower < upper");
+  }
+  return {values[0], values[1]};
+}
+
+}  // namespace
+
+Model read_model(io::ConfigDocument& document) {
+  const ConfigTable root = ConfigTable::root(document);
+  const std::string name = root.string("name", document.source(), {});
+  const ConfigTable body_table = root.table("body");
+  const std::string kind = body_table.string("kind", "backbone", {"backbone", "chain"});
+  std::string unit;
+  Body body = kind == "chain" ? read_chain(body_table, unit) : read_backbone(body_table, unit);
+  body_table.finish();
+
+  const ConfigTable substrate = root.table("substrate");
+  ForceLaw law = read_law(substrate);
+  substrate.finish();
+
+  Limbs limbs;
+  if (root.has("limbs")) {
+    const ConfigTable limbs_table = root.table("limbs");
+    limbs = read_limbs(limbs_table, body, kind == "chain", law);
+    limbs_table.finish();
+  }
+
+  const ConfigTable solver_table = root.table("solver");
+  SolverOptions solver;
+  solver.tolerance = solver_table.number("tolerance", solver.tolerance, Bounds::positive());
+  solver.max_iterations = solver_table.integer("max_iterations", solver.max_iterations, 1, 100000);
+  solver.regulariser = solver_table.number("regulariser", solver.regulariser, Bounds::positive());
+  solver_table.finish();
+
+  const ConfigTable field_table = root.table("field");
+  FieldWindow field;
+  field.r1 = read_range(field_table, "r1", field.r1);
+  field.r2 = read_range(field_table, "r2", field.r2);
+  field.points = field_table.integer("points", field.points, 2, 100000);
+  field_table.finish();
+  root.finish();
+  return Model{name, std::move(body), law, std::move(limbs), solver, field, unit};
+}
+
+io::ConfigDocument open_model_document(const std::string& name_or_path) {
+  if (std::filesystem::is_regular_file(name_or_path)) {
+    return io::ConfigDocument::from_file(name_or_path);
+  }
+  for (const auto& preset : model_presets()) {
+    if (preset.name == name_or_path) {
+      return io::ConfigDocument::parse(preset.toml, "preset " + preset.name);
+    }
+  }
+  std::string names;
+  for (const auto& preset : model_presets()) names += (names.empty() ? "" : ", ") + preset.name;
+  throw InputError(name_or_path + ": no such model file or preset (presets: " + names + ")");
+}
+
+Model load_model(const std::string& name_or_path, const std::vector<std::string>& overrides,
+                 nlohmann::json* resolved_parameters) {
+  io::ConfigDocument document = open_model_document(name_or_path);
+  for (const auto& assignment : overrides) document.set(assignment);
+  Model model = read_model(document);
+  if (resolved_parameters != nullptr) *resolved_parameters = document.resolved();
+  return model;
+}
+
+}  // namespace undulate::mechanics_io

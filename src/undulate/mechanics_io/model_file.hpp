@@ -1,0 +1,28 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "undulate/io/config.hpp"
+#include "undulate/mechanics/model.hpp"
+
+/// Model files: the TOML schema of docs/model-files.md read into a mechanics::Model.
+namespace undulate::mechanics_io {
+
+/// Builds a model from a TOML document. Every error is an InputError naming the key path and
+/// line; unknown keys are errors. Records every value used, defaults included, in
+/// `document.resolved()`.
+mechanics::Model read_model(io::ConfigDocument& document);
+
+/// Opens MODEL as a file when one exists at that path, else as a preset name; InputError if
+/// neither.
+io::ConfigDocument open_model_document(const std::string& name_or_path);
+
+/// Opens, applies `--set` overrides, and reads a model.
+mechanics::Model load_model(const std::string& name_or_path,
+                            const std::vector<std::string>& overrides,
+                            nlohmann::json* resolved_parameters = nullptr);
+
+}  // namespace undulate::mechanics_io

@@ -1,0 +1,105 @@
+#include "undulate/mechanics_io/presets.hpp"
+
+#include "undulate/io/results.hpp"
+
+namespace undulate::mechanics_io {
+namespace {
+
+const char* kPurcell =
+    R"(# Purcell's three-link swimmer in a viscous fluid (docs/mechanics.md, Validation): equal links of 1/3 BL,
+# drag ratio k = 2, body frame at the middle link. Shape r = (α₁, α₂), joint angles in rad.
+name = "purcell-viscous"
+
+[body]
+kind = "chain"
+links = 3
+lengths = [1.0, 1.0, 1.0]
+points_per_link = 2
+frame = "link-centre"
+frame_link = 2
+
+[substrate]
+law = "viscous"
+drag_ratio = 2.0
+
+[field]
+r1 = [-2.0, 2.0]
+r2 = [-2.0, 2.0]
+points = 51
+)";
+
+std::string serpenoid(const std::string& name, const std::string& law_block) {
+  return "# Continuous serpenoid body, kappa(s) = w1 sin(2 pi xi s) + w2 cos(2 pi xi s) (paper eq. "
+         "1),\n"
+         "# xi = 1 wave per BL, 64 elements, body frame com-mean. Shape r = (w1, w2) in 1/BL.\n"
+         "# Force laws and their coefficients: docs/mechanics.md \"Force laws\".\n"
+         "name = \"" +
+         name +
+         "\"\n\n"
+         "[body]\nkind = \"backbone\"\nelements = 64\nspatial_frequency = 1.0\nframe = "
+         "\"com-mean\"\n\n"
+         "[substrate]\n" +
+         law_block + "\n[field]\nr1 = [-8.0, 8.0]\nr2 = [-8.0, 8.0]\npoints = 51\n";
+}
+
+// The paper's short-limbed lizard (Fig. 4c; docs/mechanics.md "Limbs"): the serpenoid-granular
+// body with xi = 0.65, legs at both girdles, girdle-phase contact. `girdles` and `length` vary.
+std::string lizard(const std::string& name, const std::string& summary, const std::string& girdles,
+                   double length) {
+  const std::string l = io::format_double(length);
+  return "# " + summary +
+         "\n"
+         "# B. kadwa / B. taylori (paper Fig. 4c): xi = 0.65 waves per BL (lambda = 1.5 BL, paper\n"
+         "# Fig. 3b), lateral limb length l = " +
+         l +
+         " BL, limbs carrying gamma = 0.17 of the weight (the\n"
+         "# paper's 17 % limb share), granular substrate, girdle-phase contact (a foot is down\n"
+         "# for the half cycle after its girdle is maximally convex toward it). Shape r = (w1, "
+         "w2)\n"
+         "# in 1/BL; clockwise loops are head-to-tail waves. See docs/mechanics.md \"Limbs\".\n"
+         "name = \"" +
+         name +
+         "\"\n\n"
+         "[body]\nkind = \"backbone\"\nelements = 64\nspatial_frequency = 0.65\nframe = "
+         "\"com-mean\"\n\n"
+         "[substrate]\nlaw = \"granular\"\nc_s = 0.51\nc_f = 0.28\ngamma0 = 4.06\n\n"
+         "[limbs]\ngirdles = \"" +
+         girdles + "\"\ngamma = 0.17\nlength = " + l +
+         "\ncontact = \"girdle-phase\"\ncontact_width = 0.5\nbelly_width = 0.1\n\n"
+         "[limbs.foot]\nlaw = \"isotropic\"\n\n"
+         "[field]\nr1 = [-8.0, 8.0]\nr2 = [-8.0, 8.0]\npoints = 51\n";
+}
+
+}  // namespace
+
+const std::vector<Preset>& model_presets() {
+  static const std::vector<Preset> presets = {
+      {"purcell-viscous",
+       "three-link Purcell swimmer, viscous drag k = 2 (docs/mechanics.md, Validation)", kPurcell},
+      {"serpenoid-viscous", "serpenoid body (xi = 1, 64 elements), viscous drag k = 2",
+       serpenoid("serpenoid-viscous", "law = \"viscous\"\ndrag_ratio = 2.0\n")},
+      {"serpenoid-coulomb",
+       "serpenoid body, anisotropic Coulomb friction (mu_t 2, mu_f 1, mu_b 1.5)",
+       serpenoid("serpenoid-coulomb", "law = \"coulomb\"\nmu_t = 2.0\nmu_f = 1.0\nmu_b = 1.5\n")},
+      {"serpenoid-granular",
+       "serpenoid body, granular resistive force (C_S 0.51, C_F 0.28, gamma0 4.06)",
+       serpenoid("serpenoid-granular",
+                 "law = \"granular\"\nc_s = 0.51\nc_f = 0.28\ngamma0 = 4.06\n")},
+      {"lizard-kadwa",
+       "short-limbed lizard: serpenoid-granular body, xi 0.65, four legs l 0.17, gamma 0.17",
+       lizard("lizard-kadwa", "Short-limbed, elongate lizard with four legs.", "both", 0.17)},
+      {"lizard-fore-only", "lizard-kadwa with the fore legs only",
+       lizard("lizard-fore-only",
+              "Hypothetical lizard with fore legs only (paper Fig. 4c, middle).", "fore", 0.17)},
+      {"lizard-hind-only", "lizard-kadwa with the hind legs only",
+       lizard("lizard-hind-only", "Hypothetical lizard with hind legs only (paper Fig. 4c, right).",
+              "hind", 0.17)},
+      {"lizard-short", "lizard-kadwa with short legs, l 0.05 (paper Fig. 5c.1)",
+       lizard("lizard-short", "Lizard with short legs (paper Fig. 5c.1).", "both", 0.05)},
+      {"lizard-long", "lizard-kadwa with long legs, l 0.30 (paper Fig. 5c.3)",
+       lizard("lizard-long", "Lizard with long legs (paper Fig. 5c.3).", "both", 0.30)},
+  };
+  return presets;
+}
+
+}  // namespace undulate::mechanics_io

@@ -1,0 +1,257 @@
+#include "undulate/mechanics_io/sweep.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "undulate/core/error.hpp"
+#include "undulate/io/csv_reader.hpp"
+#include "undulate/mechanics_io/gait_spec.hpp"
+#include "undulate/mechanics_io/model_file.hpp"
+
+namespace undulate::mechanics_io {
+namespace {
+
+constexpr int kMaxPoints = 1000000;
+
+double parse_number(const std::string& text, const std::string& label, const char* form) {
+  double value = 0.0;
+  if (!io::parse_double(text, value) || !std::isfinite(value)) {
+    throw InputError(label + ": expected " + form + " with finite numbers, got '" + text + "'");
+  }
+  return value;
+}
+
+constexpr const char* kRange = "KEY=START:STOP:COUNT";
+constexpr const char* kList = "KEY=v1,v2,...";
+
+// FNV-1a: a stable digest of the spec, so a journal is only resumed by the same sweep.
+std::string digest(const std::string& text) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  std::ostringstream out;
+  out << std::hex << hash;
+  return out.str();
+}
+
+std::string journal_header(const std::string& fingerprint) {
+  return "# undulate sweep journal " + digest(fingerprint);
+}
+
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (c == '\t' || c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
+
+std::string journal_line(std::size_t index, const SweepRow& row) {
+  std::ostringstream line;
+  line << index << '\t' << (row.ok ? "ok" : "failed");
+  for (const auto& cell : row.cells) line << '\t' << cell;
+  line << '\n';
+  return line.str();
+}
+
+struct Evaluation {
+  mechanics::Model model;
+  mechanics::FourierGait gait;
+};
+
+Evaluation prepare(const SweepSpec& spec, std::size_t index) {
+  std::vector<std::string> overrides = spec.overrides;
+  std::string gait = spec.gait;
+  const std::vector<double> values = spec.point(index);
+  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
+    const std::string value = io::format_double(values[a]);
+    if (spec.axes[a].is_model_key()) {
+      overrides.push_back(spec.axes[a].key + "=" + value);
+    } else {
+      gait = with_gait_field(gait, spec.axes[a].key, value);
+    }
+  }
+  return {load_model(spec.model, overrides), parse_gait(gait)};
+}
+
+// Rows already in the journal, by grid index; a journal of another spec gives none.
+std::map<std::size_t, SweepRow> read_journal(const std::filesystem::path& path,
+                                             const std::string& fingerprint, std::size_t columns,
+                                             std::size_t points) {
+  std::map<std::size_t, SweepRow> rows;
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line) || line != journal_header(fingerprint)) return rows;
+  while (std::getline(in, line)) {
+    if (in.eof()) break;  // a last line without its newline was cut off mid-write
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, '\t');) cells.push_back(cell);
+    double index = 0.0;
+    if (cells.size() != columns + 2 || !io::parse_double(cells[0], index) || index < 0 ||
+        index >= static_cast<double>(points) || (cells[1] != "ok" && cells[1] != "failed")) {
+      continue;
+    }
+    SweepRow row;
+    row.ok = cells[1] == "ok";
+    row.cells.assign(cells.begin() + 2, cells.end());
+    row.status = row.cells.back();
+    rows[static_cast<std::size_t>(index)] = std::move(row);
+  }
+  return rows;
+}
+
+}  // namespace
+
+SweepAxis parse_sweep_axis(const std::string& text) {
+  const std::string label = "--vary " + text;
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
+    throw InputError(label + ": expected KEY=START:STOP:COUNT or KEY=v1,v2,...");
+  }
+  SweepAxis axis;
+  axis.key = text.substr(0, eq);
+  const std::string range = text.substr(eq + 1);
+  if (range.find(':') != std::string::npos) {
+    const auto c1 = range.find(':');
+    const auto c2 = range.find(':', c1 + 1);
+    if (c2 == std::string::npos) throw InputError(label + ": expected KEY=START:STOP:COUNT");
+    const double start = parse_number(range.substr(0, c1), label, kRange);
+    const double stop = parse_number(range.substr(c1 + 1, c2 - c1 - 1), label, kRange);
+    const double count = parse_number(range.substr(c2 + 1), label, kRange);
+    if (count < 2 || count > kMaxPoints || count != std::floor(count)) {
+      throw InputError(label + ": COUNT must be a whole number from 2 to " +
+                       std::to_string(kMaxPoints));
+    }
+    for (int i = 0; i < static_cast<int>(count); ++i) {
+      axis.values.push_back(start + (stop - start) * i / (count - 1));
+    }
+    return axis;
+  }
+  std::istringstream items(range);
+  for (std::string item; std::getline(items, item, ',');) {
+    axis.values.push_back(parse_number(item, label, kList));
+  }
+  if (axis.values.empty()) throw InputError(label + ": no values");
+  return axis;
+}
+
+std::size_t SweepSpec::size() const {
+  std::size_t total = 1;
+  for (const auto& axis : axes) total *= axis.values.size();
+  return total;
+}
+
+std::vector<double> SweepSpec::point(std::size_t index) const {
+  std::vector<double> values(axes.size());
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    const std::size_t n = axes[a].values.size();
+    values[a] = axes[a].values[index % n];
+    index /= n;
+  }
+  return values;
+}
+
+std::vector<io::Column> sweep_columns(const SweepSpec& spec) {
+  std::vector<io::Column> columns;
+  for (const auto& axis : spec.axes) columns.push_back({axis.key, "as the parameter"});
+  const std::vector<io::Column> results = {
+      {"exact_x", "BL/cycle"},       {"exact_y", "BL/cycle"},
+      {"exact_theta", "rad/cycle"},  {"linear_x", "BL/cycle"},
+      {"linear_y", "BL/cycle"},      {"linear_theta", "rad/cycle"},
+      {"stokes_x", "BL/cycle"},      {"stokes_y", "BL/cycle"},
+      {"stokes_theta", "rad/cycle"}, {"speed_bl_per_cycle", "BL/cycle"},
+      {"tipover_fraction", "1"},     {"status", "ok, or why the point failed"}};
+  columns.insert(columns.end(), results.begin(), results.end());
+  return columns;
+}
+
+SweepRow evaluate_sweep_point(const SweepSpec& spec, std::size_t index) {
+  SweepRow row;
+  for (const double value : spec.point(index)) row.cells.push_back(io::format_double(value));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> numbers(11, nan);
+  try {
+    const Evaluation evaluation = prepare(spec, index);
+    mechanics::MechanicsWorkspace workspace;
+    const auto d =
+        mechanics::gait_displacement(evaluation.model, evaluation.gait, spec.options, workspace);
+    numbers = {d.exact.x(),
+               d.exact.y(),
+               d.exact.theta(),
+               d.linear.x(),
+               d.linear.y(),
+               d.linear.theta(),
+               d.stokes ? d.stokes->x() : nan,
+               d.stokes ? d.stokes->y() : nan,
+               d.stokes ? d.stokes->z() : nan,
+               std::hypot(d.exact.x(), d.exact.y()),
+               d.tipover_fraction};
+    if (!std::isfinite(numbers[0]) || !std::isfinite(numbers[1]) || !std::isfinite(numbers[2])) {
+      throw ComputationError("the exact displacement is not finite");
+    }
+    row.status = "ok";
+  } catch (const std::exception& error) {
+    numbers.assign(11, nan);
+    row.ok = false;
+    row.status = one_line(error.what());
+  }
+  for (const double value : numbers) row.cells.push_back(io::format_double(value));
+  row.cells.push_back(row.status);
+  return row;
+}
+
+std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& fingerprint,
+                                const std::filesystem::path& journal,
+                                const std::function<void()>& on_row) {
+  const std::size_t total = spec.size();
+  if (total == 0 || total > static_cast<std::size_t>(kMaxPoints)) {
+    throw InputError("the sweep grid has " + std::to_string(total) + " points (at most " +
+                     std::to_string(kMaxPoints) + ")");
+  }
+  // Bad keys and values are the caller's, not a point's failure: check every point first.
+  for (std::size_t i = 0; i < total; ++i) prepare(spec, i);
+
+  const std::size_t columns = sweep_columns(spec).size();
+  std::vector<SweepRow> rows(total);
+  std::vector<bool> done(total, false);
+  std::ofstream log;
+  if (!journal.empty()) {
+    for (auto& [index, row] : read_journal(journal, fingerprint, columns, total)) {
+      rows[index] = std::move(row);
+      done[index] = true;
+    }
+    // Rewrite the journal with what is kept, so a foreign or damaged one is replaced.
+    log.open(journal, std::ios::trunc);
+    if (!log) throw InputError(journal.string() + ": cannot create the sweep journal");
+    log << journal_header(fingerprint) << '\n';
+    for (std::size_t i = 0; i < total; ++i) {
+      if (!done[i]) continue;
+      log << journal_line(i, rows[i]);
+      if (on_row) on_row();
+    }
+    log.flush();
+  }
+  std::mutex mutex;
+  const auto count = static_cast<long>(total);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long i = 0; i < count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (done[k]) continue;
+    SweepRow row = evaluate_sweep_point(spec, k);
+    std::lock_guard lock(mutex);
+    if (log.is_open()) log << journal_line(k, row) << std::flush;
+    rows[k] = std::move(row);
+    if (on_row) on_row();
+  }
+  return rows;
+}
+
+}  // namespace undulate::mechanics_io
