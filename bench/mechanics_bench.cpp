@@ -7,6 +7,7 @@
 #include "undulate/mechanics/field.hpp"
 #include "undulate/mechanics_io/gait_spec.hpp"
 #include "undulate/mechanics_io/model_file.hpp"
+#include "undulate/mechanics_io/sweep.hpp"
 
 namespace undulate::mechanics {
 namespace {
@@ -31,6 +32,26 @@ BENCHMARK_CAPTURE(field_101, serpenoid_viscous, "serpenoid-viscous")
 BENCHMARK_CAPTURE(field_101, serpenoid_granular, "serpenoid-granular")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+BENCHMARK_CAPTURE(field_101, lizard_kadwa, "lizard-kadwa")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The paper's Fig. 5c grid: 21 gamma x 3 xi x 3 limb lengths, one clockwise circle each, with the
+// exact, linear and Stokes displacements and the tip-over share (docs/claims.md, C3).
+void fig5c_sweep(benchmark::State& state) {
+  mechanics_io::SweepSpec spec;
+  spec.model = "lizard-kadwa";
+  spec.gait = "circle:r=5,direction=cw";
+  spec.axes = {mechanics_io::parse_sweep_axis("limbs.gamma=0:1:21"),
+               mechanics_io::parse_sweep_axis("body.spatial_frequency=1,0.75,0.5"),
+               mechanics_io::parse_sweep_axis("limbs.length=0.05,0.17,0.30")};
+  spec.options.integration.steps = 400;
+  spec.options.estimate_error = false;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(mechanics_io::run_sweep(spec, "", {}, {}).data());
+  }
+}
+BENCHMARK(fig5c_sweep)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 void connection_evaluation(benchmark::State& state, const char* preset) {
   const Model model = load_model(preset, {});

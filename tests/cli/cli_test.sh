@@ -85,6 +85,37 @@ check sweep-model 0 "" -- "$undulate" -q sweep purcell-viscous --gait circle:r=0
 check sweep-bad-vary 2 "--vary sigma=0:1:: expected KEY=START:STOP:COUNT" -- "$undulate" sweep serpenoid-granular --gait circle:r=1 --vary sigma=0:1:
 check sweep-bad-value 2 "sigma: must be in \[0, 1\]" -- "$undulate" -q sweep serpenoid-granular --gait ellipse:a=6 --vary sigma=0:2:3 --out sw3
 
+# limbs: contact and tip-over columns, tip-over share of a gait, schedules only where they apply
+check field-limbs 0 "" -- "$undulate" -q field lizard-kadwa --grid 5 --set body.elements=16 --out fl
+expect_file field-contact fl/field.csv "linearity_error,contact_FL,contact_FR,contact_HL,contact_HR,tipover$"
+expect_file field-limbs-json fl/field.json "\"contact_rule\": \"girdle-phase\""
+check gait-limbs 0 "" -- "$undulate" -q gait lizard-long --set limbs.gamma=0.6 --gait circle:r=5,direction=cw --steps 100 --out gl
+expect_file gait-tipover gl/gait.json "\"tipover_fraction\": 0\.[0-9]*[1-9]"
+expect_file gait-loop-contact gl/gait_loop.csv "^phi,r1,r2,contact_FL,contact_FR,contact_HL,contact_HR,tipover$"
+check gait-schedule 0 "" -- "$undulate" -q gait lizard-kadwa --set 'limbs.contact="schedule"' --set limbs.contact_width=0.02 --gait circle:r=5,direction=cw --steps 100 --out gs
+expect_file gait-schedule-stokes gs/gait.json "\"stokes_unavailable\": \"the contact schedule"
+check field-schedule 2 "contact schedule depends on the gait's phase" -- "$undulate" -q field lizard-kadwa --set 'limbs.contact="schedule"' --grid 5 --out fs
+check limbs-bad-gamma 2 "limbs.gamma: must be >= 0 and <= 1, got 1.5" -- "$undulate" -q field lizard-kadwa --set limbs.gamma=1.5
+check limbs-chain-girdle-phase 2 "limbs.contact: .*girdle-phase contact rule needs a serpenoid backbone" -- \
+  "$undulate" -q field purcell-viscous --set 'limbs.contact="girdle-phase"'
+
+# a grid sweep; killed part-way and rerun, it computes the rest and gives the same bytes
+sweep_args=(-q sweep lizard-kadwa --set body.elements=16 --gait circle:r=5,direction=cw --vary limbs.gamma=0:1:6 --vary limbs.length=0.05,0.3 --steps 60 --out sr)
+check sweep-grid 0 "\"limbs.gamma\"" -- "$undulate" "${sweep_args[@]}"
+expect_file sweep-grid-csv sr/sweep.csv "^limbs.gamma,limbs.length,exact_x,.*,tipover_fraction,status$"
+mv sr/sweep.csv sweep_reference.csv && rm -rf sr
+"$undulate" "${sweep_args[@]}" &
+pid=$!
+for _ in $(seq 1 600); do
+  [ "$(wc -l <sr/.sweep-journal 2>/dev/null || echo 0)" -ge 3 ] && break
+  sleep 0.05
+done
+kill -s INT $pid; wait $pid 2>/dev/null
+rows_before=$(($(wc -l <sr/.sweep-journal) - 1))
+check sweep-resumed 0 "" -- "$undulate" "${sweep_args[@]}"
+if [ "$rows_before" -ge 2 ] && [ "$rows_before" -lt 12 ] && cmp -s sr/sweep.csv sweep_reference.csv && [ ! -e sr/.sweep-journal ]; then
+  passed=$((passed + 1)); else echo "FAIL sweep-resume: $rows_before rows kept; $(diff sr/sweep.csv sweep_reference.csv | head -5)"; failed=$((failed + 1)); fi
+
 # coordination and batch
 printf '[body]\nmidline = [%s]\n[feet]\nfore_left = "FL"\nfore_right = "FR"\nhind_left = "HL"\nhind_right = "HR"\n' \
   "$(for i in $(seq 1 21); do printf '"p%d",' $i; done | sed 's/,$//')" >feet.toml

@@ -75,6 +75,103 @@ Twist linear_solve(const ContactState& contacts, const ShapeMotion& motion) {
   return Twist::from_vector(-stiffness.partialPivLu().solve(coupling.col(0)));
 }
 
+// Newton with backtracking on ‖F‖₂ at regulariser `eps`, then Levenberg–Marquardt if Newton
+// stalls; for a unit shape velocity.
+Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, const Twist& start,
+                   double eps, const SolverOptions& options, SolverSummary& summary) {
+  summary = SolverSummary{};
+  const double weight = contacts.total_weight();
+  Twist xi = start;
+  Eigen::Vector3d residual;
+  Eigen::Matrix3d jacobian;
+  force_balance(contacts, motion, xi, eps, residual, &jacobian);
+  double merit = max_norm(residual) / weight;
+
+  auto finish = [&](StopReason reason) {
+    summary.reason = reason;
+    summary.residual = merit;
+    summary.converged = reason == StopReason::converged;
+    return xi;
+  };
+
+  // Newton with backtracking on ‖F‖₂.
+  int iteration = 0;
+  bool stalled = false;
+  for (; iteration < options.max_iterations; ++iteration) {
+    if (!std::isfinite(merit)) return finish(StopReason::non_finite);
+    if (merit <= options.tolerance) {
+      summary.iterations = iteration;
+      return finish(StopReason::converged);
+    }
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(jacobian);
+    if (!lu.isInvertible()) {
+      stalled = true;
+      break;
+    }
+    const Eigen::Vector3d step = -lu.solve(residual);
+    const double norm0 = residual.norm();
+    double alpha = 1.0;
+    bool accepted = false;
+    Eigen::Vector3d trial_residual;
+    Eigen::Matrix3d trial_jacobian;
+    for (int halving = 0; halving < 30; ++halving, alpha *= 0.5) {
+      const Twist trial = xi + Twist::from_vector(alpha * step);
+      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian);
+      if (trial_residual.norm() <= (1.0 - 1e-4 * alpha) * norm0) {
+        xi = trial;
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      stalled = true;
+      break;
+    }
+    residual = trial_residual;
+    jacobian = trial_jacobian;
+    merit = max_norm(residual) / weight;
+  }
+  summary.iterations = iteration;
+  if (!stalled) {
+    return finish(merit <= options.tolerance ? StopReason::converged : StopReason::max_iterations);
+  }
+
+  // Levenberg–Marquardt on ½‖F‖² from the best point so far.
+  summary.used_fallback = true;
+  double lambda = 1e-3 * std::max(1.0, jacobian.norm());
+  for (; iteration < 4 * options.max_iterations; ++iteration) {
+    if (merit <= options.tolerance) {
+      summary.iterations = iteration;
+      return finish(StopReason::converged);
+    }
+    const Eigen::Matrix3d normal = jacobian.transpose() * jacobian;
+    const Eigen::Vector3d gradient = jacobian.transpose() * residual;
+    bool improved = false;
+    while (lambda < 1e12) {
+      const Eigen::Matrix3d damped = normal + lambda * Eigen::Matrix3d::Identity();
+      const Twist trial = xi + Twist::from_vector(-damped.ldlt().solve(gradient));
+      Eigen::Vector3d trial_residual;
+      Eigen::Matrix3d trial_jacobian;
+      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian);
+      if (trial_residual.norm() < residual.norm()) {
+        xi = trial;
+        residual = trial_residual;
+        jacobian = trial_jacobian;
+        merit = max_norm(residual) / weight;
+        lambda = std::max(lambda * 0.3, 1e-12);
+        improved = true;
+        break;
+      }
+      lambda *= 10.0;
+    }
+    if (!improved) break;
+  }
+  summary.iterations = iteration;
+  if (merit <= options.tolerance) return finish(StopReason::converged);
+  return finish(iteration >= 4 * options.max_iterations ? StopReason::max_iterations
+                                                        : StopReason::stalled);
+}
+
 }  // namespace
 
 const char* describe(StopReason reason) {
@@ -169,97 +266,22 @@ Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& s
 
   // Rate-independent laws are homogeneous of degree 1 in ṙ: solve for the unit direction.
   shape_motion(contacts, shape_velocity / speed, motion);
-  const double eps = options.regulariser;
-  Twist xi =
+  const Twist start =
       initial_guess != nullptr ? (*initial_guess) * (1.0 / speed) : linear_solve(contacts, motion);
-  Eigen::Vector3d residual;
-  Eigen::Matrix3d jacobian;
-  force_balance(contacts, motion, xi, eps, residual, &jacobian);
-  double merit = max_norm(residual) / weight;
-
-  auto finish = [&](StopReason reason) {
-    summary.reason = reason;
-    summary.residual = merit;
-    summary.converged = reason == StopReason::converged;
-    return xi * speed;
-  };
-
-  // Newton with backtracking on ‖F‖₂.
-  int iteration = 0;
-  bool stalled = false;
-  for (; iteration < options.max_iterations; ++iteration) {
-    if (!std::isfinite(merit)) return finish(StopReason::non_finite);
-    if (merit <= options.tolerance) {
-      summary.iterations = iteration;
-      return finish(StopReason::converged);
+  Twist xi = newton_solve(contacts, motion, start, options.regulariser, options, summary);
+  if (!summary.converged && summary.reason != StopReason::non_finite) {
+    // Continuation in ε: solve a smoother problem first and sharpen it step by step, each solve
+    // starting from the last (near-sticking point contacts defeat Newton at the target ε).
+    const int spent = summary.iterations;
+    xi = linear_solve(contacts, motion);
+    for (double epsilon = 0.1; epsilon > options.regulariser; epsilon *= 0.25) {
+      xi = newton_solve(contacts, motion, xi, epsilon, options, summary);
     }
-    const Eigen::FullPivLU<Eigen::Matrix3d> lu(jacobian);
-    if (!lu.isInvertible()) {
-      stalled = true;
-      break;
-    }
-    const Eigen::Vector3d step = -lu.solve(residual);
-    const double norm0 = residual.norm();
-    double alpha = 1.0;
-    bool accepted = false;
-    Eigen::Vector3d trial_residual;
-    Eigen::Matrix3d trial_jacobian;
-    for (int halving = 0; halving < 30; ++halving, alpha *= 0.5) {
-      const Twist trial = xi + Twist::from_vector(alpha * step);
-      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian);
-      if (trial_residual.norm() <= (1.0 - 1e-4 * alpha) * norm0) {
-        xi = trial;
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) {
-      stalled = true;
-      break;
-    }
-    residual = trial_residual;
-    jacobian = trial_jacobian;
-    merit = max_norm(residual) / weight;
+    xi = newton_solve(contacts, motion, xi, options.regulariser, options, summary);
+    summary.iterations += spent;
+    summary.used_fallback = true;
   }
-  summary.iterations = iteration;
-  if (!stalled) {
-    return finish(merit <= options.tolerance ? StopReason::converged : StopReason::max_iterations);
-  }
-
-  // Levenberg–Marquardt on ½‖F‖² from the best point so far.
-  summary.used_fallback = true;
-  double lambda = 1e-3 * std::max(1.0, jacobian.norm());
-  for (; iteration < 4 * options.max_iterations; ++iteration) {
-    if (merit <= options.tolerance) {
-      summary.iterations = iteration;
-      return finish(StopReason::converged);
-    }
-    const Eigen::Matrix3d normal = jacobian.transpose() * jacobian;
-    const Eigen::Vector3d gradient = jacobian.transpose() * residual;
-    bool improved = false;
-    while (lambda < 1e12) {
-      const Eigen::Matrix3d damped = normal + lambda * Eigen::Matrix3d::Identity();
-      const Twist trial = xi + Twist::from_vector(-damped.ldlt().solve(gradient));
-      Eigen::Vector3d trial_residual;
-      Eigen::Matrix3d trial_jacobian;
-      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian);
-      if (trial_residual.norm() < residual.norm()) {
-        xi = trial;
-        residual = trial_residual;
-        jacobian = trial_jacobian;
-        merit = max_norm(residual) / weight;
-        lambda = std::max(lambda * 0.3, 1e-12);
-        improved = true;
-        break;
-      }
-      lambda *= 10.0;
-    }
-    if (!improved) break;
-  }
-  summary.iterations = iteration;
-  if (merit <= options.tolerance) return finish(StopReason::converged);
-  return finish(iteration >= 4 * options.max_iterations ? StopReason::max_iterations
-                                                        : StopReason::stalled);
+  return xi * speed;
 }
 
 }  // namespace undulate::mechanics
