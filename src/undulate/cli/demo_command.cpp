@@ -33,7 +33,7 @@ Command demo_command() {
                       global);
             summary["purcell-viscous"] =
                 run_gait(model, mechanics_io::parse_gait("circle:r=1"), mechanics::GaitOptions{},
-                         root / "purcell-viscous", run)["displacement"];
+                         root / "purcell-viscous", run, global)["displacement"];
           }
           for (const char* preset :
                {"serpenoid-viscous", "serpenoid-coulomb", "serpenoid-granular"}) {
@@ -41,7 +41,7 @@ Command demo_command() {
             const auto model = mechanics_io::load_model(preset, {}, &run.parameters);
             summary[preset] =
                 run_gait(model, mechanics_io::parse_gait("circle:r=5,direction=cw"),
-                         mechanics::GaitOptions{}, root / preset, run)["displacement"];
+                         mechanics::GaitOptions{}, root / preset, run, global)["displacement"];
           }
           {
             kinematics::SyntheticTrial spec;

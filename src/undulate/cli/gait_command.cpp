@@ -38,7 +38,7 @@ Command gait_command() {
           run.parameters["gait"] = args->gait;
           run.parameters["steps"] = args->steps;
           const std::filesystem::path out = args->model.out;
-          const nlohmann::json summary = run_gait(model, gait, options, out, run);
+          const nlohmann::json summary = run_gait(model, gait, options, out, run, global);
           std::cout << summary["displacement"].dump() << '\n';
           if (args->figures && model.body.shape_dim() == 2) {
             run_field(model, default_grid(model, std::nullopt), out, run, global);

@@ -30,10 +30,15 @@ mechanics::Field run_field(const mechanics::Model& model, const mechanics::Field
 
 nlohmann::json run_gait(const mechanics::Model& model, const mechanics::FourierGait& gait,
                         const mechanics::GaitOptions& options, const std::filesystem::path& out,
-                        const io::RunInfo& run) {
+                        const io::RunInfo& run, const GlobalOptions& global) {
   io::ensure_folder(out);
   mechanics::MechanicsWorkspace workspace;
-  const auto result = mechanics::gait_displacement(model, gait, options, workspace);
+  mechanics::GaitOptions reporting = options;
+  io::Progress progress("gait " + model.name, mechanics::gait_work(model, gait, options),
+                        !global.quiet);
+  reporting.on_work = [&progress] { progress.advance(); };
+  const auto result = mechanics::gait_displacement(model, gait, reporting, workspace);
+  progress.finish();
   nlohmann::json document = io::provenance(run);
   const nlohmann::json summary = mechanics_io::gait_summary(model, gait, options, result);
   document.update(summary);

@@ -16,10 +16,11 @@ mechanics::Field run_field(const mechanics::Model& model, const mechanics::Field
                            const std::filesystem::path& out, const io::RunInfo& run,
                            const GlobalOptions& global);
 
-/// Evaluates a gait and writes DIR/gait.json and DIR/gait_loop.csv; returns the summary JSON.
+/// Evaluates a gait with a progress bar (unless --quiet) and writes DIR/gait.json and
+/// DIR/gait_loop.csv; returns the summary JSON.
 nlohmann::json run_gait(const mechanics::Model& model, const mechanics::FourierGait& gait,
                         const mechanics::GaitOptions& options, const std::filesystem::path& out,
-                        const io::RunInfo& run);
+                        const io::RunInfo& run, const GlobalOptions& global);
 
 /// The model's default grid with `points` per axis when given.
 mechanics::FieldGrid default_grid(const mechanics::Model& model, std::optional<int> points);

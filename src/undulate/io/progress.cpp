@@ -51,10 +51,17 @@ void Progress::draw(std::size_t done, bool final) {
     std::fprintf(stderr, "\r%s [%-*s] %3.0f%% %.1fs", label_.c_str(), width,
                  std::string(static_cast<std::size_t>(filled), '#').c_str(), 100.0 * fraction,
                  elapsed);
-    if (final) std::fputc('\n', stderr);
+    if (!final && fraction > 0.0) {
+      std::fprintf(stderr, ", %.0fs left ", elapsed * (1.0 - fraction) / fraction);
+    }
+    if (final) std::fputs("          \n", stderr);
   } else {
-    std::fprintf(stderr, "%s: %.0f%% (%zu/%zu) after %.0f s\n", label_.c_str(), 100.0 * fraction,
+    std::fprintf(stderr, "%s: %.0f%% (%zu/%zu) after %.0f s", label_.c_str(), 100.0 * fraction,
                  done, total_, elapsed);
+    if (fraction > 0.0 && fraction < 1.0) {
+      std::fprintf(stderr, ", about %.0f s left", elapsed * (1.0 - fraction) / fraction);
+    }
+    std::fputc('\n', stderr);
   }
   std::fflush(stderr);
 }

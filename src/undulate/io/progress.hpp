@@ -8,8 +8,9 @@
 
 namespace undulate::io {
 
-/// Progress of long work, on stderr only: a redrawn bar when stderr is a terminal, otherwise a
-/// plain line every few seconds. Thread-safe; silent when disabled (--quiet).
+/// Progress of long work with the estimated time left, on stderr only: a redrawn bar when stderr
+/// is a terminal, otherwise a plain line every few seconds. Thread-safe; silent when disabled
+/// (--quiet).
 class Progress {
  public:
   Progress(std::string label, std::size_t total, bool enabled);

@@ -1,5 +1,6 @@
 #include "undulate/mechanics/displacement.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -10,8 +11,27 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
+// The body velocity as the integrator calls it, reporting each finished step to `on_work`.
+std::function<Twist(double)> reporting(std::function<Twist(double)> velocity,
+                                       const LieIntegrationOptions& integration,
+                                       const std::function<void()>& on_work) {
+  if (!on_work) return velocity;
+  const int calls_per_step = integration.scheme == LieScheme::magnus4 ? 2 : 1;
+  return [velocity = std::move(velocity), calls_per_step, &on_work,
+          calls = 0](double phi) mutable {
+    const Twist xi = velocity(phi);
+    if (++calls % calls_per_step == 0) on_work();
+    return xi;
+  };
+}
+
+bool has_stokes(const Model& model, const FourierGait& gait) {
+  return gait.shape_dim() == 2 && !model.limbs.depends_on_phase();
+}
+
 Pose integrate_exact(const Model& model, const FourierGait& gait,
-                     const LieIntegrationOptions& integration, MechanicsWorkspace& workspace) {
+                     const LieIntegrationOptions& integration, MechanicsWorkspace& workspace,
+                     const std::function<void()>& on_work) {
   Twist previous;
   double previous_speed = 0.0;
   auto velocity = [&](double phi) {
@@ -24,11 +44,13 @@ Pose integrate_exact(const Model& model, const FourierGait& gait,
     previous_speed = speed;
     return previous;
   };
-  return integrate_body_velocity(velocity, 0.0, kTwoPi, integration);
+  return integrate_body_velocity(reporting(velocity, integration, on_work), 0.0, kTwoPi,
+                                 integration);
 }
 
 Pose integrate_linear(const Model& model, const FourierGait& gait,
-                      const LieIntegrationOptions& integration, MechanicsWorkspace& workspace) {
+                      const LieIntegrationOptions& integration, MechanicsWorkspace& workspace,
+                      const std::function<void()>& on_work) {
   Eigen::Matrix3Xd previous;
   auto velocity = [&](double phi) {
     const Eigen::Matrix3Xd a = local_connection(
@@ -36,7 +58,8 @@ Pose integrate_linear(const Model& model, const FourierGait& gait,
     previous = a;
     return Twist::from_vector(a * gait.velocity(phi));
   };
-  return integrate_body_velocity(velocity, 0.0, kTwoPi, integration);
+  return integrate_body_velocity(reporting(velocity, integration, on_work), 0.0, kTwoPi,
+                                 integration);
 }
 
 constexpr int kTipoverSamples = 1000;
@@ -98,8 +121,18 @@ Eigen::Vector3d stokes_estimate(const Model& model, const FourierGait& gait,
       const HeightFunction h = height_function(model, r, a, options.connection, workspace);
       total += h.total * (weights[k] * rho * cross * dphi);
     }
+    if (options.on_work) options.on_work();
   }
   return total;
+}
+
+std::size_t gait_work(const Model& model, const FourierGait& gait, const GaitOptions& options) {
+  const auto steps = static_cast<std::size_t>(options.integration.steps);
+  std::size_t work = steps;
+  if (options.estimate_error) work += static_cast<std::size_t>(std::max(1, options.integration.steps / 2));
+  if (!model.is_linear()) work += steps;
+  if (has_stokes(model, gait)) work += static_cast<std::size_t>(options.stokes_angular);
+  return work;
 }
 
 GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
@@ -111,11 +144,11 @@ GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
   const SolverStats before = workspace.stats;
   workspace.stats = SolverStats{};
   GaitDisplacement out;
-  out.exact = integrate_exact(model, gait, options.integration, workspace);
+  out.exact = integrate_exact(model, gait, options.integration, workspace, options.on_work);
   if (options.estimate_error) {
     LieIntegrationOptions coarse = options.integration;
     coarse.steps = std::max(1, coarse.steps / 2);
-    const Pose half = integrate_exact(model, gait, coarse, workspace);
+    const Pose half = integrate_exact(model, gait, coarse, workspace, options.on_work);
     const double factor = std::pow(2.0, order(coarse.scheme)) - 1.0;
     out.exact_error_estimate =
         std::max({std::abs(out.exact.x() - half.x()), std::abs(out.exact.y() - half.y()),
@@ -123,10 +156,11 @@ GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
         factor;
   }
   out.linear =
-      model.is_linear() ? out.exact : integrate_linear(model, gait, options.integration, workspace);
+      model.is_linear() ? out.exact
+                        : integrate_linear(model, gait, options.integration, workspace, options.on_work);
   if (gait.shape_dim() != 2) {
     out.stokes_unavailable = "the Stokes estimate needs a 2-D shape space";
-  } else if (model.limbs.depends_on_phase()) {
+  } else if (!has_stokes(model, gait)) {
     out.stokes_unavailable =
         "the contact schedule depends on the gait's phase: there is no height function to "
         "integrate (only the exact and linear integrations use schedules)";

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,7 +25,13 @@ struct GaitOptions {
   int stokes_radial = 12;
   int stokes_angular = 96;
   ConnectionOptions connection;
+  /// Called after each integration step and each phase column of the Stokes quadrature, from
+  /// the calling thread (progress); gait_work() is the total count.
+  std::function<void()> on_work;
 };
+
+/// How many times gait_displacement calls `options.on_work` for this model and gait.
+std::size_t gait_work(const Model& model, const FourierGait& gait, const GaitOptions& options);
 
 /// Net displacement over one cycle in the body frame at the cycle's start (science.md §5).
 struct GaitDisplacement {
