@@ -125,8 +125,30 @@ MaterialPoint Body::material_point(double s, int link) const {
   return point;
 }
 
+namespace {
+
+// The frame of the point `offset` behind a segment's head end, in the chain's raw frame.
+void raw_frame(const Eigen::Vector2d& head_end,
+               const Eigen::Ref<const Eigen::MatrixXd>& head_jacobian, double c, double s,
+               double offset, const Eigen::RowVectorXd& heading_row,
+               const Eigen::MatrixXd& heading_map, int k, const Eigen::VectorXd& r,
+               MaterialFrame& frame) {
+  const auto m = heading_map.cols();
+  frame.position = head_end - offset * Eigen::Vector2d(c, s);
+  frame.heading = heading_row.dot(r);
+  frame.heading_jacobian = heading_row;
+  frame.position_jacobian.resize(2, m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const double d = heading_map(k, j);
+    frame.position_jacobian(0, j) = head_jacobian(0, j) + offset * s * d;
+    frame.position_jacobian(1, j) = head_jacobian(1, j) - offset * c * d;
+  }
+}
+
+}  // namespace
+
 void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
-                    const std::vector<MaterialPoint>& material_points) const {
+                    const std::vector<MaterialPoint>& material_points, bool segment_frames) const {
   UNDULATE_ASSERT(r.size() == shape_dim(), "shape has the wrong dimension");
   const int n = segment_count();
   const int q_count = static_cast<int>(node_.size());
@@ -138,6 +160,8 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
   state.position_jacobian.resize(2 * points, m);
   state.nodes.resize(2, n + 1);
   state.material.resize(material_points.size());
+  state.segments.resize(segment_frames ? static_cast<std::size_t>(n) : 0);
+  state.smooth = !modes_.empty();
   auto& jacobian = state.position_jacobian;
   const Eigen::VectorXd heading = heading_map_ * r;
 
@@ -161,16 +185,12 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
     for (std::size_t i = 0; i < material_points.size(); ++i) {
       const MaterialPoint& point = material_points[i];
       if (point.segment != k) continue;
-      MaterialFrame& frame = state.material[i];
-      frame.position = head_end - point.offset * Eigen::Vector2d(c, s);
-      frame.heading = point.heading_row.dot(r);
-      frame.heading_jacobian = point.heading_row;
-      frame.position_jacobian.resize(2, m);
-      for (int j = 0; j < m; ++j) {
-        const double d = heading_map_(k, j);
-        frame.position_jacobian(0, j) = head_jacobian(0, j) + point.offset * s * d;
-        frame.position_jacobian(1, j) = head_jacobian(1, j) - point.offset * c * d;
-      }
+      raw_frame(head_end, head_jacobian, c, s, point.offset, point.heading_row, heading_map_, k, r,
+                state.material[i]);
+    }
+    if (segment_frames) {
+      raw_frame(head_end, head_jacobian, c, s, 0.5 * length, heading_map_.row(k), heading_map_, k,
+                r, state.segments[static_cast<std::size_t>(k)]);
     }
     for (int q = 0; q < q_count; ++q) {
       const int index = k * q_count + q;
@@ -228,7 +248,7 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
     return Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
   };
   for (int k = 0; k <= n; ++k) state.nodes.col(k) = to_body(state.nodes.col(k));
-  for (MaterialFrame& frame : state.material) {
+  auto frame_to_body = [&](MaterialFrame& frame) {
     frame.position = to_body(frame.position);
     frame.heading -= frame_heading;
     frame.heading_jacobian -= frame_jacobian.row(2);
@@ -238,7 +258,9 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
       frame.position_jacobian(0, j) = c * a + s * b + frame.position.y() * frame_jacobian(2, j);
       frame.position_jacobian(1, j) = -s * a + c * b - frame.position.x() * frame_jacobian(2, j);
     }
-  }
+  };
+  for (MaterialFrame& frame : state.material) frame_to_body(frame);
+  for (MaterialFrame& frame : state.segments) frame_to_body(frame);
   for (int index = 0; index < points; ++index) {
     const Eigen::Vector2d d = state.position.col(index) - origin;
     const Eigen::Vector2d p(c * d.x() + s * d.y(), -s * d.x() + c * d.y());

@@ -67,6 +67,10 @@ struct BodyState {
   Eigen::Matrix2Xd nodes;
   /// The requested material points, in the order asked for.
   std::vector<MaterialFrame> material;
+  /// Each segment's centre and heading, when asked for (split-segment contact integration).
+  std::vector<MaterialFrame> segments;
+  /// True for a continuous backbone (its segments sample a smooth curve), false for links.
+  bool smooth = false;
 
   int size() const { return static_cast<int>(length.size()); }
 };
@@ -99,10 +103,11 @@ class Body {
   /// picks the link when s lies on a joint (−1: the link containing s, the head link at a joint).
   MaterialPoint material_point(double s, int link = -1) const;
 
-  /// Fills `state` with the contact points at shape r and the frames of `material_points`
-  /// (allocates only on the first call).
+  /// Fills `state` with the contact points at shape r, the frames of `material_points` and, with
+  /// `segment_frames`, every segment's centre frame (allocates only on the first call).
   void evaluate(const Eigen::VectorXd& r, BodyState& state,
-                const std::vector<MaterialPoint>& material_points = {}) const;
+                const std::vector<MaterialPoint>& material_points = {},
+                bool segment_frames = false) const;
 
  private:
   Body(Eigen::MatrixXd heading_map, Eigen::VectorXd segment_length, BodyFrame frame,

@@ -146,20 +146,57 @@ bool ContactState::is_linear() const {
 
 ContactState single_group(const ForceLaw& law, const BodyState& body) {
   ContactState contacts;
-  assemble_contacts(law, Limbs{}, body, LoadShare{}, contacts);
+  assemble_contacts(law, Limbs{}, body, LoadShare{}, !body.segments.empty(), contacts);
   return contacts;
 }
 
 void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const BodyState& body,
-                       const LoadShare& share, ContactState& contacts) {
+                       const LoadShare& share, bool split_segments, ContactState& contacts) {
   const std::size_t count = limbs.empty() ? 1 : 2;
   contacts.groups.resize(count);
   ContactGroup& trunk = contacts.groups[0];
   trunk.law = &trunk_law;
-  trunk.position = body.position;
-  trunk.tangent = body.tangent;
-  trunk.weight = body.length * (is_load_proportional(trunk_law) ? share.trunk : 1.0);
-  trunk.position_jacobian = body.position_jacobian;
+  const double load = is_load_proportional(trunk_law) ? share.trunk : 1.0;
+  if (split_segments) {
+    UNDULATE_ASSERT(!body.segments.empty(), "split segments need the segments' frames");
+    const auto n = static_cast<int>(body.segments.size());
+    const auto m = body.position_jacobian.cols();
+    const int per_segment = body.size() / n;
+    trunk.position.resize(2, n);
+    trunk.tangent.resize(2, n);
+    trunk.segment_length.resize(n);
+    trunk.position_jacobian.resize(2 * n, m);
+    trunk.heading_jacobian.resize(n, m);
+    for (int k = 0; k < n; ++k) {
+      const MaterialFrame& frame = body.segments[static_cast<std::size_t>(k)];
+      trunk.position.col(k) = frame.position;
+      trunk.tangent.col(k) = Eigen::Vector2d(std::cos(frame.heading), std::sin(frame.heading));
+      trunk.segment_length(k) = body.length.segment(k * per_segment, per_segment).sum();
+      trunk.position_jacobian.middleRows(2 * k, 2) = frame.position_jacobian;
+      trunk.heading_jacobian.row(k) = frame.heading_jacobian;
+    }
+    trunk.weight = trunk.segment_length * load;
+    trunk.law_tangent.resize(2, 3 * n);
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector2d t = trunk.tangent.col(k);
+      // The node's tangent toward `neighbour`; an end node reflects the one neighbour about t.
+      auto node = [&](int neighbour, bool end) {
+        if (!body.smooth || n == 1) return t;
+        Eigen::Vector2d other = trunk.tangent.col(neighbour);
+        if (end) other = 2.0 * t.dot(other) * t - other;
+        return Eigen::Vector2d((t + other).normalized());
+      };
+      trunk.law_tangent.col(3 * k) = k == 0 ? node(1, true) : node(k - 1, false);
+      trunk.law_tangent.col(3 * k + 1) = t;
+      trunk.law_tangent.col(3 * k + 2) = k + 1 == n ? node(k - 1, true) : node(k + 1, false);
+    }
+  } else {
+    trunk.position = body.position;
+    trunk.tangent = body.tangent;
+    trunk.weight = body.length * load;
+    trunk.position_jacobian = body.position_jacobian;
+    trunk.segment_length.resize(0);
+  }
   if (count == 1) return;
 
   UNDULATE_ASSERT(body.material.size() == limbs.girdles.size(), "one frame per girdle");

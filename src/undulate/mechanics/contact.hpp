@@ -91,6 +91,9 @@ LoadShare load_share(const Limbs& limbs, const Eigen::VectorXd& contact);
 
 /// Contact points that share one force law, at one shape, in the body frame. Point q carries
 /// `weight[q]` (its length for per-length laws, its load for load-proportional ones).
+/// A group of straight segments (non-empty `segment_length`) has each segment's centre as its
+/// point: the solver integrates the law along the segment, split where the velocity's normal
+/// component changes sign (docs/mechanics.md "Quadrature of the trunk").
 struct ContactGroup {
   const ForceLaw* law = nullptr;
   Eigen::Matrix2Xd position;
@@ -98,8 +101,17 @@ struct ContactGroup {
   Eigen::VectorXd weight;
   /// Rows 2q, 2q+1: ∂p_q/∂r.
   Eigen::MatrixXd position_jacobian;
+  /// Segments only: each one's length (BL) and, row q, ∂θ_q/∂r of its heading in the body frame.
+  Eigen::VectorXd segment_length;
+  Eigen::MatrixXd heading_jacobian;
+  /// Segments only: the tangent the law sees at each segment's head node, centre and tail node
+  /// (columns 3q, 3q + 1, 3q + 2). On a continuous backbone a node's tangent is the bisector of
+  /// its two segments' (the end nodes extrapolate), so the heading is continuous along the body;
+  /// on a link chain all three are the link's.
+  Eigen::Matrix2Xd law_tangent;
 
   int size() const { return static_cast<int>(weight.size()); }
+  bool is_segments() const { return segment_length.size() > 0; }
 };
 
 /// Every contact group of a model at one shape: the solver's input.
@@ -114,11 +126,12 @@ struct ContactState {
 /// One group: the body's points under `law`, each weighing its length (a limbless model).
 ContactState single_group(const ForceLaw& law, const BodyState& body);
 
-/// Fills `contacts` with the trunk group (weights from `share` and the law's kind) and, when
-/// there are legs, the feet group (one point per leg at its foot). `body` must hold the frames of
+/// Fills `contacts` with the trunk group (weights from `share` and the law's kind; its segments
+/// when `split_segments`, which needs `body.segments`, else its Gauss points) and, when there are
+/// legs, the feet group (one point per leg at its foot). `body` must hold the frames of
 /// `limbs.girdles`.
 void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const BodyState& body,
-                       const LoadShare& share, ContactState& contacts);
+                       const LoadShare& share, bool split_segments, ContactState& contacts);
 
 /// Tip-over (science.md §2.4): true when no loads ≥ 0 on the stance feet (c ≥ ½) summing to γ,
 /// together with 1 − γ anywhere on the belly's footprint (the midline strip of width b), put the

@@ -11,7 +11,10 @@ namespace undulate::mechanics {
 /// Force on one contact element and its derivative with respect to the element's velocity.
 struct ElementForce {
   Eigen::Vector2d force;
+  /// ∂f/∂v.
   Eigen::Matrix2d jacobian;
+  /// ∂f/∂θ, θ the tangent's angle (the element turning at fixed velocity).
+  Eigen::Vector2d turning = Eigen::Vector2d::Zero();
 };
 
 /// Regularised unit velocity û = v/√(|v|² + ε²) and ∂û/∂v (science.md §3).
@@ -41,9 +44,12 @@ struct ViscousLaw {
 
   ElementForce evaluate(const Eigen::Vector2d& v, const Eigen::Vector2d& t, double weight,
                         double /*epsilon*/) const {
+    const Eigen::Vector2d n(-t.y(), t.x());
     ElementForce out;
     out.jacobian = weight * linear_drag(t);
     out.force = out.jacobian * v;
+    // d(t tᵀ)/dθ = n tᵀ + t nᵀ = −d(n nᵀ)/dθ.
+    out.turning = -weight * (1.0 - drag_ratio) * (n * t.dot(v) + t * n.dot(v));
     return out;
   }
 };
@@ -75,7 +81,8 @@ struct CoulombLaw {
     regularised_direction(v, epsilon, u, du);
     const double mu_tangent = u.dot(t) > 0.0 ? mu_f : mu_b;
     const Eigen::Matrix2d m = mu_t * n * n.transpose() + mu_tangent * t * t.transpose();
-    return {-weight * (m * u), -weight * (m * du)};
+    const Eigen::Matrix2d dm = (mu_tangent - mu_t) * (n * t.transpose() + t * n.transpose());
+    return {-weight * (m * u), -weight * (m * du), -weight * (dm * u)};
   }
 };
 
@@ -114,6 +121,8 @@ struct GranularLaw {
     ElementForce out;
     out.force = -weight * (c_f * u + c_s * g * n);
     out.jacobian = -weight * (c_f * du + c_s * dg * n * (n.transpose() * du));
+    // dn/dθ = −t.
+    out.turning = weight * c_s * (dg * u.dot(t) * n + g * t);
     return out;
   }
 };

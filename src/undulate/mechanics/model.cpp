@@ -6,12 +6,17 @@ bool Model::is_linear() const {
   return mechanics::is_linear(law) && (limbs.empty() || mechanics::is_linear(limbs.foot_law));
 }
 
+bool Model::splits_segments() const {
+  return trunk_quadrature == TrunkQuadrature::split_segments && !mechanics::is_linear(law);
+}
+
 void evaluate_contacts(const Model& model, const Eigen::VectorXd& r, std::optional<double> phase,
                        MechanicsWorkspace& workspace) {
-  model.body.evaluate(r, workspace.body, model.limbs.girdles);
+  model.body.evaluate(r, workspace.body, model.limbs.girdles, model.splits_segments());
   contact_values(model.limbs, r, phase, workspace.contact);
   assemble_contacts(model.law, model.limbs, workspace.body,
-                    load_share(model.limbs, workspace.contact), workspace.contacts);
+                    load_share(model.limbs, workspace.contact), model.splits_segments(),
+                    workspace.contacts);
 }
 
 bool tips_over(const Model& model, const MechanicsWorkspace& workspace) {

@@ -29,6 +29,11 @@ struct Model {
   Body body;
   /// The substrate's law on the trunk.
   ForceLaw law;
+  /// How the trunk's contact force is integrated under a nonlinear law: along each straight
+  /// segment, split where the velocity's normal component changes sign (default), or at the
+  /// segments' Gauss points. Linear laws always use the Gauss points (exact for them).
+  enum class TrunkQuadrature { split_segments, points };
+  TrunkQuadrature trunk_quadrature = TrunkQuadrature::split_segments;
   /// No legs: a limbless body, the trunk carrying all the weight.
   Limbs limbs;
   SolverOptions solver;
@@ -38,6 +43,8 @@ struct Model {
 
   /// Linear when every contact group's law is (then A = −K⁻¹C exactly).
   bool is_linear() const;
+  /// Whether the trunk is integrated along split segments (a nonlinear trunk law).
+  bool splits_segments() const;
 };
 
 /// Scratch space reused across evaluations on one thread (Pinocchio-style model/data split).

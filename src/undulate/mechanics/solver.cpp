@@ -22,10 +22,102 @@ Eigen::Matrix<double, 2, 3> twist_to_point(const Eigen::Vector2d& p) {
   return g;
 }
 
+// The law integrated along the trunk's straight segments. On segment k (length L, centre p_c,
+// tangent t_k, normal n_k) the point u behind the centre (u ∈ [−L/2, L/2]) sits at p_c − u t_k
+// and moves at v(u) = v_c − u Ω n_k, Ω the segment's angular velocity: the chain's velocity,
+// continuous from segment to segment. On a backbone the law sees the tangent interpolated along
+// each half segment, from t_k at the centre to the bisector of t_k and its neighbour's at the
+// node (normalised linear interpolation), so the velocity's normal component y(u) is continuous
+// along the body; a link chain's links stay straight. Each half is split where y changes sign
+// (the secant zero) and each piece is evaluated at its midpoint with its length: the point where
+// a rate-independent law turns fastest is always a piece boundary and the forces are smooth in
+// the shape. The Jacobian includes the motion of the split point.
 template <class Law>
-void accumulate(const Law& law, const ContactGroup& group, const Eigen::Matrix2Xd& motion,
+void accumulate_segments(const Law& law, const ContactGroup& group, const GroupMotion& motion,
+                         const Twist& xi, double epsilon, Eigen::Vector3d& residual,
+                         Eigen::Matrix3d* jacobian) {
+  const Eigen::RowVector3d spin(0.0, 0.0, 1.0);
+  auto left_normal = [](const Eigen::Vector2d& t) { return Eigen::Vector2d(-t.y(), t.x()); };
+  for (int q = 0; q < group.size(); ++q) {
+    const Eigen::Vector2d p = group.position.col(q);
+    const Eigen::Vector2d t = group.tangent.col(q);
+    const Eigen::Vector2d n = left_normal(t);
+    const double half = 0.5 * group.segment_length(q);
+    const double density = group.weight(q) / group.segment_length(q);
+    const auto g = twist_to_point(p);
+    const Eigen::Vector2d v_c(xi.x - xi.theta * p.y() + motion.linear(0, q),
+                              xi.y + xi.theta * p.x() + motion.linear(1, q));
+    const double omega = xi.theta + motion.angular(q);
+    auto add = [&](double mid, double length, const Eigen::Vector2d& tangent,
+                   const Eigen::RowVector3d* dmid, const Eigen::RowVector3d* dlength,
+                   double turn_rate) {
+      const Eigen::Vector2d point = p - mid * t;
+      const ElementForce f =
+          law.evaluate(v_c - mid * omega * n, tangent, density * length, epsilon);
+      residual += Eigen::Vector3d(f.force.x(), f.force.y(),
+                                  point.x() * f.force.y() - point.y() * f.force.x());
+      if (jacobian == nullptr) return;
+      // dv/dξ = G(p_c) − n (m ∂Ω/∂ξ + Ω ∂m/∂ξ); dF = J dv [+ f_θ θ' dm + F/ℓ dℓ when split].
+      Eigen::Matrix<double, 2, 3> dv = g - (mid * n) * spin;
+      if (dmid != nullptr) dv -= (omega * n) * (*dmid);
+      Eigen::Matrix<double, 2, 3> dforce = f.jacobian * dv;
+      if (dmid != nullptr) {
+        dforce += f.turning * (turn_rate * (*dmid)) + (f.force / length) * (*dlength);
+      }
+      jacobian->topRows<2>() += dforce;
+      jacobian->row(2) += point.x() * dforce.row(1) - point.y() * dforce.row(0);
+      // d(point × F) also has −(t × F) dm.
+      if (dmid != nullptr) {
+        jacobian->row(2) -= (t.x() * f.force.y() - t.y() * f.force.x()) * (*dmid);
+      }
+    };
+    for (int side = 0; side < 2; ++side) {
+      // The half from ua to ub, with the law's tangents ta and tb at its ends.
+      const double ua = side == 0 ? -half : 0.0;
+      const double ub = side == 0 ? 0.0 : half;
+      const Eigen::Vector2d ta = group.law_tangent.col(3 * q + side);
+      const Eigen::Vector2d tb = group.law_tangent.col(3 * q + side + 1);
+      const Eigen::Vector2d na = left_normal(ta);
+      const Eigen::Vector2d nb = left_normal(tb);
+      const double ya = (v_c - ua * omega * n).dot(na);
+      const double yb = (v_c - ub * omega * n).dot(nb);
+      if ((ya < 0.0) == (yb < 0.0) || ya == yb) {
+        add(0.5 * (ua + ub), half, (ta + tb).normalized(), nullptr, nullptr, 0.0);
+        continue;
+      }
+      const double u_split = ua + (ub - ua) * ya / (ya - yb);
+      const Eigen::RowVector3d dya = na.transpose() * (g - (ua * n) * spin);
+      const Eigen::RowVector3d dyb = nb.transpose() * (g - (ub * n) * spin);
+      const Eigen::RowVector3d du_split =
+          (ub - ua) * (ya * dyb - yb * dya) / ((ya - yb) * (ya - yb));
+      const Eigen::RowVector3d dmid = 0.5 * du_split;
+      const Eigen::Vector2d dblend = (tb - ta) / (ub - ua);
+      const double ends[3] = {ua, u_split, ub};
+      for (int piece = 0; piece < 2; ++piece) {
+        const double length = ends[piece + 1] - ends[piece];
+        if (length <= 0.0) continue;
+        const double mid = 0.5 * (ends[piece] + ends[piece + 1]);
+        // The first piece ends at u*, the second starts there.
+        const Eigen::RowVector3d dlength = piece == 0 ? du_split : Eigen::RowVector3d(-du_split);
+        const double lambda = (mid - ua) / (ub - ua);
+        const Eigen::Vector2d blend = (1.0 - lambda) * ta + lambda * tb;
+        const double turn_rate =
+            (blend.x() * dblend.y() - blend.y() * dblend.x()) / blend.squaredNorm();
+        add(mid, length, blend.normalized(), &dmid, &dlength, turn_rate);
+      }
+    }
+  }
+}
+
+template <class Law>
+void accumulate(const Law& law, const ContactGroup& group, const GroupMotion& group_motion,
                 const Twist& xi, double epsilon, Eigen::Vector3d& residual,
                 Eigen::Matrix3d* jacobian) {
+  if (group.is_segments()) {
+    accumulate_segments(law, group, group_motion, xi, epsilon, residual, jacobian);
+    return;
+  }
+  const Eigen::Matrix2Xd& motion = group_motion.linear;
   for (int q = 0; q < group.size(); ++q) {
     const Eigen::Vector2d p = group.position.col(q);
     const Eigen::Vector2d v(xi.x - xi.theta * p.y() + motion(0, q),
@@ -57,7 +149,7 @@ void linear_balance(const ContactState& contacts, const ShapeMotion* motion,
                 g.transpose() * (group.weight(q) * law.linear_drag(group.tangent.col(q)));
             stiffness.noalias() += gd * g;
             if (motion != nullptr) {
-              coupling.col(0).noalias() += gd * (*motion)[k].col(q);
+              coupling.col(0).noalias() += gd * (*motion)[k].linear.col(q);
             } else {
               coupling.noalias() += gd * group.position_jacobian.middleRows(2 * q, 2);
             }
@@ -215,7 +307,8 @@ void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_vel
   motion.resize(contacts.groups.size());
   for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
     const ContactGroup& group = contacts.groups[k];
-    motion[k] = (group.position_jacobian * shape_velocity).reshaped(2, group.size());
+    motion[k].linear = (group.position_jacobian * shape_velocity).reshaped(2, group.size());
+    if (group.is_segments()) motion[k].angular = group.heading_jacobian * shape_velocity;
   }
 }
 

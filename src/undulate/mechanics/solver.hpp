@@ -54,9 +54,14 @@ struct SolverStats {
   void merge(const SolverStats& other);
 };
 
-/// Velocities of the contact points due to the shape change alone, (∂p/∂r) ṙ: one 2 × n block
-/// per contact group.
-using ShapeMotion = std::vector<Eigen::Matrix2Xd>;
+/// Velocities of a group's points due to the shape change alone, (∂p/∂r) ṙ, and for segments
+/// their angular velocities (∂θ/∂r) ṙ.
+struct GroupMotion {
+  Eigen::Matrix2Xd linear;
+  Eigen::VectorXd angular;
+};
+/// One GroupMotion per contact group.
+using ShapeMotion = std::vector<GroupMotion>;
 void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_velocity,
                   ShapeMotion& motion);
 

@@ -219,6 +219,8 @@ Model read_model(io::ConfigDocument& document) {
   const std::string kind = body_table.string("kind", "backbone", {"backbone", "chain"});
   std::string unit;
   Body body = kind == "chain" ? read_chain(body_table, unit) : read_backbone(body_table, unit);
+  const bool split = body_table.string("contact_quadrature", "split-segments",
+                                       {"split-segments", "points"}) == "split-segments";
   body_table.finish();
 
   const ConfigTable substrate = root.table("substrate");
@@ -246,7 +248,14 @@ Model read_model(io::ConfigDocument& document) {
   field.points = field_table.integer("points", field.points, 2, 100000);
   field_table.finish();
   root.finish();
-  return Model{name, std::move(body), law, std::move(limbs), solver, field, unit};
+  return Model{name,
+               std::move(body),
+               law,
+               split ? Model::TrunkQuadrature::split_segments : Model::TrunkQuadrature::points,
+               std::move(limbs),
+               solver,
+               field,
+               unit};
 }
 
 io::ConfigDocument open_model_document(const std::string& name_or_path) {
