@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "undulate/core/error.hpp"
+#include "undulate/io/csv_reader.hpp"
 
 namespace undulate::io {
 namespace {
@@ -75,8 +76,7 @@ ConfigDocument ConfigDocument::parse(std::string_view text, std::string source) 
 }
 
 ConfigDocument ConfigDocument::from_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file");
+  std::ifstream in = open_text_input(path);
   std::ostringstream text;
   text << in.rdbuf();
   return parse(text.str(), path);
@@ -154,6 +154,10 @@ std::string ConfigTable::location(std::string_view key, const toml::node* node) 
   std::string where = document_->source();
   if (region.begin.line > 0) where += ":" + std::to_string(region.begin.line);
   return where;
+}
+
+std::string ConfigTable::where(std::string_view key) const {
+  return location(key, lookup(key)) + ": " + key_path(key);
 }
 
 void ConfigTable::fail(std::string_view key, const std::string& reason) const {

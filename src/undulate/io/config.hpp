@@ -85,6 +85,9 @@ class ConfigTable {
   /// "SOURCE:LINE: path.key: reason" for a key in this table (the table's line when absent).
   [[noreturn]] void fail(std::string_view key, const std::string& reason) const;
   std::string key_path(std::string_view key) const;
+  /// "SOURCE:LINE: path.key" (or "--set path.key=value" where overridden): where a value came
+  /// from, for errors found later (e.g. a body-part name the data file lacks).
+  std::string where(std::string_view key) const;
 
  private:
   const toml::node* lookup(std::string_view key) const;

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "undulate/core/error.hpp"
@@ -40,6 +41,40 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return fields;
 }
 
+std::ifstream open_text_input(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (error || !fs::exists(status)) throw InputError(path + ": cannot open the file (no such file)");
+  if (fs::is_directory(status)) throw InputError(path + ": is a directory, not a file");
+  if (!fs::is_regular_file(status)) {
+    throw InputError(path + ": not a regular file (a device, FIFO or socket); save the data to a file");
+  }
+  const std::uintmax_t size = fs::file_size(path, error);
+  if (!error && size > kMaxTextInputBytes) {
+    throw InputError(path + ": " + std::to_string(size) + " bytes, larger than the " +
+                     std::to_string(kMaxTextInputBytes >> 20) + " MiB undulate reads as text");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file (permission denied?)");
+  char head[4] = {};
+  in.read(head, 4);
+  const auto got = static_cast<std::size_t>(in.gcount());
+  const std::string start(head, got);
+  in.clear();
+  const auto starts = [&](const char* bytes, std::size_t n) {
+    return got >= n && start.compare(0, n, std::string(bytes, n)) == 0;
+  };
+  if (starts("\xFF\xFE\0\0", 4) || starts("\0\0\xFE\xFF", 4)) {
+    throw InputError(path + ": UTF-32 encoded text; save it as UTF-8");
+  }
+  if (starts("\xFF\xFE", 2) || starts("\xFE\xFF", 2)) {
+    throw InputError(path + ": UTF-16 encoded text; save it as UTF-8");
+  }
+  in.seekg(starts("\xEF\xBB\xBF", 3) ? 3 : 0);
+  return in;
+}
+
 bool parse_double(const std::string& text, double& value) {
   const char* begin = text.data();
   const char* end = text.data() + text.size();
@@ -66,8 +101,7 @@ double CsvDocument::number(std::size_t row, std::size_t column) const {
 }
 
 CsvDocument read_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file");
+  std::ifstream in = open_text_input(path);
   CsvDocument doc;
   doc.path = path;
   std::string line;

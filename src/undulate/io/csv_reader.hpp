@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstdint>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,14 @@ CsvDocument read_csv(const std::string& path);
 
 /// Splits one CSV line into trimmed fields (double-quoted fields may hold commas).
 std::vector<std::string> split_csv_line(const std::string& line);
+
+/// The largest text input undulate reads (bytes): a bound on what a file can make it allocate.
+constexpr std::uintmax_t kMaxTextInputBytes = std::uintmax_t{1} << 30;
+
+/// Opens a text input (CSV, TOML) for reading, positioned after a UTF-8 byte-order mark if there
+/// is one. InputError naming the file when it is missing, a directory, not a regular file (a
+/// device such as /dev/zero, a FIFO), larger than kMaxTextInputBytes, or UTF-16/UTF-32 encoded.
+std::ifstream open_text_input(const std::string& path);
 
 /// Parses a whole string as a finite double; false when it is not one.
 bool parse_double(const std::string& text, double& value);

@@ -2,7 +2,9 @@
 
 #include <hdf5.h>
 
+#include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "undulate/core/error.hpp"
 
@@ -18,9 +20,39 @@ struct Handle {
   }
 };
 
+// The most values one dataset may make undulate allocate (1 GiB of doubles), and how much larger
+// than its stored bytes a dataset may declare itself (compression of NaN-filled frames is high,
+// but a file that declares 10^7 frames and stores none is refused before anything is allocated).
+constexpr double kMaxValues = 134217728.0;
+constexpr double kMaxDeclaredPerStored = 4096.0;
+constexpr double kFreeBytes = 64.0 * 1024 * 1024;
+
+// Checks a dataset's declared size before it is read: InputError naming file and dataset.
+std::size_t checked_count(hid_t dataset, hid_t space, std::size_t element_bytes,
+                          const std::string& path, const std::string& name) {
+  const int rank = H5Sget_simple_extent_ndims(space);
+  if (rank < 0) throw InputError(path + ": dataset " + name + ": cannot read its shape");
+  std::vector<hsize_t> extent(static_cast<std::size_t>(rank));
+  if (rank > 0) H5Sget_simple_extent_dims(space, extent.data(), nullptr);
+  double count = 1.0;
+  for (auto d : extent) count *= static_cast<double>(d);
+  const double declared = count * static_cast<double>(std::max<std::size_t>(element_bytes, 1));
+  const double stored = static_cast<double>(H5Dget_storage_size(dataset));
+  if (count > kMaxValues ||
+      (declared > kFreeBytes && declared > kMaxDeclaredPerStored * std::max(stored, 1.0))) {
+    throw InputError(path + ": dataset " + name + ": declares " + std::to_string(count) +
+                     " values (" + std::to_string(static_cast<long long>(declared)) +
+                     " bytes) but stores " + std::to_string(static_cast<long long>(stored)) +
+                     " bytes; refusing a size the file does not justify");
+  }
+  return static_cast<std::size_t>(count);
+}
+
 }  // namespace
 
 bool is_hdf5(const std::string& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) return false;
   std::ifstream in(path, std::ios::binary);
   char signature[8] = {};
   in.read(signature, 8);
@@ -59,12 +91,11 @@ std::vector<double> Hdf5File::read_numbers(const std::string& dataset,
     throw InputError(path_ + ": dataset " + dataset + " is not numeric");
   }
   Handle space{H5Dget_space(ds.id), H5Sclose};
+  const std::size_t count = checked_count(ds.id, space.id, sizeof(double), path_, dataset);
   const int rank = H5Sget_simple_extent_ndims(space.id);
   std::vector<hsize_t> extent(static_cast<std::size_t>(std::max(rank, 0)));
-  H5Sget_simple_extent_dims(space.id, extent.data(), nullptr);
+  if (rank > 0) H5Sget_simple_extent_dims(space.id, extent.data(), nullptr);
   dims.assign(extent.begin(), extent.end());
-  std::size_t count = 1;
-  for (auto d : dims) count *= d;
   std::vector<double> values(count);
   if (count > 0 &&
       H5Dread(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) {
@@ -81,9 +112,11 @@ std::vector<std::string> Hdf5File::read_strings(const std::string& dataset) cons
     throw InputError(path_ + ": dataset " + dataset + " does not hold strings");
   }
   Handle space{H5Dget_space(ds.id), H5Sclose};
-  const auto count = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.id));
+  const bool variable = H5Tis_variable_str(type.id) > 0;
+  const std::size_t count = checked_count(ds.id, space.id, variable ? 8 : H5Tget_size(type.id),
+                                          path_, dataset);
   std::vector<std::string> out;
-  if (H5Tis_variable_str(type.id) > 0) {
+  if (variable) {
     Handle memory{H5Tcopy(H5T_C_S1), H5Tclose};
     H5Tset_size(memory.id, H5T_VARIABLE);
     std::vector<char*> raw(count, nullptr);

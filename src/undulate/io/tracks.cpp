@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
@@ -25,8 +26,7 @@ struct RawCsv {
 };
 
 RawCsv read_raw_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file");
+  std::ifstream in = open_text_input(path);
   RawCsv raw;
   std::string line;
   int number = 0;
@@ -63,6 +63,7 @@ class TrackBuilder {
     auto [it, inserted] = frames_.try_emplace(number);
     if (inserted) {
       it->second.assign(names_.size(), {kNaN, kNaN, 1.0});
+      lines_.emplace(number, line);
     } else if (!allow_repeats_) {
       throw InputError(path_ + ":" + std::to_string(line) + ": frame " + std::to_string(number) +
                        " appears twice");
@@ -79,6 +80,7 @@ class TrackBuilder {
     t.point_names = names_;
     const long first = frames_.begin()->first;
     const long last = frames_.rbegin()->first;
+    check_span(first, last);
     const auto count = static_cast<Eigen::Index>(last - first + 1);
     const auto points = static_cast<Eigen::Index>(names_.size());
     t.x = Eigen::MatrixXd::Constant(count, points, kNaN);
@@ -98,17 +100,40 @@ class TrackBuilder {
   }
 
  private:
+  // The frame range sizes the track array: it may not be far larger than the rows present (a
+  // stray frame number would otherwise cost gigabytes). The error names the outlying row.
+  void check_span(long first, long last) const {
+    const auto rows = static_cast<double>(frames_.size());
+    const double span = static_cast<double>(last) - static_cast<double>(first) + 1.0;
+    if (span <= std::max(kMaxSpanRatio * rows, rows + kMaxMissingFrames)) return;
+    auto median = frames_.begin();
+    std::advance(median, static_cast<long>(frames_.size() / 2));
+    const bool last_is_outlier = static_cast<double>(last) - static_cast<double>(median->first) >=
+                                 static_cast<double>(median->first) - static_cast<double>(first);
+    const long outlier = last_is_outlier ? last : first;
+    throw InputError(path_ + ":" + std::to_string(lines_.at(outlier)) + ": frame " +
+                     std::to_string(outlier) + ": the frames would span " +
+                     std::to_string(first) + " to " + std::to_string(last) + " for only " +
+                     std::to_string(frames_.size()) +
+                     " frames present (a stray frame number?); at most " +
+                     std::to_string(static_cast<long>(kMaxMissingFrames)) +
+                     " missing frames, or 16 times the frames present, are accepted");
+  }
+
+  static constexpr double kMaxSpanRatio = 16.0;
+  static constexpr double kMaxMissingFrames = 100000.0;
   std::vector<std::string> names_;
   std::string path_;
   std::string format_;
   std::map<long, std::vector<std::array<double, 3>>> frames_;
+  std::map<long, int> lines_;
   bool allow_repeats_ = false;
 };
 
 long frame_number(const std::string& path, int line, const std::string& cell, long fallback) {
   double v = 0.0;
   if (!parse_double(cell, v)) return fallback;
-  if (v != std::floor(v)) {
+  if (v != std::floor(v) || std::abs(v) > 1e15) {
     throw InputError(path + ":" + std::to_string(line) + ": frame: not a whole number '" + cell +
                      "'");
   }
@@ -154,6 +179,7 @@ TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
   std::vector<std::pair<int, int>> map(coords.size(), {-1, -1});
   bool has_z = false;
   bool found_individual = individuals == nullptr;
+  std::set<std::pair<std::string, std::string>> seen_columns;
   for (std::size_t c = index_columns; c < coords.size(); ++c) {
     if (individuals != nullptr) {
       if (c >= individuals->size() || (*individuals)[c] != chosen) continue;
@@ -178,6 +204,12 @@ TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
                        std::to_string(raw.lines[static_cast<std::size_t>(coords_row)]) +
                        ": column " + std::to_string(c + 1) + ": unknown coordinate '" + coord +
                        "' (expected x, y, z or likelihood)");
+    }
+    if (!seen_columns.emplace(bodyparts[c], coord).second) {
+      throw InputError(path + ":" +
+                       std::to_string(raw.lines[static_cast<std::size_t>(bodyparts_row)]) +
+                       ": column " + std::to_string(c + 1) + ": body part '" + bodyparts[c] +
+                       "' has a second '" + coord + "' column (duplicate body-part name)");
     }
     has_z = has_z || axis == 2;
     const int slot = axis == 3 ? 2 : axis == axis_a ? 0 : axis == axis_b ? 1 : -1;
@@ -244,7 +276,7 @@ TrackSet read_sleap_csv(const std::string& path, const RawCsv& raw,
     if (row[0] != chosen) continue;
     found = true;
     double f = 0.0;
-    if (!parse_double(row[1], f) || f != std::floor(f)) {
+    if (!parse_double(row[1], f) || f != std::floor(f) || std::abs(f) > 1e15) {
       throw InputError(path + ":" + std::to_string(line) + ": frame_idx: not a frame number '" +
                        row[1] + "'");
     }
@@ -278,6 +310,19 @@ TrackSet read_long_csv(const std::string& path, const TrackReadOptions& options)
   for (const auto& row : csv.rows) {
     if (std::find(points.begin(), points.end(), row[cp]) == points.end()) points.push_back(row[cp]);
   }
+  // Every distinct frame holds a row for every point: bound that by the rows the file has.
+  std::set<long> distinct;
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    distinct.insert(frame_number(path, csv.lines[r], csv.rows[r][cf], 0));
+  }
+  const double cells = static_cast<double>(distinct.size()) * static_cast<double>(points.size());
+  if (cells > 16.0 * static_cast<double>(csv.rows.size()) + 1e6) {
+    throw InputError(path + ":" + std::to_string(csv.header_line) + ": " +
+                     std::to_string(points.size()) + " points in " +
+                     std::to_string(distinct.size()) + " frames would need " +
+                     format_double(cells) + " cells for " + std::to_string(csv.rows.size()) +
+                     " rows; is '" + names.point + "' really the point column?");
+  }
   TrackBuilder builder(points, path, "long-csv");
   builder.allow_repeats();
   std::map<std::pair<long, std::size_t>, int> seen;
@@ -308,13 +353,27 @@ TrackSet read_sleap_h5(const Hdf5File& file, const TrackReadOptions& options) {
   std::vector<std::size_t> dims;
   const std::vector<double> tracks = file.read_numbers("tracks", dims);
   if (dims.size() != 4 || dims[1] != 2) {
-    throw InputError(path + ": tracks: expected (tracks, 2, nodes, frames)");
+    throw InputError(path + ": dataset tracks: expected shape (tracks, 2, nodes, frames)");
   }
   const auto names = file.read_strings("node_names");
   const std::size_t n_tracks = dims[0], n_nodes = dims[2], n_frames = dims[3];
+  if (n_tracks == 0) throw InputError(path + ": dataset tracks: the file holds no tracks");
+  if (n_nodes == 0) throw InputError(path + ": dataset tracks: no nodes");
+  if (n_frames == 0) throw InputError(path + ": dataset tracks: no frames");
   if (names.size() != n_nodes) {
-    throw InputError(path + ": node_names: " + std::to_string(names.size()) + " names for " +
-                     std::to_string(n_nodes) + " nodes in tracks");
+    throw InputError(path + ": dataset node_names: " + std::to_string(names.size()) +
+                     " names for " + std::to_string(n_nodes) + " nodes in tracks");
+  }
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i].empty()) {
+      throw InputError(path + ": dataset node_names: node " + std::to_string(i) +
+                       " has an empty name");
+    }
+    if (std::find(names.begin(), names.begin() + static_cast<long>(i), names[i]) !=
+        names.begin() + static_cast<long>(i)) {
+      throw InputError(path + ": dataset node_names: node name '" + names[i] +
+                       "' appears twice");
+    }
   }
   std::size_t track = 0;
   if (!options.individual.empty()) {
@@ -322,15 +381,26 @@ TrackSet read_sleap_h5(const Hdf5File& file, const TrackReadOptions& options) {
         file.has("track_names") ? file.read_strings("track_names") : std::vector<std::string>{};
     const auto it = std::find(track_names.begin(), track_names.end(), options.individual);
     if (it == track_names.end()) {
-      throw InputError(path + ": track_names: no track '" + options.individual + "'");
+      throw InputError(path + ": dataset track_names: no track '" + options.individual + "'");
     }
     track = static_cast<std::size_t>(it - track_names.begin());
+    if (track >= n_tracks) {
+      throw InputError(path + ": dataset track_names: track '" + options.individual +
+                       "' is number " + std::to_string(track + 1) + " but tracks holds only " +
+                       std::to_string(n_tracks));
+    }
   }
   std::vector<double> scores;
   if (file.has("point_scores")) {
     std::vector<std::size_t> score_dims;
     scores = file.read_numbers("point_scores", score_dims);
-    if (score_dims != std::vector<std::size_t>{n_tracks, n_nodes, n_frames}) scores.clear();
+    if (score_dims != std::vector<std::size_t>{n_tracks, n_nodes, n_frames}) {
+      std::string shape;
+      for (auto d : score_dims) shape += (shape.empty() ? "" : ", ") + std::to_string(d);
+      throw InputError(path + ": dataset point_scores: shape (" + shape +
+                       ") does not match tracks (expected (" + std::to_string(n_tracks) + ", " +
+                       std::to_string(n_nodes) + ", " + std::to_string(n_frames) + "))");
+    }
   }
   TrackSet t;
   t.source = path;
@@ -381,10 +451,39 @@ TrackSet read_deeplabcut_h5(const Hdf5File& file, const TrackReadOptions& option
     std::vector<std::size_t> label_dims;
     labels.push_back(file.read_numbers(group + "/axis0_label" + std::to_string(level), label_dims));
   }
-  if (levels.size() < 3) throw InputError(path + ": expected scorer, bodyparts and coords levels");
+  if (levels.size() < 3) {
+    throw InputError(path + ": " + group +
+                     ": expected axis0_level0..2 (scorer, bodyparts, coords), found " +
+                     std::to_string(levels.size()) + " levels");
+  }
   const std::size_t columns = dims[1];
-  auto name = [&](std::size_t level, std::size_t column) {
-    return levels[level][static_cast<std::size_t>(labels[level][column])];
+  // Every label must be a whole-number index into its level's names, one per column.
+  std::vector<std::vector<std::size_t>> index(levels.size());
+  for (std::size_t level = 0; level < levels.size(); ++level) {
+    const std::string label_set = group + "/axis0_label" + std::to_string(level);
+    if (labels[level].size() != columns) {
+      throw InputError(path + ": dataset " + label_set + ": " +
+                       std::to_string(labels[level].size()) + " labels for " +
+                       std::to_string(columns) + " columns of block0_values");
+    }
+    if (levels[level].empty()) {
+      throw InputError(path + ": dataset " + group + "/axis0_level" + std::to_string(level) +
+                       ": empty level (no names)");
+    }
+    for (std::size_t c = 0; c < columns; ++c) {
+      const double v = labels[level][c];
+      if (!(v >= 0.0) || v != std::floor(v) ||
+          v >= static_cast<double>(levels[level].size())) {
+        throw InputError(path + ": dataset " + label_set + ": column " + std::to_string(c) +
+                         ": label " + format_double(v) + " is not an index into the " +
+                         std::to_string(levels[level].size()) + " names of axis0_level" +
+                         std::to_string(level));
+      }
+      index[level].push_back(static_cast<std::size_t>(v));
+    }
+  }
+  auto name = [&](std::size_t level, std::size_t column) -> const std::string& {
+    return levels[level][index[level][column]];
   };
   const std::size_t coord_level = levels.size() - 1;
   const std::size_t part_level = levels.size() - 2;
@@ -397,14 +496,33 @@ TrackSet read_deeplabcut_h5(const Hdf5File& file, const TrackReadOptions& option
   t.format = "deeplabcut-h5";
   const auto [axis_a, axis_b] = plane_axes(options.plane, path);
   std::vector<std::pair<int, int>> map(columns, {-1, -1});
+  std::set<std::pair<std::string, std::string>> seen_columns;
   for (std::size_t c = 0; c < columns; ++c) {
     if (multi && name(1, c) != chosen) continue;
-    const std::string part = name(part_level, c);
+    const std::string& part = name(part_level, c);
+    if (part.empty()) {
+      throw InputError(path + ": dataset " + group + "/axis0_level" + std::to_string(part_level) +
+                       ": column " + std::to_string(c) + ": empty body part name");
+    }
+    const std::string& coord = name(coord_level, c);
+    const int axis = coord == "x"            ? 0
+                     : coord == "y"          ? 1
+                     : coord == "z"          ? 2
+                     : coord == "likelihood" ? 3
+                                             : -1;
+    if (axis < 0) {
+      throw InputError(path + ": dataset " + group + "/axis0_level" +
+                       std::to_string(coord_level) + ": column " + std::to_string(c) +
+                       ": unknown coordinate '" + coord + "' (expected x, y, z or likelihood)");
+    }
+    if (!seen_columns.emplace(part, coord).second) {
+      throw InputError(path + ": dataset " + group + "/axis0_level" + std::to_string(part_level) +
+                       ": column " + std::to_string(c) + ": body part '" + part +
+                       "' has a second '" + coord + "' column (duplicate body-part name)");
+    }
     auto it = std::find(parts.begin(), parts.end(), part);
     const int point = static_cast<int>(it - parts.begin());
     if (it == parts.end()) parts.push_back(part);
-    const std::string coord = name(coord_level, c);
-    const int axis = coord == "x" ? 0 : coord == "y" ? 1 : coord == "z" ? 2 : 3;
     map[c] = {point, axis == 3 ? 2 : axis == axis_a ? 0 : axis == axis_b ? 1 : -1};
   }
   if (parts.empty()) throw InputError(path + ": individual '" + chosen + "' not in the file");
@@ -437,7 +555,8 @@ int TrackSet::point(const std::string& name) const {
 }
 
 bool looks_like_curvature_matrix(const std::string& path) {
-  std::ifstream in(path);
+  if (is_hdf5(path)) return false;
+  std::ifstream in = open_text_input(path);
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;

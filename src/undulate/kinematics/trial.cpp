@@ -1,5 +1,9 @@
 #include "undulate/kinematics/trial.hpp"
 
+#include <algorithm>
+
+#include "undulate/core/error.hpp"
+
 namespace undulate::kinematics {
 
 io::ConfigDocument open_trial_document(const std::string& path,
@@ -19,11 +23,15 @@ TrialConfig read_trial_config(io::ConfigDocument& document) {
   c.midline = body.strings("midline", {});
   c.s0 = body.string("s0", "", {});
   c.s1 = body.string("s1", "", {});
+  for (const char* key : {"midline", "s0", "s1"}) c.origin[std::string("body.") + key] = body.where(key);
   body.finish();
 
   const io::ConfigTable feet = root.table("feet");
   c.feet = {feet.string("fore_left", "", {}), feet.string("fore_right", "", {}),
             feet.string("hind_left", "", {}), feet.string("hind_right", "", {})};
+  for (const char* key : {"fore_left", "fore_right", "hind_left", "hind_right"}) {
+    c.origin[std::string("feet.") + key] = feet.where(key);
+  }
   feet.finish();
 
   const io::ConfigTable tracks = root.table("tracks");
@@ -50,11 +58,11 @@ TrialConfig read_trial_config(io::ConfigDocument& document) {
       analysis.number("spline_smoothing", c.curvature.spline_smoothing, Bounds::positive());
   c.curvature.segment_width =
       analysis.number("segment_width", c.curvature.segment_width, Bounds::positive());
-  c.wave.xi_min = analysis.number("xi_min", c.wave.xi_min, Bounds::positive());
-  c.wave.xi_max = analysis.number("xi_max", c.wave.xi_max, Bounds::positive());
+  c.wave.xi_min = analysis.number("xi_min", c.wave.xi_min, {0.0, kMaxXi, true, false});
+  c.wave.xi_max = analysis.number("xi_max", c.wave.xi_max, {0.0, kMaxXi, true, false});
   if (c.wave.xi_max <= c.wave.xi_min) analysis.fail("xi_max", "must be > xi_min");
   c.loop.lowpass_harmonics =
-      analysis.number("lowpass_harmonics", c.loop.lowpass_harmonics, Bounds::positive());
+      analysis.number("lowpass_harmonics", c.loop.lowpass_harmonics, {0.0, 1000.0, true, false});
   c.loop.noise_correction = analysis.boolean("noise_correction", c.loop.noise_correction);
   analysis.finish();
 
@@ -70,6 +78,33 @@ TrialConfig read_trial_config(io::ConfigDocument& document) {
   coordination.finish();
   root.finish();
   return c;
+}
+
+}  // namespace undulate::kinematics
+
+namespace undulate::kinematics {
+
+void check_track_names(const io::TrackSet& tracks, const TrialConfig& config) {
+  const auto check = [&](const std::string& key, const std::string& name) {
+    if (name.empty() ||
+        std::find(tracks.point_names.begin(), tracks.point_names.end(), name) !=
+            tracks.point_names.end()) {
+      return;
+    }
+    std::string known;
+    for (const auto& n : tracks.point_names) known += (known.empty() ? "" : ", ") + n;
+    const auto it = config.origin.find(key);
+    const std::string where = it != config.origin.end() ? it->second : key;
+    throw InputError(where + ": no body part '" + name + "' in " + tracks.source +
+                     " (the file has: " + known + ")");
+  };
+  for (const auto& name : config.midline) check("body.midline", name);
+  check("body.s0", config.s0);
+  check("body.s1", config.s1);
+  check("feet.fore_left", config.feet.fore_left);
+  check("feet.fore_right", config.feet.fore_right);
+  check("feet.hind_left", config.feet.hind_left);
+  check("feet.hind_right", config.feet.hind_right);
 }
 
 }  // namespace undulate::kinematics

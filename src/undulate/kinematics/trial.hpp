@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -57,7 +58,17 @@ struct TrialConfig {
   LoopOptions loop;
   CoordinationOptions coordination;
   io::TrackReadOptions reading;
+  /// Where each name-valued setting came from ("trial.toml:3: body.midline", "--set ..."), keyed
+  /// by key path, so a name the data lack is blamed on the setting, not on the data file.
+  std::map<std::string, std::string> origin;
 };
+
+/// Checks that every body part named by the config (midline, s0, s1, feet) is in the tracks;
+/// InputError naming the config key, the data file and the parts it has.
+void check_track_names(const io::TrackSet& tracks, const TrialConfig& config);
+
+/// Upper bound of analysis.xi_max (waves per body length): bounds the ξ search's work.
+constexpr double kMaxXi = 20.0;
 
 /// The trial TOML at `path` (an empty path gives the defaults) with `--set` overrides applied.
 io::ConfigDocument open_trial_document(const std::string& path,

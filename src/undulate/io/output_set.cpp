@@ -1,0 +1,228 @@
+#include "undulate/io/output_set.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <set>
+
+#include "undulate/core/error.hpp"
+#include "undulate/io/atomic_file.hpp"
+
+namespace undulate::io {
+namespace fs = std::filesystem;
+namespace {
+
+// True unless the process certainly no longer exists.
+bool process_alive(long pid) {
+  if (pid <= 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH;
+}
+
+// The pid at the end of "PREFIX<pid>", or -1 when the name does not have that form.
+long pid_suffix(const std::string& name, const std::string& prefix) {
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return -1;
+  const std::string digits = name.substr(prefix.size());
+  if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) return -1;
+  return std::stol(digits);
+}
+
+std::set<std::string> read_manifest(const fs::path& folder) {
+  std::set<std::string> names;
+  std::ifstream in(folder / OutputSet::kManifest);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty()) names.insert(line);
+  }
+  return names;
+}
+
+std::vector<std::string> list(const fs::path& folder) {
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& entry : fs::directory_iterator(folder, error)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+bool exchange(const fs::path& a, const fs::path& b) {
+#ifdef RENAME_EXCHANGE
+  return ::renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0;
+#else
+  (void)a;
+  (void)b;
+  errno = ENOSYS;
+  return false;
+#endif
+}
+
+[[noreturn]] void fail(const fs::path& target, const std::string& what, int error_number) {
+  throw InputError(target.string() + ": " + what + ": " + std::strerror(error_number));
+}
+
+}  // namespace
+
+OutputSet::OutputSet(fs::path target) : target_(std::move(target)) {
+  if (target_.empty()) throw InputError("output folder: empty path");
+  target_ = target_.lexically_normal();
+  if (target_.filename().empty()) target_ = target_.parent_path();  // "out/" → "out"
+  if (target_.filename() == "." || target_.filename() == "..") target_ = fs::absolute(target_);
+  target_ = target_.lexically_normal();
+  if (target_.filename().empty()) target_ = target_.parent_path();
+  const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  ensure_folder(parent);
+  std::error_code error;
+  if (fs::exists(target_, error) && !fs::is_directory(target_, error)) {
+    throw InputError(target_.string() + ": exists and is not a folder");
+  }
+  const std::string name = target_.filename().string();
+  lock_path_ = parent / ("." + name + ".lock");
+  staging_ = parent / ("." + name + ".staging-" + std::to_string(::getpid()));
+  lock();
+  remove_stale();
+  fs::remove_all(staging_, error);
+  fs::create_directory(staging_, error);
+  if (error) {
+    ::close(lock_fd_);
+    throw InputError(target_.string() + ": cannot create the staging folder " +
+                     staging_.string() + ": " + error.message());
+  }
+}
+
+OutputSet::~OutputSet() {
+  std::error_code ignored;
+  if (!committed_) fs::remove_all(staging_, ignored);
+  if (lock_fd_ >= 0) {
+    ::unlink(lock_path_.c_str());  // still holding the lock: a waiting run re-checks the inode
+    ::close(lock_fd_);
+  }
+}
+
+void OutputSet::lock() {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    const int fd = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) fail(target_, "cannot create the lock file " + lock_path_.string(), errno);
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int error_number = errno;
+      char text[32] = {};
+      const auto got = ::pread(fd, text, sizeof text - 1, 0);
+      ::close(fd);
+      if (error_number != EWOULDBLOCK) fail(target_, "cannot lock " + lock_path_.string(), errno);
+      const std::string pid = got > 0 ? std::string(text, static_cast<std::size_t>(got)) : "?";
+      throw InputError(target_.string() + ": another undulate run (pid " +
+                       pid.substr(0, pid.find_first_of("\n ")) +
+                       ") is writing to this folder; wait for it or choose another --out");
+    }
+    // The holder before us may have unlinked the file after we opened it: lock the live one.
+    struct stat open_stat{}, path_stat{};
+    if (::fstat(fd, &open_stat) == 0 && ::stat(lock_path_.c_str(), &path_stat) == 0 &&
+        open_stat.st_ino == path_stat.st_ino && open_stat.st_dev == path_stat.st_dev) {
+      const std::string pid = std::to_string(::getpid()) + "\n";
+      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
+        // The pid is only for messages; the lock itself is held.
+      }
+      lock_fd_ = fd;
+      return;
+    }
+    ::close(fd);
+  }
+  throw InputError(target_.string() + ": cannot take the lock " + lock_path_.string());
+}
+
+void OutputSet::remove_stale() const {
+  // We hold the lock, so no live run is writing this target: other staging folders are stale.
+  const fs::path parent = staging_.parent_path();
+  const std::string prefix = "." + target_.filename().string() + ".staging-";
+  std::error_code error;
+  for (const auto& name : list(parent)) {
+    const long pid = pid_suffix(name, prefix);
+    if (pid >= 0 && pid != ::getpid()) fs::remove_all(parent / name, error);
+  }
+  // Temporaries of AtomicFiles whose process was killed (SIGKILL leaves no chance to clean).
+  for (const auto& name : list(target_)) {
+    const auto at = name.rfind(".tmp-");
+    if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
+    const long pid = pid_suffix(name.substr(at), ".tmp-");
+    if (pid >= 0 && !process_alive(pid)) fs::remove(target_ / name, error);
+  }
+}
+
+std::vector<std::string> OutputSet::entries() const {
+  std::vector<std::string> names = list(staging_);
+  names.erase(std::remove(names.begin(), names.end(), kManifest), names.end());
+  return names;
+}
+
+void OutputSet::keep_only(const std::vector<std::string>& names) {
+  std::error_code error;
+  for (const auto& name : entries()) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      fs::remove_all(staging_ / name, error);
+    }
+  }
+}
+
+void OutputSet::commit() {
+  UNDULATE_ASSERT(!committed_, "OutputSet committed twice");
+  const std::vector<std::string> fresh = entries();
+  {
+    std::string manifest;
+    for (const auto& name : fresh) manifest += name + "\n";
+    write_file_atomically(staging_ / kManifest, manifest);
+  }
+  std::error_code error;
+  if (!fs::exists(target_, error)) {
+    if (::rename(staging_.c_str(), target_.c_str()) != 0) {
+      fail(target_, "cannot move the results into place", errno);
+    }
+    committed_ = true;
+    return;
+  }
+  const std::set<std::string> previous = read_manifest(target_);
+  bool foreign = false;
+  for (const auto& name : list(target_)) {
+    if (name != kManifest && previous.count(name) == 0) foreign = true;
+  }
+  // Never swap away the working directory (an empty `--out .`): merge into it instead.
+  if (fs::equivalent(target_, fs::current_path(), error)) foreign = true;
+  if (!foreign && exchange(staging_, target_)) {
+    committed_ = true;
+    fs::remove_all(staging_, error);  // now the previous set
+    return;
+  }
+  // The target holds other files too (or cannot be exchanged): replace ours one by one.
+  for (const auto& name : fresh) {
+    const fs::path destination = target_ / name;
+    if (fs::is_directory(destination, error) || fs::is_directory(staging_ / name, error)) {
+      const fs::path aside = staging_ / (".replaced-" + name);
+      if (fs::exists(destination, error) && ::rename(destination.c_str(), aside.c_str()) != 0) {
+        fail(target_, "cannot replace " + destination.string(), errno);
+      }
+    }
+    if (::rename((staging_ / name).c_str(), destination.c_str()) != 0) {
+      fail(target_, "cannot move " + name + " into place", errno);
+    }
+  }
+  for (const auto& name : previous) {
+    if (std::find(fresh.begin(), fresh.end(), name) == fresh.end() &&
+        name.find('/') == std::string::npos && name != "." && name != "..") {
+      fs::remove_all(target_ / name, error);
+    }
+  }
+  if (::rename((staging_ / kManifest).c_str(), (target_ / kManifest).c_str()) != 0) {
+    fail(target_, "cannot record the output set", errno);
+  }
+  committed_ = true;
+  fs::remove_all(staging_, error);
+}
+
+}  // namespace undulate::io

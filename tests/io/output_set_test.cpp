@@ -1,0 +1,208 @@
+// Run-level atomic output (issue #13): a run's files appear as a set or not at all, stale
+// staging folders of dead runs are removed, and a second writer to the same folder is refused.
+#include "undulate/io/output_set.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "undulate/core/error.hpp"
+#include "undulate/io/atomic_file.hpp"
+
+namespace undulate::io {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+fs::path fresh_root(const std::string& name) {
+  const fs::path root = fs::temp_directory_path() / ("undulate-outset-" + name);
+  fs::remove_all(root);
+  fs::create_directories(root);
+  return root;
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A pid that certainly belonged to a process that has exited.
+long dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+
+std::vector<std::string> hidden_entries(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    const auto name = e.path().filename().string();
+    if (name[0] == '.') names.push_back(name);
+  }
+  return names;
+}
+
+TEST(OutputSet, NewFolderAppearsOnlyOnCommit) {
+  const fs::path root = fresh_root("new");
+  const fs::path out = root / "out";
+  {
+    OutputSet set(out);
+    write_file_atomically(set.folder() / "a.csv", "1\n");
+    write_file_atomically(set.folder() / "b.json", "{}\n");
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_EQ(set.entries(), (std::vector<std::string>{"a.csv", "b.json"}));
+    set.commit();
+  }
+  EXPECT_EQ(read(out / "a.csv"), "1\n");
+  EXPECT_EQ(read(out / OutputSet::kManifest), "a.csv\nb.json\n");
+  EXPECT_TRUE(hidden_entries(root).empty());  // no staging folder, no lock file left
+}
+
+TEST(OutputSet, FailedRunLeavesThePreviousSetWhole) {
+  const fs::path out = fresh_root("failed") / "out";
+  {
+    OutputSet set(out);
+    write_file_atomically(set.folder() / "a.csv", "old a\n");
+    write_file_atomically(set.folder() / "b.csv", "old b\n");
+    set.commit();
+  }
+  try {
+    OutputSet set(out);
+    write_file_atomically(set.folder() / "a.csv", "new a\n");
+    throw ComputationError("the run fails after writing a.csv");
+  } catch (const ComputationError&) {
+  }
+  EXPECT_EQ(read(out / "a.csv"), "old a\n");
+  EXPECT_EQ(read(out / "b.csv"), "old b\n");
+  EXPECT_TRUE(hidden_entries(out.parent_path()).empty());
+}
+
+TEST(OutputSet, NewSetReplacesTheOldOneWithoutLeftovers) {
+  const fs::path out = fresh_root("replace") / "out";
+  {
+    OutputSet set(out);
+    write_file_atomically(set.folder() / "shape.csv", "old\n");
+    write_file_atomically(set.folder() / "strides.csv", "old\n");
+    fs::create_directories(set.folder() / "sub");
+    write_file_atomically(set.folder() / "sub" / "x.json", "old\n");
+    set.commit();
+  }
+  {
+    OutputSet set(out);
+    write_file_atomically(set.folder() / "shape.csv", "new\n");
+    fs::create_directories(set.folder() / "sub");
+    write_file_atomically(set.folder() / "sub" / "y.json", "new\n");
+    set.commit();
+  }
+  EXPECT_EQ(read(out / "shape.csv"), "new\n");
+  EXPECT_FALSE(fs::exists(out / "strides.csv"));  // the old set's, not produced this time
+  EXPECT_FALSE(fs::exists(out / "sub" / "x.json"));
+  EXPECT_TRUE(fs::exists(out / "sub" / "y.json"));
+}
+
+TEST(OutputSet, OtherFilesInTheFolderAreKept) {
+  const fs::path out = fresh_root("foreign") / "out";
+  fs::create_directories(out);
+  write_file_atomically(out / "notes.txt", "mine\n");
+  write_file_atomically(out / "shape.csv", "from an older version\n");
+  for (const char* content : {"first\n", "second\n"}) {
+    OutputSet set(out);
+    write_file_atomically(set.folder() / "shape.csv", content);
+    if (std::string(content) == "first\n") write_file_atomically(set.folder() / "old.csv", "x");
+    set.commit();
+  }
+  EXPECT_EQ(read(out / "notes.txt"), "mine\n");
+  EXPECT_EQ(read(out / "shape.csv"), "second\n");
+  EXPECT_FALSE(fs::exists(out / "old.csv"));
+}
+
+TEST(OutputSet, SecondWriterIsRefusedNamingThePid) {
+  const fs::path out = fresh_root("lock") / "out";
+  {
+    OutputSet first(out);
+    // flock is per open file description: a second OutputSet in this process conflicts too.
+    try {
+      OutputSet second(out);
+      FAIL() << "a second writer was accepted";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("another undulate run (pid " + std::to_string(::getpid()) +
+                                      ") is writing to this folder"));
+    }
+    first.commit();
+  }
+  OutputSet third(out);  // free again once the first is done
+  third.commit();
+}
+
+TEST(OutputSet, StaleStagingAndTemporariesOfDeadRunsAreRemoved) {
+  const fs::path root = fresh_root("stale");
+  const fs::path out = root / "out";
+  const std::string pid = std::to_string(dead_pid());
+  fs::create_directories(root / (".out.staging-" + pid));
+  write_file_atomically(root / (".out.staging-" + pid) / "half.csv", "partial");
+  fs::create_directories(out);
+  write_file_atomically(out / (".shape.csv.tmp-" + pid), "partial");
+  write_file_atomically(out / ".keep.tmp-notapid", "not ours");
+  {
+    OutputSet set(out);
+    EXPECT_FALSE(fs::exists(root / (".out.staging-" + pid)));
+    EXPECT_FALSE(fs::exists(out / (".shape.csv.tmp-" + pid)));
+    EXPECT_TRUE(fs::exists(out / ".keep.tmp-notapid"));
+    write_file_atomically(set.folder() / "shape.csv", "new\n");
+    set.commit();
+  }
+  EXPECT_EQ(read(out / "shape.csv"), "new\n");
+}
+
+TEST(OutputSet, KilledRunIsCleanedByTheNext) {
+  const fs::path root = fresh_root("killed");
+  const fs::path out = root / "out";
+  const pid_t child = ::fork();
+  if (child == 0) {
+    OutputSet set(out);
+    write_file_atomically(set.folder() / "a.csv", "partial");
+    ::_exit(3);  // dies without destructors: its staging folder and lock file stay
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_EQ(WEXITSTATUS(status), 3);
+  EXPECT_TRUE(fs::exists(root / (".out.staging-" + std::to_string(child))));
+  {
+    OutputSet set(out);  // the dead run's lock is free; its staging folder is removed
+    EXPECT_FALSE(fs::exists(root / (".out.staging-" + std::to_string(child))));
+    set.commit();
+  }
+  EXPECT_FALSE(fs::exists(out / "a.csv"));
+}
+
+TEST(OutputSet, TargetThatIsAFileIsAnInputError) {
+  const fs::path root = fresh_root("file");
+  write_file_atomically(root / "out", "a file");
+  EXPECT_THROW(OutputSet(root / "out"), InputError);
+  EXPECT_THROW(OutputSet(root / "out" / "below"), InputError);
+}
+
+TEST(OutputSet, KeepOnlyDropsPartialExtras) {
+  const fs::path out = fresh_root("keep") / "out";
+  OutputSet set(out);
+  write_file_atomically(set.folder() / "data.csv", "1");
+  write_file_atomically(set.folder() / "half.png", "x");
+  set.keep_only({"data.csv"});
+  EXPECT_EQ(set.entries(), std::vector<std::string>{"data.csv"});
+  set.commit();
+  EXPECT_FALSE(fs::exists(out / "half.png"));
+}
+
+}  // namespace
+}  // namespace undulate::io
