@@ -7,11 +7,18 @@ Usage: /usr/bin/python3 scripts/plot_field.py DIR [LOOP.csv]   ->  DIR/field.png
 import os
 import sys
 
-import matplotlib
+try:
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+except ImportError as missing:
+    sys.exit("%s: needs Debian's python3-matplotlib and python3-numpy (%s)"
+             % (os.path.basename(sys.argv[0]), missing))
+except Exception as broken:  # an installed but failing matplotlib/numpy: say what failed
+    sys.exit("%s: importing matplotlib/numpy failed: %s: %s"
+             % (os.path.basename(sys.argv[0]), type(broken).__name__, broken))
 
 
 def read_table(path):
@@ -59,4 +66,7 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except Exception as error:  # one line for undulate's message, not a traceback
+        sys.exit("%s: %s: %s" % (os.path.basename(sys.argv[0]), type(error).__name__, error))

@@ -70,7 +70,8 @@ printf '[body]\nmidline = ["p1", "nose", "p21"]\n' >unknown_part.toml
 check analyze-unknown-part 2 "no body part 'nose'" -- "$undulate" analyze $trial --config unknown_part.toml --fps 150
 printf '[body]\nmidline = ["p1"]\n' >one_point.toml
 check analyze-one-point 2 "landmark s1 'p1' must come after s0" -- "$undulate" analyze $trial --config one_point.toml --fps 150
-check analyze-zero-fps 2 "frame rate: not given or zero" -- "$undulate" analyze $trial --fps 0
+check analyze-zero-fps 2 "--fps 0: must be a finite frame rate > 0" -- "$undulate" analyze $trial --fps 0
+check analyze-no-fps 2 "frame rate: not given or zero" -- "$undulate" analyze $trial
 check analyze-all-dropped 2 "only 0 usable frames" -- "$undulate" analyze $trial --fps 150 --pcutoff 1
 check analyze-bad-key 2 "analysis.curvatur: unknown key" -- "$undulate" analyze $trial --fps 150 --set analysis.curvatur=spline
 check analyze 0 "\"sigma\"" -- "$undulate" -q analyze $trial --fps 150 --out a
@@ -103,6 +104,62 @@ expect_file batch-json b/batch.json "\"failed\": 1"
 printf 'file,fps\nx.csv,1\n' >bad_manifest.csv
 check batch-bad-manifest 2 "bad_manifest.csv:1: missing column 'path'" -- "$undulate" batch bad_manifest.csv --out bb
 check batch-bad-compare 2 "no grouping column 'colour'" -- "$undulate" -q batch manifest.csv --out bc --compare sigma:colour
+
+# Hostile input (issue #13): exit codes, bounds, the blamed source, output sets.
+check_exit() {  # check_exit NAME EXPECTED_STATUS PATTERN FILE -- shell command (stderr to FILE)
+  local name=$1 status=$2 pattern=$3 file=$4
+  shift 5
+  bash -c "$*"
+  local got=$?
+  if [ "$got" -ne "$status" ] || ! grep -qE -- "$pattern" "$file"; then
+    echo "FAIL $name: exit $got (expected $status), $file:"; cat "$file"; failed=$((failed + 1)); return
+  fi
+  passed=$((passed + 1))
+}
+check_exit stdout-full 1 "writing to standard output failed" err.txt -- "'$undulate' presets show serpenoid-coulomb >/dev/full 2>err.txt"
+check_exit stdout-closed 1 "writing to standard output failed" err.txt -- "'$undulate' presets show serpenoid-coulomb >&- 2>err.txt"
+check batch-bad-set 2 "--set garbage: expected key.path=value" -- "$undulate" -q batch manifest.csv --out bs --set garbage
+check batch-bad-set-key 2 "analysis.nope: unknown key" -- "$undulate" -q batch manifest.csv --out bs --set analysis.nope=1
+[ -e bs ] && { echo "FAIL batch-bad-set wrote bs"; failed=$((failed + 1)); }
+printf 'path,fps\nwrong_header.csv,150\nwrong_header.csv,150\n' >all_bad.csv
+check batch-all-failed 1 "every trial of all_bad.csv failed \(2 of 2\)" -- "$undulate" -q batch all_bad.csv --out ab
+expect_file batch-all-failed-table ab/trials.csv "unrecognised header"
+check analyze-dev-zero 2 "/dev/zero: not a regular file" -- "$undulate" analyze /dev/zero --fps 30
+check analyze-directory 2 "demo: is a directory" -- "$undulate" analyze demo --fps 30
+printf '\xef\xbb\xbf' >bom.csv && cat $trial >>bom.csv
+check analyze-bom 0 "" -- "$undulate" -q analyze bom.csv --fps 150 --out bom
+printf '\xff\xfef\x00r\x00' >utf16.csv
+check analyze-utf16 2 "utf16.csv: UTF-16 encoded text" -- "$undulate" analyze utf16.csv --fps 30
+printf '[tracks]\nfps = -5\n' >bad_fps.toml
+check fps-config-hidden 2 "bad_fps.toml:2: tracks.fps: must be >= 0" -- "$undulate" analyze $trial --config bad_fps.toml --fps 150
+check fps-set-hidden 2 "--set tracks.fps=-1: tracks.fps" -- "$undulate" analyze $trial --set tracks.fps=-1 --fps 150
+check fps-flag 2 "^undulate: error: --fps -3: must be a finite frame rate" -- "$undulate" analyze $trial --fps -3
+check pcutoff-flag 2 "^undulate: error: --pcutoff 2: must be in \[0, 1\]" -- "$undulate" analyze $trial --fps 150 --pcutoff 2
+check xi-max-unbounded 2 "analysis.xi_max: must be > 0 and <= 20, got 1e\+09" -- "$undulate" analyze $trial --fps 150 --set analysis.xi_max=1e9
+check field-points-bound 2 "field.points: must be >= 2 and <= 2001" -- "$undulate" field purcell-viscous --set field.points=100000
+check midline-blames-key 2 "unknown_part.toml:2: body.midline: no body part 'nose' in" -- "$undulate" analyze $trial --config unknown_part.toml --fps 150
+printf '[feet]\nfore_left = "paw"\n' >bad_foot.toml
+check feet-blames-key 2 "bad_foot.toml:2: feet.fore_left: no body part 'paw'" -- "$undulate" analyze $trial --config bad_foot.toml --fps 150
+{ for r in $(seq 1 40); do echo "$(python3 -c "import math; print(','.join(str(math.sin(6.28*($r/10.0+0.7*k/20))) for k in range(21)))")"; done
+  printf '1e308%.0s' ; for k in $(seq 1 20); do printf ',1e308'; done; echo; } >overflow_kappa.csv
+check kappa-overflow 1 "computation failed: overflow_kappa.csv: .* is (nan|inf)" -- "$undulate" -q analyze overflow_kappa.csv --fps 30 --out ko
+[ -e ko ] && { echo "FAIL kappa-overflow wrote ko"; failed=$((failed + 1)); }
+# An analysis with feet, then one without, into one folder: the second set replaces the first.
+"$undulate" -q analyze $trial --fps 150 --config feet.toml --out set >/dev/null
+check analyze-replaces-set 0 "" -- "$undulate" -q analyze $trial --fps 150 --out set
+[ -e set/strides.csv ] && { echo "FAIL analyze-replaces-set kept strides.csv"; failed=$((failed + 1)); }
+expect_file analyze-set-manifest set/.undulate-output "^summary.json$"
+[ -z "$(ls -A . | grep -E '^\.(set|a|b|demo)\.(staging|lock)')" ] || { echo "FAIL staging left: $(ls -A | grep staging)"; failed=$((failed + 1)); }
+# A second writer to a locked folder is refused, naming the folder.
+flock .locked.lock sleep 3 &
+sleep 0.5
+check second-writer 2 "locked: another undulate run .* is writing to this folder" -- "$undulate" -q analyze $trial --fps 150 --out locked
+wait
+# A failing figure script: one accurate line, no traceback; the data are still committed.
+mkdir -p fakepy/matplotlib && printf 'raise RuntimeError("broken backend")\n' >fakepy/matplotlib/__init__.py
+check_exit figures-fail 1 "figures: plot_analysis.py failed \(exit status 1\): .*RuntimeError: broken backend" err.txt -- "PYTHONPATH=fakepy '$undulate' -q analyze $trial --fps 150 --out fig --figures 2>err.txt >/dev/null"
+if grep -q Traceback err.txt || [ "$(grep -vc '^undulate: warning' err.txt)" -ne 1 ]; then echo "FAIL figures-fail: not one line"; cat err.txt; failed=$((failed + 1)); else passed=$((passed + 1)); fi
+expect_file figures-fail-data fig/summary.json "\"quality\""
 
 # Deterministic output for the same input.
 "$undulate" -q field serpenoid-coulomb --grid 7 --out d1 && "$undulate" -q field serpenoid-coulomb --grid 7 --out d2

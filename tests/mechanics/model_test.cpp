@@ -36,7 +36,7 @@ TEST(Model, BadModelsNameTheKeyAndReason) {
             "m.toml:2: substrate.drag_ratio: must be > 0, got 0");
   EXPECT_EQ(error_of("[body]\nmodes = []\n"), "m.toml:2: body.modes: the curvature basis is empty");
   EXPECT_EQ(error_of("[field]\npoints = 1\n"),
-            "m.toml:2: field.points: must be >= 2 and <= 100000, got 1");
+            "m.toml:2: field.points: must be >= 2 and <= 2001, got 1");
   EXPECT_EQ(error_of("[body]\nelemnts = 3\n"), "m.toml:2: body.elemnts: unknown key");
   EXPECT_EQ(error_of("[body]\nkind = \"chain\"\nlinks = 3\nlengths = [1, 1]\n"),
             "m.toml:4: body.lengths: has 2 entries for 3 links");

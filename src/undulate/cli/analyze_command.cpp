@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -7,6 +8,8 @@
 #include "undulate/cli/figures.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
+#include "undulate/io/output_set.hpp"
+#include "undulate/io/progress.hpp"
 #include "undulate/io/results.hpp"
 #include "undulate/io/tracks.hpp"
 #include "undulate/kinematics/report.hpp"
@@ -86,7 +89,6 @@ void write_phases(const kinematics::TrialAnalysis& a, const kinematics::Coordina
 void write_analysis(const kinematics::TrialReport& report, const std::filesystem::path& out,
                     const io::RunInfo& run) {
   const kinematics::TrialAnalysis& a = report.wave;
-  io::ensure_folder(out);
   std::vector<std::vector<double>> shape_rows;
   for (int t = 0; t < a.frames_total; ++t) {
     shape_rows.push_back({static_cast<double>(a.frames[static_cast<std::size_t>(t)]), a.time(t),
@@ -167,26 +169,64 @@ Command analyze_command() {
         return [args, &global] {
           io::ConfigDocument document =
               kinematics::open_trial_document(args->config, args->overrides);
-          if (args->fps) document.set("tracks.fps=" + io::format_double(*args->fps));
-          if (args->pcutoff) document.set("tracks.pcutoff=" + io::format_double(*args->pcutoff));
+          // The config and every --set are validated as given, before the flags replace them,
+          // so an invalid tracks.fps is reported even when --fps hides it.
+          kinematics::read_trial_config(document);
+          if (args->fps) {
+            if (!(std::isfinite(*args->fps) && *args->fps > 0)) {
+              throw InputError("--fps " + io::format_double(*args->fps) +
+                               ": must be a finite frame rate > 0 (Hz)");
+            }
+            document.set("tracks.fps=" + io::format_double(*args->fps));
+          }
+          if (args->pcutoff) {
+            if (!(*args->pcutoff >= 0.0 && *args->pcutoff <= 1.0)) {
+              throw InputError("--pcutoff " + io::format_double(*args->pcutoff) +
+                               ": must be in [0, 1]");
+            }
+            document.set("tracks.pcutoff=" + io::format_double(*args->pcutoff));
+          }
           if (!args->individual.empty()) {
-            document.set("tracks.individual=\"" + args->individual + "\"");
+            document.set("tracks.individual=" + nlohmann::json(args->individual).dump());
           }
           const kinematics::TrialConfig config = kinematics::read_trial_config(document);
           io::RunInfo run{global.command_line, document.resolved()};
-          const kinematics::TrialReport report = kinematics::run_trial(args->tracks, config);
+          io::OutputSet output(args->out);
+          std::unique_ptr<io::Progress> progress;
+          kinematics::FitProgress fit;
+          fit.start = [&progress, &global](std::size_t total) {
+            progress = std::make_unique<io::Progress>("analyze: fit over frames", total,
+                                                      !global.quiet);
+          };
+          fit.advance = [&progress](std::size_t n) {
+            if (progress) progress->advance(n);
+          };
+          const kinematics::TrialReport report = kinematics::run_trial(args->tracks, config, fit);
+          if (progress) progress->finish();
           const kinematics::TrialAnalysis& analysis = report.wave;
-          const std::filesystem::path out = args->out;
-          write_analysis(report, out, run);
+          write_analysis(report, output.folder(), run);
           for (const auto& w : analysis.warnings) std::cerr << "undulate: warning: " << w << '\n';
+          if (args->figures) {
+            // Figures belong to the set: drawn in the staging folder, committed with the data.
+            // A failing script still commits the data (without partial figures) and exits 1.
+            const auto data = output.entries();
+            try {
+              run_plot_script("plot_analysis.py", {output.folder().string()});
+            } catch (const ComputationError&) {
+              output.keep_only(data);
+              output.commit();
+              throw;
+            }
+          }
+          output.commit();
           std::cout << nlohmann::json{{"xi", analysis.xi},
                                       {"sigma", analysis.loop.sigma},
                                       {"direction", analysis.loop.head_to_tail ? "head_to_tail"
                                                                                : "tail_to_head"},
-                                      {"frequency_hz", analysis.frequency_hz}}
+                                      {"frequency_hz", analysis.frequency_hz},
+                                      {"quality", analysis.quality}}
                            .dump()
                     << '\n';
-          if (args->figures) run_plot_script("plot_analysis.py", {out.string()});
         };
       }};
 }

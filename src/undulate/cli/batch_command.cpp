@@ -1,12 +1,15 @@
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "undulate/cli/command.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
+#include "undulate/io/output_set.hpp"
 #include "undulate/io/progress.hpp"
 #include "undulate/io/results.hpp"
 #include "undulate/kinematics/batch.hpp"
+#include "undulate/kinematics/trial.hpp"
 
 namespace undulate::cli {
 namespace {
@@ -90,6 +93,12 @@ Command batch_command() {
             ->allow_extra_args(false);
         return [args, &global] {
           const kinematics::Manifest manifest = kinematics::read_manifest(args->manifest);
+          // A bad --set is a usage error of the whole batch (exit 2), not of every trial: check
+          // it once against the trial schema before any trial runs.
+          {
+            io::ConfigDocument defaults = kinematics::open_trial_document("", args->overrides);
+            kinematics::read_trial_config(defaults);
+          }
           std::vector<std::pair<std::string, std::string>> comparisons, correlations;
           for (const auto& c : args->compare) comparisons.push_back(split_pair(c, "--compare"));
           for (const auto& c : args->correlate)
@@ -99,8 +108,8 @@ Command batch_command() {
                            {"set", args->overrides},
                            {"compare", args->compare},
                            {"correlate", args->correlate}}};
-          const std::filesystem::path out = args->out;
-          io::ensure_folder(out);
+          io::OutputSet output(args->out);
+          const std::filesystem::path out = output.folder();
           io::Progress progress("batch", manifest.trials.size(), !global.quiet);
           const auto rows =
               kinematics::run_batch(manifest, args->overrides, [&progress] { progress.advance(); });
@@ -126,7 +135,11 @@ Command batch_command() {
           }
           write_tables(manifest, rows, out, run);
           int failed = 0;
+          std::map<std::string, int> quality;
           for (const auto& row : rows) {
+            for (const auto& [label, value] : row.labels) {
+              if (label == "quality" && row.ok) ++quality[value];
+            }
             if (!row.ok) {
               ++failed;
               std::cerr << "undulate: trial failed: " << args->manifest << ":" << row.trial.line
@@ -136,10 +149,17 @@ Command batch_command() {
           nlohmann::json summary = io::provenance(run);
           summary["trials"] = rows.size();
           summary["failed"] = failed;
+          summary["quality"] = quality;
           summary["tests"] = tests;
           summary["files"] = {{"trials.csv", "one row per trial, its status and every value"},
                               {"groups.csv", "mean, sd, n of every metric per group"}};
           io::write_json(out / "batch.json", summary);
+          output.commit();
+          if (failed == static_cast<int>(rows.size())) {
+            throw ComputationError("every trial of " + args->manifest + " failed (" +
+                                   std::to_string(failed) + " of " + std::to_string(failed) +
+                                   "); trials.csv gives each error");
+          }
           std::cout << tests.dump() << '\n';
         };
       }};

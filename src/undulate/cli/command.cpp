@@ -1,6 +1,7 @@
 #include "undulate/cli/command.hpp"
 
 #include <iostream>
+#include <new>
 
 #include "undulate/core/error.hpp"
 #include "undulate/core/version.hpp"
@@ -62,7 +63,16 @@ int run(int argc, char** argv) {
   io::install_cleanup_handlers();
   try {
     if (action) action();
+    // A full disk or a closed stdout must not pass for success (`presets show X > /dev/full`).
+    std::cout.flush();
+    if (!std::cout) {
+      std::cerr << "undulate: error: writing to standard output failed (disk full or closed?)\n";
+      return 1;
+    }
     return 0;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "undulate: computation failed: out of memory\n";
+    return 1;
   } catch (const InputError& e) {
     std::cerr << "undulate: error: " << e.what() << '\n';
     return 2;

@@ -4,6 +4,7 @@
 #include "undulate/cli/command.hpp"
 #include "undulate/cli/mechanics_output.hpp"
 #include "undulate/io/atomic_file.hpp"
+#include "undulate/io/output_set.hpp"
 #include "undulate/io/results.hpp"
 #include "undulate/io/tracks.hpp"
 #include "undulate/kinematics/report.hpp"
@@ -22,8 +23,8 @@ Command demo_command() {
             auto out = std::make_shared<std::string>("results/demo");
             app.add_option("--out", *out, "output folder")->capture_default_str();
             return [out, &global] {
-              const std::filesystem::path root = *out;
-              io::ensure_folder(root);
+              io::OutputSet output(*out);
+              const std::filesystem::path root = output.folder();
               nlohmann::json summary = nlohmann::json::object();
               {
                 io::RunInfo run{global.command_line, {}};
@@ -69,6 +70,8 @@ Command demo_command() {
                 io::ensure_folder(root / "synthetic-trial");
                 nlohmann::json result = io::provenance(run);
                 result.update(kinematics::analysis_summary(analysis));
+                // Name the file where it will be, not where it is staged.
+                result["source"] = (std::filesystem::path(*out) / "synthetic_trial_dlc.csv").string();
                 result["truth"] = {
                     {"xi", spec.xi}, {"sigma", spec.sigma}, {"frequency_hz", spec.frequency_hz}};
                 io::write_json(root / "synthetic-trial" / "summary.json", result);
@@ -76,6 +79,7 @@ Command demo_command() {
                                               {"sigma", analysis.loop.sigma},
                                               {"truth", result["truth"]}};
               }
+              output.commit();
               std::cout << summary.dump(2) << '\n';
             };
           }};

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "undulate/core/error.hpp"
+#include "undulate/io/results.hpp"
 #include "undulate/kinematics/clean.hpp"
+#include "undulate/kinematics/spectral.hpp"
 
 namespace undulate::kinematics {
 namespace {
@@ -70,6 +73,85 @@ void require_usable_frames(const TrialAnalysis& a) {
   }
 }
 
+constexpr double kLowR2 = 0.3;
+
+int longest_run(const std::vector<bool>& usable) {
+  int best = 0, run = 0;
+  for (bool u : usable) {
+    run = u ? run + 1 : 0;
+    best = std::max(best, run);
+  }
+  return best;
+}
+
+std::string fixed(double v, int digits = 3) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.*g", digits, v);
+  return text;
+}
+
+// Warnings that say when a result is not to be trusted (issue #13), each with its evidence,
+// and the verdict they give.
+void add_quality_warnings(TrialAnalysis& a, const TrialConfig& config) {
+  const double range = config.wave.xi_max - config.wave.xi_min;
+  const double margin = std::max(0.01 * range, 1e-3);
+  if (a.xi - config.wave.xi_min <= margin || config.wave.xi_max - a.xi <= margin) {
+    const bool low = a.xi - config.wave.xi_min <= margin;
+    a.warnings.push_back("xi = " + fixed(a.xi) + " is at the " + (low ? "lower" : "upper") +
+                         " end of its search range [" + fixed(config.wave.xi_min) + ", " +
+                         fixed(config.wave.xi_max) +
+                         "] (analysis.xi_min/xi_max): no interior optimum, so xi, the shape and "
+                         "sigma are not determined by the data");
+  }
+  a.longest_usable_run = longest_run(a.usable);
+  if (a.loop.frequency > 0) {
+    const double per_cycle = 1.0 / a.loop.frequency;
+    if (a.longest_usable_run < per_cycle) {
+      a.warnings.push_back("too few contiguous frames per cycle: the longest run of usable frames "
+                           "is " + std::to_string(a.longest_usable_run) + " for a cycle of " +
+                           fixed(per_cycle) +
+                           " frames, so no whole cycle is observed without gaps");
+    } else if (per_cycle < 6.0) {
+      a.warnings.push_back("only " + fixed(per_cycle) +
+                           " frames per body-wave cycle: the wave is undersampled in time");
+    }
+  }
+  if (std::isfinite(a.tail_frequency_hz) && a.tail_frequency_hz > 0 && a.frequency_hz > 0) {
+    const double ratio = a.frequency_hz / a.tail_frequency_hz;
+    if (ratio > 1.5 || ratio < 1.0 / 1.5) {
+      a.warnings.push_back("frequency estimates disagree: the body wave gives " +
+                           fixed(a.frequency_hz) + " Hz, the lateral excursion of the last marker (" +
+                           (a.midline_points.empty() ? std::string("tail") : a.midline_points.back()) +
+                           ") " + fixed(a.tail_frequency_hz) + " Hz");
+    }
+  }
+  // Per-frame curvature is noisy (a 1 % marker noise already gives R^2 ~ 0.45 on an exact
+  // two-mode wave), so only an R^2 below that of such noise is a warning.
+  if (a.r2_projection < kLowR2) {
+    a.warnings.push_back("low R^2: the two-mode wave captures " + fixed(a.r2_projection, 2) +
+                         " of the curvature's variance (< " + fixed(kLowR2, 2) + ")");
+  }
+  const std::size_t count = a.warnings.size();
+  a.quality = count == 0 ? "good" : count == 1 ? "questionable" : "unreliable";
+}
+
+// Results that must be finite; a NaN or infinity here means the computation failed.
+void require_finite_results(const TrialAnalysis& a) {
+  const auto check = [&](double v, const std::string& what) {
+    if (!std::isfinite(v)) {
+      throw ComputationError(a.source + ": " + what + " is " + io::format_double(v) +
+                             " (the input's magnitudes overflow double precision?)");
+    }
+  };
+  check(a.xi, "xi");
+  check(a.xi_curvature, "xi_curvature_criterion");
+  check(a.loop.sigma, "sigma");
+  check(a.frequency_hz, "frequency_hz");
+  check(a.r2_projection, "r2_projection");
+  check(a.r2_ellipse, "r2_ellipse");
+  if (!a.shape.allFinite()) check(a.shape.sum(), "the shape (w1, w2)");
+}
+
 // The wave steps shared by both inputs, from κ, w and the usable flags.
 void finish_wave(TrialAnalysis& a, const TrialConfig& config) {
   require_usable_frames(a);
@@ -86,16 +168,49 @@ void finish_wave(TrialAnalysis& a, const TrialConfig& config) {
   a.curvature_ellipse = reconstruct_curvature(a.loop.ellipse_trajectory, a.s_grid, a.xi);
   a.r2_projection = r_squared(a.curvature, a.curvature_projection, a.usable);
   a.r2_ellipse = r_squared(a.curvature, a.curvature_ellipse, a.usable);
+  require_finite_results(a);
   if (a.loop.frequency * a.frames_total < 1.5) {
     a.warnings.push_back(
         "fewer than 1.5 body-wave cycles in the trial: frequency, flatness and "
         "direction are unreliable");
   }
+  add_quality_warnings(a, config);
+}
+
+// Dominant frequency (Hz) of the last marker's lateral excursion: its signed distance from the
+// line through the head and the centroid of the midline markers, interpolated over gaps.
+double tail_frequency(const std::vector<Eigen::Matrix2Xd>& points, const std::vector<int>& frame,
+                      int frames_total, double fps) {
+  if (points.size() < 8) return std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd lateral = Eigen::VectorXd::Constant(frames_total, kNaN);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Matrix2Xd& p = points[i];
+    const Eigen::Vector2d centre = p.rowwise().mean();
+    const Eigen::Vector2d axis = p.col(0) - centre;
+    if (!(axis.norm() > 0)) continue;
+    const Eigen::Vector2d u = axis.normalized();
+    const Eigen::Vector2d d = p.col(p.cols() - 1) - centre;
+    lateral(frame[i]) = u.x() * d.y() - u.y() * d.x();
+  }
+  int first = 0, last = frames_total - 1;
+  while (first < frames_total && std::isnan(lateral(first))) ++first;
+  while (last > first && std::isnan(lateral(last))) --last;
+  if (last - first < 8) return std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd signal = lateral.segment(first, last - first + 1);
+  for (int t = 0, previous = -1; t < signal.size(); ++t) {
+    if (std::isnan(signal(t))) continue;
+    for (int g = previous + 1; g < t; ++g) {
+      signal(g) = signal(previous) + (signal(t) - signal(previous)) * (g - previous) / (t - previous);
+    }
+    previous = t;
+  }
+  return dominant_frequency(signal) * fps;
 }
 
 }  // namespace
 
-TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& config) {
+TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& config,
+                             const FitProgress& progress) {
   if (!(config.fps > 0.0)) {
     throw InputError(tracks.source + ": frame rate: not given or zero (set --fps or tracks.fps)");
   }
@@ -183,14 +298,23 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
     point_frames.push_back({m.points, m.s, chords.back()});
   }
   require_usable_frames(a);
+  {
+    std::vector<Eigen::Matrix2Xd> midlines;
+    for (const auto& f : point_frames) midlines.push_back(f.points);
+    a.tail_frequency_hz = tail_frequency(midlines, chord_frame, a.frames_total, config.fps);
+  }
   // ξ and w per frame from the marker positions (maximum likelihood for position noise), each
   // fit started from the chord-angle least squares.
-  a.xi = fit_xi_to_points(point_frames, config.wave);
+  if (progress.start) {
+    progress.start(xi_search_frame_fits(point_frames.size(), config.wave) + point_frames.size());
+  }
+  a.xi = fit_xi_to_points(point_frames, config.wave, progress.advance);
   const auto fitted = static_cast<int>(point_frames.size());
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < fitted; ++i) {
     a.shape.col(chord_frame[static_cast<std::size_t>(i)]) =
         fit_frame_shape(point_frames, static_cast<std::size_t>(i), a.xi);
+    if (progress.advance) progress.advance(1);
   }
   Eigen::MatrixXd usable_kappa(a.frames_used, config.samples);
   for (int t = 0, row = 0; t < a.frames_total; ++t) {
@@ -282,7 +406,10 @@ nlohmann::json analysis_summary(const TrialAnalysis& a) {
       {"noise_covariance_w",
        {{"value", {l.noise_covariance(0, 0), l.noise_covariance(0, 1), l.noise_covariance(1, 1)}},
         {"unit", "1/BL^2 (w1w1, w1w2, w2w2)"}}},
+      {"tail_frequency_hz", value(a.tail_frequency_hz, "Hz")},
+      {"longest_usable_run", a.longest_usable_run},
       {"warnings", a.warnings},
+      {"quality", a.quality},
       {"definitions",
        {{"sigma",
          "sqrt(l2/l1) of the PCA of (w1,w2) after low-pass filtering and subtracting the "

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -51,13 +52,29 @@ struct TrialAnalysis {
   Eigen::MatrixXd curvature_ellipse;
   /// Centre of mass per frame (input units, world frame y up).
   Eigen::Matrix2Xd centre_of_mass;
+  /// Lateral-excursion frequency of the last midline marker (Hz), a check on frequency_hz; NaN
+  /// where the input has no positions.
+  double tail_frequency_hz = std::numeric_limits<double>::quiet_NaN();
+  /// Longest run of contiguous usable frames.
+  int longest_usable_run = 0;
   std::vector<std::string> warnings;
+  /// "good" (no quality warning), "questionable" (one) or "unreliable" (two or more).
+  std::string quality = "good";
+};
+
+/// Progress of the fit over frames: `start(total frame fits)` once, then `advance(n)` as they
+/// are done (from several threads). Either may be empty.
+struct FitProgress {
+  std::function<void(std::size_t)> start;
+  std::function<void(std::size_t)> advance;
 };
 
 /// The whole pipeline on tracked points: select and order the midline, cut-off and gap filling,
 /// per-frame midline and κ, ξ and (w₁, w₂), flatness, direction, frequency, body length and speed.
 /// InputError for an unknown body part, a zero frame rate or too few usable frames.
-TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& config);
+/// ComputationError naming the value when a result is not finite (e.g. inputs that overflow).
+TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& config,
+                             const FitProgress& progress = {});
 
 /// The wave part of the pipeline on a curvature matrix (frames × uniform s samples, BL⁻¹).
 TrialAnalysis analyze_curvature(const Eigen::MatrixXd& kappa, const TrialConfig& config,

@@ -2,23 +2,36 @@
 
 #include <cmath>
 #include <limits>
+#include <new>
 
+#include "undulate/core/error.hpp"
 #include "undulate/io/tracks.hpp"
 
 namespace undulate::kinematics {
 
-TrialReport run_trial(const std::string& path, const TrialConfig& config) {
-  TrialReport report;
-  if (io::looks_like_curvature_matrix(path)) {
-    report.wave = analyze_curvature(io::read_curvature_matrix(path), config, path);
+TrialReport run_trial(const std::string& path, const TrialConfig& config,
+                      const FitProgress& progress) {
+  const char* stage = "reading";
+  try {
+    TrialReport report;
+    if (io::looks_like_curvature_matrix(path)) {
+      const Eigen::MatrixXd kappa = io::read_curvature_matrix(path);
+      stage = "analysing";
+      report.wave = analyze_curvature(kappa, config, path);
+      return report;
+    }
+    const io::TrackSet tracks = io::read_tracks(path, config.reading);
+    check_track_names(tracks, config);
+    stage = "analysing";
+    report.wave = analyze_tracks(tracks, config, progress);
+    if (config.feet.any()) {
+      stage = "analysing the coordination of";
+      report.coordination = analyze_coordination(tracks, config, report.wave, config.coordination);
+    }
     return report;
+  } catch (const std::bad_alloc&) {
+    throw ComputationError(path + ": out of memory while " + stage + " the trial");
   }
-  const io::TrackSet tracks = io::read_tracks(path, config.reading);
-  report.wave = analyze_tracks(tracks, config);
-  if (config.feet.any()) {
-    report.coordination = analyze_coordination(tracks, config, report.wave, config.coordination);
-  }
-  return report;
 }
 
 nlohmann::json report_summary(const TrialReport& report) {
@@ -55,6 +68,7 @@ std::vector<std::pair<std::string, double>> report_metrics(const TrialReport& re
 std::vector<std::pair<std::string, std::string>> report_labels(const TrialReport& report) {
   const Coordination* c = report.coordination ? &*report.coordination : nullptr;
   return {{"direction", report.wave.loop.head_to_tail ? "head_to_tail" : "tail_to_head"},
+          {"quality", report.wave.quality},
           {"footfall_sequence", c ? c->sequence : ""},
           {"hildebrand_class", c ? c->hildebrand : ""}};
 }

@@ -19,8 +19,10 @@ struct TrialReport {
   std::optional<Coordination> coordination;
 };
 
-/// Reads a tracks file (or a curvature matrix) and runs the whole analysis.
-TrialReport run_trial(const std::string& path, const TrialConfig& config);
+/// Reads a tracks file (or a curvature matrix) and runs the whole analysis. Running out of memory
+/// is a ComputationError naming the file and the stage (reading or analysing).
+TrialReport run_trial(const std::string& path, const TrialConfig& config,
+                      const FitProgress& progress = {});
 
 /// summary.json body (wave values with units; "coordination" when present).
 nlohmann::json report_summary(const TrialReport& report);

@@ -242,12 +242,27 @@ Eigen::Vector2d fit_frame_shape(const std::vector<FramePoints>& frames, std::siz
                              residual);
 }
 
-double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOptions& options) {
+std::size_t xi_search_frame_fits(std::size_t frames, const WaveFitOptions& options) {
+  const auto fits = [frames](std::size_t budget) {
+    const std::size_t stride = std::max<std::size_t>(1, frames / std::max<std::size_t>(budget, 1));
+    return (frames + stride - 1) / stride;
+  };
+  const auto coarse = static_cast<std::size_t>(
+      std::floor((options.xi_max - options.xi_min) / options.xi_step + 1e-12) + 1);
+  // The golden section shrinks 4 steps to 1e-4 by 0.618 per evaluation, plus its first two.
+  const auto fine = static_cast<std::size_t>(
+      std::ceil(std::log(1e-4 / (4 * options.xi_step)) / std::log((std::sqrt(5.0) - 1) / 2)) + 2);
+  const auto budget = static_cast<std::size_t>(options.coarse_frames);
+  return coarse * fits(budget) + fine * fits(3 * budget);
+}
+
+double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOptions& options,
+                        const std::function<void(std::size_t)>& on_frames) {
   UNDULATE_ASSERT(!frames.empty(), "no frames to fit");
-  auto cost_over = [&frames](std::size_t frame_budget) {
+  auto cost_over = [&frames, &on_frames](std::size_t frame_budget) {
     const std::size_t stride =
         std::max<std::size_t>(1, frames.size() / std::max<std::size_t>(frame_budget, 1));
-    return std::function<double(double)>([&frames, stride](double xi) {
+    return std::function<double(double)>([&frames, &on_frames, stride](double xi) {
       const auto count = static_cast<int>((frames.size() + stride - 1) / stride);
       std::vector<double> residuals(static_cast<std::size_t>(count));
 #pragma omp parallel for schedule(static)
@@ -257,6 +272,7 @@ double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOpt
       }
       double total = 0.0;  // summed in order: the same result for any thread count
       for (double r : residuals) total += r;
+      if (on_frames) on_frames(static_cast<std::size_t>(count));
       return total;
     });
   };

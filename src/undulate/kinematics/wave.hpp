@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -58,7 +59,12 @@ Eigen::Vector2d fit_frame_shape(const std::vector<FramePoints>& frames, std::siz
 /// ξ minimising the total position residual of fit_frame_shape: a grid search on at most
 /// `options.coarse_frames` evenly spread frames, then golden-section refinement on up to 3× as
 /// many. Robust where chord angles are too noisy (≥ 2 % of BL at 21 points).
-double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOptions& options);
+/// `on_frames`, when given, is told how many frame fits each cost evaluation did (for progress).
+double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOptions& options,
+                        const std::function<void(std::size_t)>& on_frames = {});
+
+/// Cost evaluations of the ξ search and the frames each fits, for a progress total.
+std::size_t xi_search_frame_fits(std::size_t frames, const WaveFitOptions& options);
 
 /// ξ by the literal criterion ‖κ − Bᵀ(BBᵀ)⁻¹Bκ‖ on a curvature matrix (frames × samples at `s`).
 double fit_xi_to_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& s,

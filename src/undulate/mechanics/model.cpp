@@ -173,7 +173,7 @@ Model read_model(io::ConfigDocument& document) {
   FieldWindow field;
   field.r1 = read_range(field_table, "r1", field.r1);
   field.r2 = read_range(field_table, "r2", field.r2);
-  field.points = field_table.integer("points", field.points, 2, 100000);
+  field.points = field_table.integer("points", field.points, 2, 2001);
   field_table.finish();
   root.finish();
   return Model{name, std::move(body), law, solver, field, unit};
