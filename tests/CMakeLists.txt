@@ -15,7 +15,8 @@ target_link_libraries(io_test PRIVATE HDF5::HDF5)
 undulate_test(stats_test stats/hypothesis_test.cpp)
 undulate_test(fuzz_test io/fuzz_test.cpp)
 undulate_test(kinematics_test kinematics/analysis_test.cpp kinematics/estimators_test.cpp
-              kinematics/coordination_test.cpp kinematics/phase_test.cpp kinematics/batch_test.cpp)
+              kinematics/coordination_test.cpp kinematics/phase_test.cpp kinematics/batch_test.cpp
+              kinematics/quality_test.cpp)
 undulate_test(mechanics_test mechanics/body_test.cpp mechanics/force_law_test.cpp
               mechanics/solver_test.cpp mechanics/connection_test.cpp mechanics/gait_test.cpp
               mechanics/displacement_test.cpp mechanics/rft_test.cpp mechanics/model_test.cpp)

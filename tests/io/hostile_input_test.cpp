@@ -16,6 +16,8 @@
 #include "undulate/io/config.hpp"
 #include "undulate/io/csv_reader.hpp"
 #include "undulate/io/tracks.hpp"
+#include "undulate/kinematics/batch.hpp"
+#include "undulate/kinematics/synthetic.hpp"
 
 namespace undulate::io {
 namespace {
@@ -271,6 +273,30 @@ TEST(HostileHdf5, NotATrackerFileAndGarbageAfterTheSignature) {
   EXPECT_THAT(error_of(path.string()), HasSubstr("neither a SLEAP analysis file"));
   EXPECT_THAT(error_of(write_text("garbage.h5", std::string("\x89HDF\r\n\x1a\n", 8) + "garbage")),
               HasSubstr("cannot open as HDF5"));
+}
+
+TEST(HostileHdf5, ACorruptFileInABatchFailsOnlyItsRow) {
+  const auto good = temp("batch-good.csv");
+  write_deeplabcut_csv(good, kinematics::make_synthetic_trial({}));
+  DlcLayout out_of_range;
+  out_of_range.label1 = {0, 0, 0, 9, 9, 9};
+  const auto bad_dlc = write_dlc_h5("batch-bad-dlc.h5", out_of_range);
+  const auto no_tracks = write_sleap_h5("batch-zero.h5", 0, 2, 5, {"a", "b"});
+  const auto manifest = write_text("batch-manifest.csv", "path,fps\n" + good.string() +
+                                                             ",150\n" + bad_dlc + ",150\n" +
+                                                             no_tracks + ",150\n");
+  const auto rows = kinematics::run_batch(kinematics::read_manifest(manifest), {});
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_TRUE(rows[0].ok) << rows[0].error;
+  EXPECT_FALSE(rows[1].ok);
+  EXPECT_THAT(rows[1].error, HasSubstr("batch-bad-dlc.h5: dataset /df_with_missing/axis0_label1"));
+  EXPECT_FALSE(rows[2].ok);
+  EXPECT_THAT(rows[2].error, HasSubstr("batch-zero.h5: dataset tracks: the file holds no tracks"));
+  bool has_quality = false;
+  for (const auto& [label, value] : rows[0].labels) {
+    if (label == "quality") has_quality = !value.empty();
+  }
+  EXPECT_TRUE(has_quality);
 }
 
 TEST(HostileBounds, StrayFrameNumberNamesItsLine) {

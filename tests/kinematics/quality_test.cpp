@@ -1,0 +1,183 @@
+// Quality warnings, non-finite results and progress of the body-wave analysis (issue #13):
+// results the data cannot carry are flagged, in `warnings` and a `quality` verdict.
+#include <cmath>
+#include <filesystem>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "undulate/core/error.hpp"
+#include "undulate/io/tracks.hpp"
+#include "undulate/kinematics/analysis.hpp"
+#include "undulate/kinematics/report.hpp"
+#include "undulate/kinematics/synthetic.hpp"
+
+namespace undulate::kinematics {
+namespace {
+
+using ::testing::Contains;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+TrialConfig config_for(const SyntheticTrial& spec) {
+  TrialConfig config;
+  config.fps = spec.fps;
+  return config;
+}
+
+bool any_warning(const TrialAnalysis& a, const std::string& text) {
+  for (const auto& w : a.warnings) {
+    if (w.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+SyntheticTrial noisy_trial() {
+  SyntheticTrial spec;
+  spec.xi = 0.65;
+  spec.noise = 0.005;
+  spec.dropout = 0.02;
+  return spec;
+}
+
+TEST(Quality, CleanTrialIsGoodAndBothFrequenciesAgree) {
+  const SyntheticTrial spec = noisy_trial();
+  const TrialAnalysis a = analyze_tracks(make_synthetic_trial(spec), config_for(spec));
+  EXPECT_TRUE(a.warnings.empty()) << a.warnings.front();
+  EXPECT_EQ(a.quality, "good");
+  EXPECT_NEAR(a.tail_frequency_hz, spec.frequency_hz, 0.1);
+  EXPECT_EQ(a.longest_usable_run, spec.frames);
+  EXPECT_EQ(analysis_summary(a)["quality"], "good");
+}
+
+TEST(Quality, XiAtEitherEndOfItsSearchRange) {
+  const SyntheticTrial spec = noisy_trial();  // ξ = 0.65
+  TrialConfig above = config_for(spec);
+  above.wave.xi_min = 1.0;
+  const TrialAnalysis low = analyze_tracks(make_synthetic_trial(spec), above);
+  EXPECT_TRUE(any_warning(low, "is at the lower end of its search range [1, 2.5]"));
+  EXPECT_NE(low.quality, "good");
+  TrialConfig below = config_for(spec);
+  below.wave.xi_max = 0.4;
+  const TrialAnalysis high = analyze_tracks(make_synthetic_trial(spec), below);
+  EXPECT_TRUE(any_warning(high, "upper end of its search range [0.2, 0.4]"));
+}
+
+TEST(Quality, TooFewContiguousFramesPerCycle) {
+  const SyntheticTrial spec = noisy_trial();  // 75 frames per cycle
+  io::TrackSet tracks = make_synthetic_trial(spec);
+  for (int t = 0; t < tracks.frame_count(); ++t) {
+    if (t % 30 >= 20) tracks.likelihood.row(t).setZero();  // 10-frame gaps, beyond max_gap 5
+  }
+  const TrialAnalysis a = analyze_tracks(tracks, config_for(spec));
+  EXPECT_EQ(a.longest_usable_run, 20);
+  EXPECT_TRUE(any_warning(a, "too few contiguous frames per cycle: the longest run of usable "
+                             "frames is 20 for a cycle of 75"));
+  EXPECT_NE(a.quality, "good");
+}
+
+TEST(Quality, BodyWaveAndTailFrequenciesDisagree) {
+  const SyntheticTrial spec = noisy_trial();  // 2 Hz
+  io::TrackSet tracks = make_synthetic_trial(spec);
+  // The tail marker flicks sideways at 20 Hz, far more than the body wave moves it.
+  const int tail = tracks.point_count() - 1;
+  for (int t = 0; t < tracks.frame_count(); ++t) {
+    tracks.y(t, tail) += 600.0 * std::sin(2 * M_PI * 20.0 * t / spec.fps);
+  }
+  const TrialAnalysis a = analyze_tracks(tracks, config_for(spec));
+  EXPECT_NEAR(a.frequency_hz, 2.0, 0.2);
+  EXPECT_NEAR(a.tail_frequency_hz, 20.0, 0.5);
+  EXPECT_TRUE(any_warning(a, "frequency estimates disagree: the body wave gives 2"));
+  EXPECT_TRUE(any_warning(a, "the lateral excursion of the last marker (p21) 20"));
+}
+
+TEST(Quality, LowRSquaredOnAShapelessBody) {
+  // κ(s, t) that is no wave at all: independent values at every s and t.
+  Eigen::MatrixXd kappa(200, 21);
+  std::uint32_t state = 12345;
+  for (Eigen::Index i = 0; i < kappa.size(); ++i) {
+    state = state * 1664525u + 1013904223u;
+    kappa(i) = static_cast<double>(state >> 8) / 16777216.0 - 0.5;
+  }
+  TrialConfig config;
+  config.fps = 30;
+  const TrialAnalysis a = analyze_curvature(kappa, config, "noise.csv");
+  EXPECT_TRUE(any_warning(a, "low R^2")) << a.r2_projection;
+  EXPECT_EQ(a.quality, "unreliable");
+}
+
+TEST(Quality, OverflowingCurvatureIsAComputationErrorNamingTheValue) {
+  Eigen::MatrixXd kappa(40, 21);
+  for (int t = 0; t < 40; ++t) {
+    for (int k = 0; k < 21; ++k) kappa(t, k) = std::sin(2 * M_PI * (t / 10.0 + 0.7 * k / 20.0));
+  }
+  kappa.row(5).setConstant(1e308);
+  TrialConfig config;
+  config.fps = 30;
+  try {
+    analyze_curvature(kappa, config, "kappa.csv");
+    FAIL() << "an overflowing curvature matrix was accepted";
+  } catch (const ComputationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("kappa.csv: "));
+    EXPECT_THAT(e.what(), testing::AnyOf(HasSubstr(" is nan"), HasSubstr(" is inf")));
+  }
+}
+
+TEST(Quality, ProgressCountsTheFrameFits) {
+  const SyntheticTrial spec = noisy_trial();
+  std::size_t total = 0;
+  std::atomic<std::size_t> done{0};
+  FitProgress progress;
+  progress.start = [&total](std::size_t n) { total = n; };
+  progress.advance = [&done](std::size_t n) { done += n; };
+  analyze_tracks(make_synthetic_trial(spec), config_for(spec), progress);
+  EXPECT_GT(total, 0u);
+  EXPECT_LE(done.load(), total);
+  EXPECT_GT(done.load(), total * 9 / 10);
+}
+
+TEST(Quality, NamesTheConfigKeyForAPartTheDataLack) {
+  const io::TrackSet tracks = make_synthetic_trial(noisy_trial());
+  TrialConfig config;
+  config.midline = {"p1", "nose", "p21"};
+  config.origin["body.midline"] = "trial.toml:2: body.midline";
+  try {
+    check_track_names(tracks, config);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("trial.toml:2: body.midline: no body part 'nose' in"));
+  }
+  config.midline.clear();
+  config.feet.hind_right = "HR";
+  config.origin["feet.hind_right"] = "--set feet.hind_right=\"HR\"";
+  try {
+    check_track_names(tracks, config);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set feet.hind_right=\"HR\": no body part 'HR'"));
+  }
+}
+
+// The real, gappy six-marker fish: the prickleback's Snout … BP5 at a likelihood cut-off of
+// 0.8 leaves runs of at most a few frames. Its numbers are not to be trusted, and now say so.
+TEST(Quality, RealGappySixMarkerFishIsFlagged) {
+  const fs::path file =
+      fs::path(UNDULATE_SHARED_DATA) / "fishmechr_prickleback_sleap/XMUC02_Trial1_sleap-1.csv";
+  if (!fs::exists(file)) GTEST_SKIP() << "no ../shared/data/real";
+  TrialConfig config;
+  config.fps = 60;
+  config.pcutoff = 0.8;
+  config.midline = {"Snout", "BP1", "BP2", "BP3", "BP4", "BP5"};
+  const TrialReport report = run_trial(file.string(), config);
+  const TrialAnalysis& a = report.wave;
+  EXPECT_EQ(a.quality, "unreliable");
+  EXPECT_TRUE(any_warning(a, "too few contiguous frames per cycle"));
+  EXPECT_GE(a.warnings.size(), 2u);
+  // The same fish with all eight markers at the default cut-off is a good trial.
+  config.pcutoff = 0.6;
+  config.midline.clear();
+  EXPECT_EQ(run_trial(file.string(), config).wave.quality, "good");
+}
+
+}  // namespace
+}  // namespace undulate::kinematics
