@@ -4,7 +4,9 @@
 // allocation. The files are generated here, not shipped.
 #include <hdf5.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "undulate/core/error.hpp"
 #include "undulate/io/config.hpp"
 #include "undulate/io/csv_reader.hpp"
+#include "undulate/io/results.hpp"
 #include "undulate/io/tracks.hpp"
 #include "undulate/kinematics/batch.hpp"
 #include "undulate/kinematics/synthetic.hpp"
@@ -262,6 +265,36 @@ TEST(HostileHdf5, DeclaredSizeWithoutStoredDataIsRefusedBeforeAllocation) {
     w.strings("node_names", {"a", "b"});
   }
   EXPECT_THAT(error_of(sparse.string()), HasSubstr("refusing a size the file does not justify"));
+}
+
+TEST(HostileHdf5, SleapDeclaringFarMoreFramesThanHoldData) {
+  const auto path = temp("sleap-mostly-empty.h5");
+  const hsize_t frames = 150000;
+  std::vector<double> values(2 * 2 * frames, std::nan(""));
+  for (hsize_t f = 0; f < 100; ++f) {
+    for (hsize_t k = 0; k < 4; ++k) values[k * frames + f] = 1.0;
+  }
+  {
+    H5Writer w(path);
+    w.numbers("tracks", {1, 2, 2, frames}, values);
+    w.strings("node_names", {"a", "b"});
+  }
+  EXPECT_THAT(error_of(path.string()),
+              HasSubstr("dataset tracks: declares 150000 frames but only 100 hold a point"));
+}
+
+TEST(HostileResults, NonFiniteChecks) {
+  EXPECT_NO_THROW(require_finite(1.0, "x"));
+  try {
+    require_finite(std::numeric_limits<double>::infinity(), "gait: displacement");
+    FAIL();
+  } catch (const ComputationError& e) {
+    EXPECT_STREQ(e.what(), "gait: displacement is inf");
+  }
+  nlohmann::json document = {{"a", 1.0}, {"b", {{"c", {1.0, std::nan("")}}}}};
+  EXPECT_EQ(first_non_finite(document), "b.c[1]");
+  document["b"]["c"][1] = 2.0;
+  EXPECT_EQ(first_non_finite(document), "");
 }
 
 TEST(HostileHdf5, NotATrackerFileAndGarbageAfterTheSignature) {

@@ -20,6 +20,29 @@ void write_json(const std::filesystem::path& target, const nlohmann::json& docum
   write_file_atomically(target, document.dump(2) + "\n");
 }
 
+void require_finite(double value, const std::string& what) {
+  if (!std::isfinite(value)) throw ComputationError(what + " is " + format_double(value));
+}
+
+std::string first_non_finite(const nlohmann::json& document, const std::string& path) {
+  if (document.is_number_float()) {
+    return std::isfinite(document.get<double>()) ? "" : (path.empty() ? "value" : path);
+  }
+  if (document.is_object()) {
+    for (const auto& [key, value] : document.items()) {
+      const std::string found = first_non_finite(value, path.empty() ? key : path + "." + key);
+      if (!found.empty()) return found;
+    }
+  }
+  if (document.is_array()) {
+    for (std::size_t i = 0; i < document.size(); ++i) {
+      const std::string found = first_non_finite(document[i], path + "[" + std::to_string(i) + "]");
+      if (!found.empty()) return found;
+    }
+  }
+  return "";
+}
+
 std::string format_double(double value) {
   if (std::isnan(value)) return "nan";
   if (std::isinf(value)) return value > 0 ? "inf" : "-inf";

@@ -40,6 +40,14 @@ void write_csv_text(const std::filesystem::path& target, const std::vector<Colum
 /// The columns and units as JSON, for the JSON file that describes a CSV.
 nlohmann::json describe_columns(const std::vector<Column>& columns);
 
+/// ComputationError "WHAT is nan" (or inf) unless `value` is finite: for results that must be
+/// numbers, checked where the computation ends (NaN stays legitimate for "no value" columns).
+void require_finite(double value, const std::string& what);
+
+/// The key path ("displacement.exact[2]") of the first non-finite number in a JSON document, or
+/// "" when all are finite. nlohmann::json keeps NaN and infinities as numbers until dumped.
+std::string first_non_finite(const nlohmann::json& document, const std::string& path = "");
+
 /// Shortest round-trip decimal form of a double ("nan" and "inf" spelled out).
 std::string format_double(double value);
 

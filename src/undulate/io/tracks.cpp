@@ -402,6 +402,22 @@ TrackSet read_sleap_h5(const Hdf5File& file, const TrackReadOptions& options) {
                        std::to_string(n_nodes) + ", " + std::to_string(n_frames) + "))");
     }
   }
+  // The declared frames size everything after: they may not be far more than those with data.
+  std::size_t with_data = 0;
+  for (std::size_t frame = 0; frame < n_frames; ++frame) {
+    for (std::size_t node = 0; node < n_nodes; ++node) {
+      if (std::isfinite(tracks[((track * 2) * n_nodes + node) * n_frames + frame])) {
+        ++with_data;
+        break;
+      }
+    }
+  }
+  const auto justified = static_cast<double>(with_data);
+  if (static_cast<double>(n_frames) > std::max(16.0 * justified, justified + 100000.0)) {
+    throw InputError(path + ": dataset tracks: declares " + std::to_string(n_frames) +
+                     " frames but only " + std::to_string(with_data) + " hold a point of track " +
+                     std::to_string(track) + "; refusing a size the data do not justify");
+  }
   TrackSet t;
   t.source = path;
   t.format = "sleap-h5";

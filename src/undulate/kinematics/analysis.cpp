@@ -138,10 +138,7 @@ void add_quality_warnings(TrialAnalysis& a, const TrialConfig& config) {
 // Results that must be finite; a NaN or infinity here means the computation failed.
 void require_finite_results(const TrialAnalysis& a) {
   const auto check = [&](double v, const std::string& what) {
-    if (!std::isfinite(v)) {
-      throw ComputationError(a.source + ": " + what + " is " + io::format_double(v) +
-                             " (the input's magnitudes overflow double precision?)");
-    }
+    io::require_finite(v, a.source + ": " + what);
   };
   check(a.xi, "xi");
   check(a.xi_curvature, "xi_curvature_criterion");

@@ -51,7 +51,7 @@ TrialConfig read_trial_config(io::ConfigDocument& document) {
   tracks.finish();
 
   const io::ConfigTable analysis = root.table("analysis");
-  c.samples = analysis.integer("samples", c.samples, 5, 10000);
+  c.samples = analysis.integer("samples", c.samples, 5, 1001);  // frames × samples are written
   c.curvature.estimator = parse_curvature_estimator(
       analysis.string("curvature", "spline", {"spline", "blurred-segment"}));
   c.curvature.spline_smoothing =
