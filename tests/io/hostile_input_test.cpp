@@ -6,8 +6,8 @@
 
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -58,7 +58,9 @@ class H5Writer {
   H5Writer(const H5Writer&) = delete;
   H5Writer& operator=(const H5Writer&) = delete;
 
-  void group(const std::string& name) { H5Gclose(H5Gcreate2(id_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)); }
+  void group(const std::string& name) {
+    H5Gclose(H5Gcreate2(id_, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  }
 
   void numbers(const std::string& name, const std::vector<hsize_t>& dims,
                const std::vector<double>& values) {
@@ -89,8 +91,8 @@ class H5Writer {
     std::vector<hsize_t> chunk(dims.size(), 1);
     chunk.back() = 1024;
     H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data());
-    H5Dclose(H5Dcreate2(id_, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist,
-                        H5P_DEFAULT));
+    H5Dclose(
+        H5Dcreate2(id_, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist, H5P_DEFAULT));
     H5Pclose(plist);
     H5Sclose(space);
   }
@@ -178,9 +180,8 @@ TEST(HostileHdf5, DeepLabCutLabelsThatDoNotIndexTheirLevels) {
   unknown_coord.coords = {"x", "y", "q"};
   EXPECT_THAT(error_of(write_dlc_h5("dlc-coord.h5", unknown_coord)),
               HasSubstr("unknown coordinate 'q'"));
-  for (const std::string& message :
-       {error_of(write_dlc_h5("dlc-range.h5", out_of_range)),
-        error_of(write_dlc_h5("dlc-short.h5", short_labels))}) {
+  for (const std::string& message : {error_of(write_dlc_h5("dlc-range.h5", out_of_range)),
+                                     error_of(write_dlc_h5("dlc-short.h5", short_labels))}) {
     EXPECT_THAT(message, HasSubstr(temp("dlc-").string()));
   }
 }
@@ -315,9 +316,9 @@ TEST(HostileHdf5, ACorruptFileInABatchFailsOnlyItsRow) {
   out_of_range.label1 = {0, 0, 0, 9, 9, 9};
   const auto bad_dlc = write_dlc_h5("batch-bad-dlc.h5", out_of_range);
   const auto no_tracks = write_sleap_h5("batch-zero.h5", 0, 2, 5, {"a", "b"});
-  const auto manifest = write_text("batch-manifest.csv", "path,fps\n" + good.string() +
-                                                             ",150\n" + bad_dlc + ",150\n" +
-                                                             no_tracks + ",150\n");
+  const auto manifest =
+      write_text("batch-manifest.csv", "path,fps\n" + good.string() + ",150\n" + bad_dlc +
+                                           ",150\n" + no_tracks + ",150\n");
   const auto rows = kinematics::run_batch(kinematics::read_manifest(manifest), {});
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_TRUE(rows[0].ok) << rows[0].error;
@@ -365,15 +366,19 @@ TEST(HostileFiles, DevicesDirectoriesAndEncodings) {
   EXPECT_THAT(error_of("/dev/null"), HasSubstr("/dev/null: not a regular file"));
   fs::create_directories(temp("a-folder"));
   EXPECT_THAT(error_of(temp("a-folder").string()), HasSubstr("is a directory"));
-  EXPECT_THAT(error_of(write_text("utf16.csv", std::string("\xFF\xFE" "f\0r\0", 6))),
+  EXPECT_THAT(error_of(write_text("utf16.csv", std::string("\xFF\xFE"
+                                                           "f\0r\0",
+                                                           6))),
               HasSubstr("UTF-16 encoded text; save it as UTF-8"));
   EXPECT_THAT(error_of(write_text("utf16be.csv", std::string("\xFE\xFF\0f\0r", 6))),
               HasSubstr("UTF-16"));
-  const auto bom =
-      read_tracks(write_text("bom.csv", "\xEF\xBB\xBF" "frame,point,x,y\n1,a,0,0\n2,a,1,1\n"));
+  const auto bom = read_tracks(write_text("bom.csv",
+                                          "\xEF\xBB\xBF"
+                                          "frame,point,x,y\n1,a,0,0\n2,a,1,1\n"));
   EXPECT_EQ(bom.frame_count(), 2);
-  const auto bom_dlc = read_tracks(write_text(
-      "bom-dlc.csv", "\xEF\xBB\xBFscorer,s,s,s\nbodyparts,h,h,h\ncoords,x,y,likelihood\n0,1,2,1\n"));
+  const auto bom_dlc = read_tracks(
+      write_text("bom-dlc.csv",
+                 "\xEF\xBB\xBFscorer,s,s,s\nbodyparts,h,h,h\ncoords,x,y,likelihood\n0,1,2,1\n"));
   EXPECT_EQ(bom_dlc.point_names, std::vector<std::string>{"h"});
   EXPECT_THROW(read_csv("/dev/zero"), InputError);
   EXPECT_THROW(ConfigDocument::from_file("/dev/zero"), InputError);

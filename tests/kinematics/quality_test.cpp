@@ -71,8 +71,9 @@ TEST(Quality, TooFewContiguousFramesPerCycle) {
   }
   const TrialAnalysis a = analyze_tracks(tracks, config_for(spec));
   EXPECT_EQ(a.longest_usable_run, 20);
-  EXPECT_TRUE(any_warning(a, "too few contiguous frames per cycle: the longest run of usable "
-                             "frames is 20 for a cycle of 75"));
+  EXPECT_TRUE(any_warning(a,
+                          "too few contiguous frames per cycle: the longest run of usable "
+                          "frames is 20 for a cycle of 75"));
   EXPECT_NE(a.quality, "good");
 }
 

@@ -195,8 +195,8 @@ Command analyze_command() {
           std::unique_ptr<io::Progress> progress;
           kinematics::FitProgress fit;
           fit.start = [&progress, &global](std::size_t total) {
-            progress = std::make_unique<io::Progress>("analyze: fit over frames", total,
-                                                      !global.quiet);
+            progress =
+                std::make_unique<io::Progress>("analyze: fit over frames", total, !global.quiet);
           };
           fit.advance = [&progress](std::size_t n) {
             if (progress) progress->advance(n);

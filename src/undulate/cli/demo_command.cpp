@@ -71,7 +71,7 @@ Command demo_command() {
                 nlohmann::json result = io::provenance(run);
                 result.update(kinematics::analysis_summary(analysis));
                 // Name the file where it will be, not where it is staged.
-                result["source"] = (std::filesystem::path(*out) / "synthetic_trial_dlc.csv").string();
+                result["source"] = *out + "/synthetic_trial_dlc.csv";
                 result["truth"] = {
                     {"xi", spec.xi}, {"sigma", spec.sigma}, {"frequency_hz", spec.frequency_hz}};
                 io::write_json(root / "synthetic-trial" / "summary.json", result);

@@ -35,7 +35,8 @@ void run_plot_script(const std::string& script, const std::vector<std::string>& 
   for (auto& a : argv_strings) argv.push_back(a.data());
   argv.push_back(nullptr);
   int pipe_fds[2];
-  if (::pipe(pipe_fds) != 0) throw ComputationError("figures: cannot start " + std::string(kPython));
+  if (::pipe(pipe_fds) != 0)
+    throw ComputationError("figures: cannot start " + std::string(kPython));
   const pid_t child = ::fork();
   if (child < 0) {
     ::close(pipe_fds[0]);
@@ -71,8 +72,9 @@ void run_plot_script(const std::string& script, const std::vector<std::string>& 
     throw ComputationError("figures: cannot run " + std::string(kPython) + " (not installed?)");
   }
   const std::string detail = last_line(errors);
-  const std::string how = WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
-                                              : "exit status " + std::to_string(WEXITSTATUS(status));
+  const std::string how = WIFSIGNALED(status)
+                              ? "killed by signal " + std::to_string(WTERMSIG(status))
+                              : "exit status " + std::to_string(WEXITSTATUS(status));
   throw ComputationError("figures: " + script + " failed (" + how + ")" +
                          (detail.empty() ? "" : ": " + detail));
 }

@@ -45,10 +45,12 @@ std::ifstream open_text_input(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
-  if (error || !fs::exists(status)) throw InputError(path + ": cannot open the file (no such file)");
+  if (error || !fs::exists(status))
+    throw InputError(path + ": cannot open the file (no such file)");
   if (fs::is_directory(status)) throw InputError(path + ": is a directory, not a file");
   if (!fs::is_regular_file(status)) {
-    throw InputError(path + ": not a regular file (a device, FIFO or socket); save the data to a file");
+    throw InputError(path +
+                     ": not a regular file (a device, FIFO or socket); save the data to a file");
   }
   const std::uintmax_t size = fs::file_size(path, error);
   if (!error && size > kMaxTextInputBytes) {

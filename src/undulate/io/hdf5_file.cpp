@@ -113,8 +113,8 @@ std::vector<std::string> Hdf5File::read_strings(const std::string& dataset) cons
   }
   Handle space{H5Dget_space(ds.id), H5Sclose};
   const bool variable = H5Tis_variable_str(type.id) > 0;
-  const std::size_t count = checked_count(ds.id, space.id, variable ? 8 : H5Tget_size(type.id),
-                                          path_, dataset);
+  const std::size_t count =
+      checked_count(ds.id, space.id, variable ? 8 : H5Tget_size(type.id), path_, dataset);
   std::vector<std::string> out;
   if (variable) {
     Handle memory{H5Tcopy(H5T_C_S1), H5Tclose};

@@ -93,8 +93,8 @@ OutputSet::OutputSet(fs::path target) : target_(std::move(target)) {
   fs::create_directory(staging_, error);
   if (error) {
     ::close(lock_fd_);
-    throw InputError(target_.string() + ": cannot create the staging folder " +
-                     staging_.string() + ": " + error.message());
+    throw InputError(target_.string() + ": cannot create the staging folder " + staging_.string() +
+                     ": " + error.message());
   }
 }
 
@@ -123,7 +123,8 @@ void OutputSet::lock() {
                        ") is writing to this folder; wait for it or choose another --out");
     }
     // The holder before us may have unlinked the file after we opened it: lock the live one.
-    struct stat open_stat{}, path_stat{};
+    struct stat open_stat {
+    }, path_stat{};
     if (::fstat(fd, &open_stat) == 0 && ::stat(lock_path_.c_str(), &path_stat) == 0 &&
         open_stat.st_ino == path_stat.st_ino && open_stat.st_dev == path_stat.st_dev) {
       const std::string pid = std::to_string(::getpid()) + "\n";

@@ -112,9 +112,8 @@ class TrackBuilder {
                                  static_cast<double>(median->first) - static_cast<double>(first);
     const long outlier = last_is_outlier ? last : first;
     throw InputError(path_ + ":" + std::to_string(lines_.at(outlier)) + ": frame " +
-                     std::to_string(outlier) + ": the frames would span " +
-                     std::to_string(first) + " to " + std::to_string(last) + " for only " +
-                     std::to_string(frames_.size()) +
+                     std::to_string(outlier) + ": the frames would span " + std::to_string(first) +
+                     " to " + std::to_string(last) + " for only " + std::to_string(frames_.size()) +
                      " frames present (a stray frame number?); at most " +
                      std::to_string(static_cast<long>(kMaxMissingFrames)) +
                      " missing frames, or 16 times the frames present, are accepted");
@@ -371,8 +370,7 @@ TrackSet read_sleap_h5(const Hdf5File& file, const TrackReadOptions& options) {
     }
     if (std::find(names.begin(), names.begin() + static_cast<long>(i), names[i]) !=
         names.begin() + static_cast<long>(i)) {
-      throw InputError(path + ": dataset node_names: node name '" + names[i] +
-                       "' appears twice");
+      throw InputError(path + ": dataset node_names: node name '" + names[i] + "' appears twice");
     }
   }
   std::size_t track = 0;
@@ -488,8 +486,7 @@ TrackSet read_deeplabcut_h5(const Hdf5File& file, const TrackReadOptions& option
     }
     for (std::size_t c = 0; c < columns; ++c) {
       const double v = labels[level][c];
-      if (!(v >= 0.0) || v != std::floor(v) ||
-          v >= static_cast<double>(levels[level].size())) {
+      if (!(v >= 0.0) || v != std::floor(v) || v >= static_cast<double>(levels[level].size())) {
         throw InputError(path + ": dataset " + label_set + ": column " + std::to_string(c) +
                          ": label " + format_double(v) + " is not an index into the " +
                          std::to_string(levels[level].size()) + " names of axis0_level" +
@@ -527,9 +524,9 @@ TrackSet read_deeplabcut_h5(const Hdf5File& file, const TrackReadOptions& option
                      : coord == "likelihood" ? 3
                                              : -1;
     if (axis < 0) {
-      throw InputError(path + ": dataset " + group + "/axis0_level" +
-                       std::to_string(coord_level) + ": column " + std::to_string(c) +
-                       ": unknown coordinate '" + coord + "' (expected x, y, z or likelihood)");
+      throw InputError(path + ": dataset " + group + "/axis0_level" + std::to_string(coord_level) +
+                       ": column " + std::to_string(c) + ": unknown coordinate '" + coord +
+                       "' (expected x, y, z or likelihood)");
     }
     if (!seen_columns.emplace(part, coord).second) {
       throw InputError(path + ": dataset " + group + "/axis0_level" + std::to_string(part_level) +

@@ -107,10 +107,11 @@ void add_quality_warnings(TrialAnalysis& a, const TrialConfig& config) {
   if (a.loop.frequency > 0) {
     const double per_cycle = 1.0 / a.loop.frequency;
     if (a.longest_usable_run < per_cycle) {
-      a.warnings.push_back("too few contiguous frames per cycle: the longest run of usable frames "
-                           "is " + std::to_string(a.longest_usable_run) + " for a cycle of " +
-                           fixed(per_cycle) +
-                           " frames, so no whole cycle is observed without gaps");
+      a.warnings.push_back(
+          "too few contiguous frames per cycle: the longest run of usable frames "
+          "is " +
+          std::to_string(a.longest_usable_run) + " for a cycle of " + fixed(per_cycle) +
+          " frames, so no whole cycle is observed without gaps");
     } else if (per_cycle < 6.0) {
       a.warnings.push_back("only " + fixed(per_cycle) +
                            " frames per body-wave cycle: the wave is undersampled in time");
@@ -119,10 +120,11 @@ void add_quality_warnings(TrialAnalysis& a, const TrialConfig& config) {
   if (std::isfinite(a.tail_frequency_hz) && a.tail_frequency_hz > 0 && a.frequency_hz > 0) {
     const double ratio = a.frequency_hz / a.tail_frequency_hz;
     if (ratio > 1.5 || ratio < 1.0 / 1.5) {
-      a.warnings.push_back("frequency estimates disagree: the body wave gives " +
-                           fixed(a.frequency_hz) + " Hz, the lateral excursion of the last marker (" +
-                           (a.midline_points.empty() ? std::string("tail") : a.midline_points.back()) +
-                           ") " + fixed(a.tail_frequency_hz) + " Hz");
+      a.warnings.push_back(
+          "frequency estimates disagree: the body wave gives " + fixed(a.frequency_hz) +
+          " Hz, the lateral excursion of the last marker (" +
+          (a.midline_points.empty() ? std::string("tail") : a.midline_points.back()) + ") " +
+          fixed(a.tail_frequency_hz) + " Hz");
     }
   }
   // Per-frame curvature is noisy (a 1 % marker noise already gives R^2 ~ 0.45 on an exact
@@ -197,7 +199,8 @@ double tail_frequency(const std::vector<Eigen::Matrix2Xd>& points, const std::ve
   for (int t = 0, previous = -1; t < signal.size(); ++t) {
     if (std::isnan(signal(t))) continue;
     for (int g = previous + 1; g < t; ++g) {
-      signal(g) = signal(previous) + (signal(t) - signal(previous)) * (g - previous) / (t - previous);
+      signal(g) =
+          signal(previous) + (signal(t) - signal(previous)) * (g - previous) / (t - previous);
     }
     previous = t;
   }

@@ -23,7 +23,8 @@ TrialConfig read_trial_config(io::ConfigDocument& document) {
   c.midline = body.strings("midline", {});
   c.s0 = body.string("s0", "", {});
   c.s1 = body.string("s1", "", {});
-  for (const char* key : {"midline", "s0", "s1"}) c.origin[std::string("body.") + key] = body.where(key);
+  for (const char* key : {"midline", "s0", "s1"})
+    c.origin[std::string("body.") + key] = body.where(key);
   body.finish();
 
   const io::ConfigTable feet = root.table("feet");
@@ -86,9 +87,8 @@ namespace undulate::kinematics {
 
 void check_track_names(const io::TrackSet& tracks, const TrialConfig& config) {
   const auto check = [&](const std::string& key, const std::string& name) {
-    if (name.empty() ||
-        std::find(tracks.point_names.begin(), tracks.point_names.end(), name) !=
-            tracks.point_names.end()) {
+    if (name.empty() || std::find(tracks.point_names.begin(), tracks.point_names.end(), name) !=
+                            tracks.point_names.end()) {
       return;
     }
     std::string known;
