@@ -139,6 +139,14 @@ long frame_number(const std::string& path, int line, const std::string& cell, lo
   return static_cast<long>(v);
 }
 
+// 0, 1, 2 for x, y, z; 3 for the likelihood; -1 for anything else.
+int coordinate_axis(const std::string& coord) {
+  if (coord == "x") return 0;
+  if (coord == "y") return 1;
+  if (coord == "z") return 2;
+  return coord == "likelihood" ? 3 : -1;
+}
+
 std::pair<int, int> plane_axes(const std::string& plane, const std::string& path) {
   if (plane == "xy") return {0, 1};
   if (plane == "xz") return {0, 2};
@@ -193,11 +201,7 @@ TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
     const int point = static_cast<int>(it - names.begin());
     if (it == names.end()) names.push_back(bodyparts[c]);
     const std::string& coord = coords[c];
-    const int axis = coord == "x"            ? 0
-                     : coord == "y"          ? 1
-                     : coord == "z"          ? 2
-                     : coord == "likelihood" ? 3
-                                             : -1;
+    const int axis = coordinate_axis(coord);
     if (axis < 0) {
       throw InputError(path + ":" +
                        std::to_string(raw.lines[static_cast<std::size_t>(coords_row)]) +
@@ -518,11 +522,7 @@ TrackSet read_deeplabcut_h5(const Hdf5File& file, const TrackReadOptions& option
                        ": column " + std::to_string(c) + ": empty body part name");
     }
     const std::string& coord = name(coord_level, c);
-    const int axis = coord == "x"            ? 0
-                     : coord == "y"          ? 1
-                     : coord == "z"          ? 2
-                     : coord == "likelihood" ? 3
-                                             : -1;
+    const int axis = coordinate_axis(coord);
     if (axis < 0) {
       throw InputError(path + ": dataset " + group + "/axis0_level" + std::to_string(coord_level) +
                        ": column " + std::to_string(c) + ": unknown coordinate '" + coord +
