@@ -108,13 +108,13 @@ mv sr/sweep.csv sweep_reference.csv && rm -rf sr
 "$undulate" "${sweep_args[@]}" &
 pid=$!
 for _ in $(seq 1 600); do
-  [ "$(wc -l <sr/.sweep-journal 2>/dev/null || echo 0)" -ge 3 ] && break
+  [ "$(wc -l <.sr.sweep-journal 2>/dev/null || echo 0)" -ge 3 ] && break
   sleep 0.05
 done
 kill -s INT $pid; wait $pid 2>/dev/null
-rows_before=$(($(wc -l <sr/.sweep-journal) - 1))
+rows_before=$(($(wc -l <.sr.sweep-journal) - 1))
 check sweep-resumed 0 "" -- "$undulate" "${sweep_args[@]}"
-if [ "$rows_before" -ge 2 ] && [ "$rows_before" -lt 12 ] && cmp -s sr/sweep.csv sweep_reference.csv && [ ! -e sr/.sweep-journal ]; then
+if [ "$rows_before" -ge 2 ] && [ "$rows_before" -lt 12 ] && cmp -s sr/sweep.csv sweep_reference.csv && [ ! -e .sr.sweep-journal ]; then
   passed=$((passed + 1)); else echo "FAIL sweep-resume: $rows_before rows kept; $(diff sr/sweep.csv sweep_reference.csv | head -5)"; failed=$((failed + 1)); fi
 
 # coordination and batch

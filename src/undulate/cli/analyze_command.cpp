@@ -206,19 +206,8 @@ Command analyze_command() {
           const kinematics::TrialAnalysis& analysis = report.wave;
           write_analysis(report, output.folder(), run);
           for (const auto& w : analysis.warnings) std::cerr << "undulate: warning: " << w << '\n';
-          if (args->figures) {
-            // Figures belong to the set: drawn in the staging folder, committed with the data.
-            // A failing script still commits the data (without partial figures) and exits 1.
-            const auto data = output.entries();
-            try {
-              run_plot_script("plot_analysis.py", {output.folder().string()});
-            } catch (const ComputationError&) {
-              output.keep_only(data);
-              output.commit();
-              throw;
-            }
-          }
-          output.commit();
+          commit_with_figures(output, args->figures, "plot_analysis.py",
+                              {output.folder().string()});
           std::cout << nlohmann::json{{"xi", analysis.xi},
                                       {"sigma", analysis.loop.sigma},
                                       {"direction", analysis.loop.head_to_tail ? "head_to_tail"

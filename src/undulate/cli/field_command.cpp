@@ -5,7 +5,6 @@
 #include "undulate/cli/figures.hpp"
 #include "undulate/cli/mechanics_output.hpp"
 #include "undulate/core/error.hpp"
-#include "undulate/io/atomic_file.hpp"
 #include "undulate/mechanics_io/report.hpp"
 
 namespace undulate::cli {
@@ -32,9 +31,9 @@ Command field_command() {
                                                           &run.parameters);
               const auto grid = default_grid(model, args->grid);
               run.parameters["grid"] = {{"r1", grid.r1}, {"r2", grid.r2}, {"points", grid.points1}};
-              const std::filesystem::path out = args->model.out;
+              io::OutputSet output(args->model.out);
+              const std::filesystem::path out = output.folder();
               std::vector<std::string> plot_args = {out.string()};
-              io::ensure_folder(out);
               if (!args->gait.empty()) {
                 const auto gait = mechanics_io::parse_gait(args->gait);
                 io::write_csv(out / "gait_loop.csv", mechanics_io::loop_columns(model),
@@ -42,7 +41,7 @@ Command field_command() {
                 plot_args.push_back((out / "gait_loop.csv").string());
               }
               run_field(model, grid, out, run, global);
-              if (args->figures) run_plot_script("plot_field.py", plot_args);
+              commit_with_figures(output, args->figures, "plot_field.py", plot_args);
             };
           }};
 }

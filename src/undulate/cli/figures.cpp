@@ -79,4 +79,19 @@ void run_plot_script(const std::string& script, const std::vector<std::string>& 
                          (detail.empty() ? "" : ": " + detail));
 }
 
+void commit_with_figures(io::OutputSet& output, bool figures, const std::string& script,
+                         const std::vector<std::string>& arguments) {
+  if (figures) {
+    const auto data = output.entries();
+    try {
+      run_plot_script(script, arguments);
+    } catch (const ComputationError&) {
+      output.keep_only(data);
+      output.commit();
+      throw;
+    }
+  }
+  output.commit();
+}
+
 }  // namespace undulate::cli

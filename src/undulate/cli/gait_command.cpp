@@ -37,13 +37,14 @@ Command gait_command() {
           options.integration.steps = args->steps;
           run.parameters["gait"] = args->gait;
           run.parameters["steps"] = args->steps;
-          const std::filesystem::path out = args->model.out;
+          io::OutputSet output(args->model.out);
+          const std::filesystem::path out = output.folder();
           const nlohmann::json summary = run_gait(model, gait, options, out, run, global);
+          const bool figures = args->figures && model.body.shape_dim() == 2;
+          if (figures) run_field(model, default_grid(model, std::nullopt), out, run, global);
+          commit_with_figures(output, figures, "plot_field.py",
+                              {out.string(), (out / "gait_loop.csv").string()});
           std::cout << summary["displacement"].dump() << '\n';
-          if (args->figures && model.body.shape_dim() == 2) {
-            run_field(model, default_grid(model, std::nullopt), out, run, global);
-            run_plot_script("plot_field.py", {out.string(), (out / "gait_loop.csv").string()});
-          }
         };
       }};
 }

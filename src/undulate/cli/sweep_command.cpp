@@ -3,7 +3,7 @@
 
 #include "undulate/cli/command.hpp"
 #include "undulate/core/error.hpp"
-#include "undulate/io/atomic_file.hpp"
+#include "undulate/io/output_set.hpp"
 #include "undulate/io/progress.hpp"
 #include "undulate/io/results.hpp"
 #include "undulate/mechanics_io/model_file.hpp"
@@ -55,9 +55,12 @@ Command sweep_command() {
                                          {"gait", spec.gait},
                                          {"steps", spec.options.integration.steps}};
 
-              const std::filesystem::path out = args->model.out;
-              io::ensure_folder(out);
-              const std::filesystem::path journal = out / ".sweep-journal";
+              io::OutputSet output(args->model.out);
+              const std::filesystem::path out = output.folder();
+              // Beside the target, like the staging folder, so it outlives an interrupted run.
+              const std::filesystem::path target = output.target();
+              const std::filesystem::path journal =
+                  target.parent_path() / ("." + target.filename().string() + ".sweep-journal");
               io::Progress progress("sweep", spec.size(), !global.quiet);
               const auto rows = mechanics_io::run_sweep(spec, run.parameters.dump(), journal,
                                                         [&progress] { progress.advance(); });
@@ -93,6 +96,7 @@ Command sweep_command() {
               }
               summary["best_forward"] = best_json;
               io::write_json(out / "sweep.json", summary);
+              output.commit();
               std::filesystem::remove(journal);
               std::cout << best_json.dump() << '\n';
               if (failed > 0) {

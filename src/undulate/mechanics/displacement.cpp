@@ -17,8 +17,7 @@ std::function<Twist(double)> reporting(std::function<Twist(double)> velocity,
                                        const std::function<void()>& on_work) {
   if (!on_work) return velocity;
   const int calls_per_step = integration.scheme == LieScheme::magnus4 ? 2 : 1;
-  return [velocity = std::move(velocity), calls_per_step, &on_work,
-          calls = 0](double phi) mutable {
+  return [velocity = std::move(velocity), calls_per_step, &on_work, calls = 0](double phi) mutable {
     const Twist xi = velocity(phi);
     if (++calls % calls_per_step == 0) on_work();
     return xi;
@@ -129,7 +128,8 @@ Eigen::Vector3d stokes_estimate(const Model& model, const FourierGait& gait,
 std::size_t gait_work(const Model& model, const FourierGait& gait, const GaitOptions& options) {
   const auto steps = static_cast<std::size_t>(options.integration.steps);
   std::size_t work = steps;
-  if (options.estimate_error) work += static_cast<std::size_t>(std::max(1, options.integration.steps / 2));
+  if (options.estimate_error)
+    work += static_cast<std::size_t>(std::max(1, options.integration.steps / 2));
   if (!model.is_linear()) work += steps;
   if (has_stokes(model, gait)) work += static_cast<std::size_t>(options.stokes_angular);
   return work;
@@ -155,9 +155,9 @@ GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
                   std::abs(wrap_angle(out.exact.theta() - half.theta()))}) /
         factor;
   }
-  out.linear =
-      model.is_linear() ? out.exact
-                        : integrate_linear(model, gait, options.integration, workspace, options.on_work);
+  out.linear = model.is_linear()
+                   ? out.exact
+                   : integrate_linear(model, gait, options.integration, workspace, options.on_work);
   if (gait.shape_dim() != 2) {
     out.stokes_unavailable = "the Stokes estimate needs a 2-D shape space";
   } else if (!has_stokes(model, gait)) {
@@ -168,6 +168,13 @@ GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
     out.stokes = stokes_estimate(model, gait, options, workspace);
   }
   out.tipover_fraction = tipover_fraction(model, gait, kTipoverSamples, workspace);
+  auto finite = [](const Pose& g) {
+    return std::isfinite(g.x()) && std::isfinite(g.y()) && std::isfinite(g.theta());
+  };
+  if (!finite(out.exact) || !finite(out.linear) || (out.stokes && !out.stokes->allFinite())) {
+    throw ComputationError("gait " + gait.description() + " on " + model.name +
+                           ": the displacement is not finite");
+  }
   out.stats = workspace.stats;
   workspace.stats.merge(before);
   return out;

@@ -64,6 +64,15 @@ Field compute_field(const Model& model, const FieldGrid& grid, const ConnectionO
   }
   if (!failure.empty()) throw ComputationError(failure);
   for (const auto& point : field.points) {
+    if (!point.connection.allFinite() || !point.height.total.allFinite()) {
+      throw ComputationError(model.name +
+                             ": the connection or height function is not finite at "
+                             "shape r = (" +
+                             std::to_string(point.shape.x()) + ", " +
+                             std::to_string(point.shape.y()) + ")");
+    }
+  }
+  for (const auto& point : field.points) {
     if (point.linearity_error > field.worst_linearity_error) {
       field.worst_linearity_error = point.linearity_error;
       field.worst_linearity_shape = point.shape;
