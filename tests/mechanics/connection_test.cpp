@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "test_models.hpp"
+#include "undulate/mechanics/field.hpp"
 
 namespace undulate::mechanics {
 namespace {
@@ -95,6 +96,47 @@ TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
   const Eigen::Vector3d da = column_derivative(1, 0) - column_derivative(0, 1);
   EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 1e-5);
   EXPECT_NEAR((h.total - h.exterior_derivative - h.bracket).norm(), 0.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace undulate::mechanics
+
+namespace undulate::mechanics {
+namespace {
+
+// max over a 21 × 21 grid of |H − H_fine| relative to max |H_fine| (the worst of x, y, θ).
+double height_error(const std::string& name, const std::string& quadrature, int elements) {
+  const FieldGrid grid{{-8, 8}, {-8, 8}, 21, 21};
+  ConnectionOptions options;
+  options.linearity_directions = 0;
+  auto field = [&](int n) {
+    return compute_field(testing::preset(name, {"body.elements=" + std::to_string(n),
+                                                "body.contact_quadrature=\"" + quadrature + "\""}),
+                         grid, options);
+  };
+  const Field coarse = field(elements);
+  const Field fine = field(4 * elements);
+  double worst = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    double error = 0.0, scale = 0.0;
+    for (std::size_t k = 0; k < fine.points.size(); ++k) {
+      error = std::max(error,
+                       std::abs(coarse.points[k].height.total(c) - fine.points[k].height.total(c)));
+      scale = std::max(scale, std::abs(fine.points[k].height.total(c)));
+    }
+    worst = std::max(worst, error / scale);
+  }
+  return worst;
+}
+
+TEST(Connection, SplitSegmentsConvergeTheHeightFunctionOfRateIndependentLaws) {
+  // docs/mechanics.md "Quadrature of the trunk": 64 against 256 elements.
+  for (const char* name : {"serpenoid-granular", "serpenoid-coulomb"}) {
+    const double split = height_error(name, "split-segments", 64);
+    const double points = height_error(name, "points", 64);
+    EXPECT_LT(split, 0.06) << name;
+    EXPECT_GT(points, 3.0 * split) << name << ": points " << points << ", split " << split;
+  }
 }
 
 }  // namespace

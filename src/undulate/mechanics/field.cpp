@@ -17,8 +17,10 @@ Eigen::Vector2d FieldGrid::shape(int index) const {
   return {coordinate(r1, i, points1), coordinate(r2, j, points2)};
 }
 
-Field compute_field(const Model& model, const FieldGrid& grid, const ConnectionOptions& options,
+Field compute_field(const Model& described, const FieldGrid& grid, const ConnectionOptions& options,
                     const std::function<void()>& on_point) {
+  // Maps are differentiated: they get the smooth quadrature unless the model chose one.
+  const Model model = resolve_quadrature(described, Model::TrunkQuadrature::split_segments);
   if (model.body.shape_dim() != 2) {
     throw InputError(model.name + ": a field needs a 2-D shape space, the model has " +
                      std::to_string(model.body.shape_dim()) + " shape coordinates");

@@ -10,6 +10,14 @@ bool Model::splits_segments() const {
   return trunk_quadrature == TrunkQuadrature::split_segments && !mechanics::is_linear(law);
 }
 
+Model resolve_quadrature(const Model& model, Model::TrunkQuadrature choice) {
+  Model resolved = model;
+  if (resolved.trunk_quadrature == Model::TrunkQuadrature::automatic) {
+    resolved.trunk_quadrature = choice;
+  }
+  return resolved;
+}
+
 void evaluate_contacts(const Model& model, const Eigen::VectorXd& r, std::optional<double> phase,
                        MechanicsWorkspace& workspace) {
   model.body.evaluate(r, workspace.body, model.limbs.girdles, model.splits_segments());

@@ -30,10 +30,12 @@ struct Model {
   /// The substrate's law on the trunk.
   ForceLaw law;
   /// How the trunk's contact force is integrated under a nonlinear law: along each straight
-  /// segment, split where the velocity's normal component changes sign (default), or at the
-  /// segments' Gauss points. Linear laws always use the Gauss points (exact for them).
-  enum class TrunkQuadrature { split_segments, points };
-  TrunkQuadrature trunk_quadrature = TrunkQuadrature::split_segments;
+  /// segment, split where the velocity's normal component changes sign (smooth maps of A and H),
+  /// or at the segments' Gauss points (half the cost; displacements agree to < 0.1 %).
+  /// `automatic`: split segments for fields, points for gaits and sweeps (docs/mechanics.md
+  /// "Quadrature of the trunk"). Linear laws always use the Gauss points (exact for them).
+  enum class TrunkQuadrature { automatic, split_segments, points };
+  TrunkQuadrature trunk_quadrature = TrunkQuadrature::automatic;
   /// No legs: a limbless body, the trunk carrying all the weight.
   Limbs limbs;
   SolverOptions solver;
@@ -43,9 +45,13 @@ struct Model {
 
   /// Linear when every contact group's law is (then A = −K⁻¹C exactly).
   bool is_linear() const;
-  /// Whether the trunk is integrated along split segments (a nonlinear trunk law).
+  /// Whether the trunk is integrated along split segments (a nonlinear trunk law and
+  /// `split_segments`; `automatic` counts as points until resolved).
   bool splits_segments() const;
 };
+
+/// The model with an `automatic` trunk quadrature replaced by `choice`.
+Model resolve_quadrature(const Model& model, Model::TrunkQuadrature choice);
 
 /// Scratch space reused across evaluations on one thread (Pinocchio-style model/data split).
 struct MechanicsWorkspace {

@@ -219,8 +219,8 @@ Model read_model(io::ConfigDocument& document) {
   const std::string kind = body_table.string("kind", "backbone", {"backbone", "chain"});
   std::string unit;
   Body body = kind == "chain" ? read_chain(body_table, unit) : read_backbone(body_table, unit);
-  const bool split = body_table.string("contact_quadrature", "split-segments",
-                                       {"split-segments", "points"}) == "split-segments";
+  const std::string quadrature =
+      body_table.string("contact_quadrature", "auto", {"auto", "split-segments", "points"});
   body_table.finish();
 
   const ConfigTable substrate = root.table("substrate");
@@ -251,7 +251,9 @@ Model read_model(io::ConfigDocument& document) {
   return Model{name,
                std::move(body),
                law,
-               split ? Model::TrunkQuadrature::split_segments : Model::TrunkQuadrature::points,
+               quadrature == "auto"             ? Model::TrunkQuadrature::automatic
+               : quadrature == "split-segments" ? Model::TrunkQuadrature::split_segments
+                                                : Model::TrunkQuadrature::points,
                std::move(limbs),
                solver,
                field,
