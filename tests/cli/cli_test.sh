@@ -88,7 +88,7 @@ check sweep-bad-value 2 "sigma: must be in \[0, 1\]" -- "$undulate" -q sweep ser
 
 # limbs: contact and tip-over columns, tip-over share of a gait, schedules only where they apply
 check field-limbs 0 "" -- "$undulate" -q field lizard-kadwa --grid 5 --set body.elements=16 --out fl
-expect_file field-contact fl/field.csv "linearity_error,contact_FL,contact_FR,contact_HL,contact_HR,tipover$"
+expect_file field-contact fl/field.csv "linearity_error,contact_FL,contact_FR,contact_HL,contact_HR,tipover,collision$"
 expect_file field-limbs-json fl/field.json "\"contact_rule\": \"girdle-phase\""
 check gait-limbs 0 "" -- "$undulate" -q gait lizard-long --set limbs.gamma=0.6 --gait circle:r=5,direction=cw --steps 100 --out gl
 expect_file gait-tipover gl/gait.json "\"tipover_fraction\": 0\.[0-9]*[1-9]"
@@ -99,6 +99,11 @@ check field-schedule 2 "contact schedule depends on the gait's phase" -- "$undul
 check limbs-bad-gamma 2 "limbs.gamma: must be >= 0 and <= 1, got 1.5" -- "$undulate" -q field lizard-kadwa --set limbs.gamma=1.5
 check limbs-chain-girdle-phase 2 "limbs.contact: .*girdle-phase contact rule needs a serpenoid backbone" -- \
   "$undulate" -q field purcell-viscous --set 'limbs.contact="girdle-phase"'
+
+# the robot presets: half-plane contact on a link chain, collision column, a sweep over psi
+check field-robot 0 "" -- "$undulate" -q field robot-belly --grid 7 --out fr
+expect_file field-robot-collision fr/field.csv "contact_HR,tipover,collision$"
+check sweep-robot 0 "\"psi\"" -- "$undulate" -q sweep robot-nobelly --gait sinusoid:A=0.8,psi=0 --vary psi=0:180:4 --steps 60 --out srb
 
 # a grid sweep; killed part-way and rerun, it computes the rest and gives the same bytes
 sweep_args=(-q sweep lizard-kadwa --set body.elements=16 --gait circle:r=5,direction=cw --vary limbs.gamma=0:1:6 --vary limbs.length=0.05,0.3 --steps 60 --out sr)

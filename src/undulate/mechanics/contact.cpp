@@ -222,6 +222,22 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
   }
 }
 
+bool self_collides(const BodyState& body) {
+  const auto n = body.nodes.cols() - 1;
+  auto crosses = [&](Eigen::Index i, Eigen::Index j) {
+    const Eigen::Vector2d a = body.nodes.col(i), b = body.nodes.col(i + 1);
+    const Eigen::Vector2d c = body.nodes.col(j), d = body.nodes.col(j + 1);
+    const double d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
+    return ((d1 > 0.0) != (d2 > 0.0)) && ((d3 > 0.0) != (d4 > 0.0));
+  };
+  for (Eigen::Index i = 0; i + 2 < n; ++i) {
+    for (Eigen::Index j = i + 2; j < n; ++j) {
+      if (crosses(i, j)) return true;
+    }
+  }
+  return false;
+}
+
 bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd& feet,
                const Eigen::VectorXd& contact) {
   std::vector<Eigen::Vector2d> stance;

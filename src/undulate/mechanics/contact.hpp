@@ -140,4 +140,8 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
 bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd& feet,
                const Eigen::VectorXd& contact);
 
+/// Whether two non-adjacent segments of the body cross (self-collision; a robot's links
+/// overlapping). Segments k and k + 1 share a node and are never counted.
+bool self_collides(const BodyState& body);
+
 }  // namespace undulate::mechanics

@@ -50,6 +50,7 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
         point.connection = a;
         point.contact = workspace.contact;
         point.tipover = tips_over(model, workspace);
+        point.collision = self_collides(workspace.body);
         point.height = height_function(model, point.shape, a, options, workspace);
         point.linearity_error = linearity_error(model, point.shape, a, options, workspace);
       } catch (const ComputationError& error) {

@@ -32,6 +32,8 @@ struct FieldPoint {
   /// c_i of each leg (Model::limbs order) and whether the pose tips over (science.md §2.4).
   Eigen::VectorXd contact;
   bool tipover = false;
+  /// Whether non-adjacent segments cross at this shape (links overlapping).
+  bool collision = false;
 };
 
 struct Field {

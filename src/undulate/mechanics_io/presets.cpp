@@ -70,6 +70,35 @@ std::string lizard(const std::string& name, const std::string& summary, const st
          "[field]\nr1 = [-8.0, 8.0]\nr2 = [-8.0, 8.0]\npoints = 51\n";
 }
 
+// The paper's robot (Figs. 7-8; docs/mechanics.md "Limbs"): three links, joints alpha1 (upper
+// back) and alpha2 (lower back), legs at the middle of the front and rear links, half-plane
+// contact, on a granular medium (poppy seeds in the paper). `gamma` is the legs' weight share:
+// 1 without belly plates (the trunk touches nothing).
+std::string robot(const std::string& name, const std::string& summary, double gamma) {
+  return "# " + summary +
+         "\n"
+         "# Three equal links (the three-link swimmer of paper Fig. 7a; the robot's segment\n"
+         "# lengths are not given), joints alpha1 (upper back) and alpha2 (lower back) in rad,\n"
+         "# fore legs at the middle of the front link and hind legs at the middle of the rear\n"
+         "# link, lateral length 0.2 BL (a choice), half-plane contact (FL and HR down where\n"
+         "# alpha1 > alpha2, FR and HL where alpha2 > alpha1), granular substrate, the legs\n"
+         "# carrying gamma of the weight and the belly plates under the links the rest.\n"
+         "# Shapes where links overlap are marked in field.csv (collision). See\n"
+         "# docs/mechanics.md \"Limbs\".\n"
+         "name = \"" +
+         name +
+         "\"\n\n"
+         "[body]\nkind = \"chain\"\nlinks = 3\nlengths = [1.0, 1.0, 1.0]\npoints_per_link = 2\n"
+         "frame = \"link-centre\"\nframe_link = 2\n\n"
+         "[substrate]\nlaw = \"granular\"\nc_s = 0.51\nc_f = 0.28\ngamma0 = 4.06\n\n"
+         "[limbs]\ngirdles = \"both\"\ngamma = " +
+         io::format_double(gamma) +
+         "\nlength = 0.2\ncontact = \"half-plane\"\ncontact_width = 0.1\nbelly_width = 0.1\n"
+         "fore_link = 1\nhind_link = 3\ngirdle_position = 0.5\nhalf_plane_sign = 1.0\n\n"
+         "[limbs.foot]\nlaw = \"isotropic\"\n\n"
+         "[field]\nr1 = [-1.5708, 1.5708]\nr2 = [-1.5708, 1.5708]\npoints = 51\n";
+}
+
 }  // namespace
 
 const std::vector<Preset>& model_presets() {
@@ -98,6 +127,14 @@ const std::vector<Preset>& model_presets() {
        lizard("lizard-short", "Lizard with short legs (paper Fig. 5c.1).", "both", 0.05)},
       {"lizard-long", "lizard-kadwa with long legs, l 0.30 (paper Fig. 5c.3)",
        lizard("lizard-long", "Lizard with long legs (paper Fig. 5c.3).", "both", 0.30)},
+      {"robot-belly",
+       "three-link robot, four legs (half-plane contact), granular belly plates, "
+       "gamma 0.5",
+       robot("robot-belly", "Limbed robot with belly plates (paper Fig. 7b, 8, with belly thrust).",
+             0.5)},
+      {"robot-nobelly", "three-link robot, four legs carrying all the weight, no belly plates",
+       robot("robot-nobelly",
+             "Limbed robot without belly plates (paper Fig. 7b, 8, no belly thrust).", 1.0)},
   };
   return presets;
 }

@@ -117,6 +117,7 @@ std::vector<io::Column> connection_columns(const Model& model) {
 std::vector<io::Column> field_columns(const Model& model) {
   std::vector<io::Column> columns = connection_columns(model);
   for (auto& column : contact_columns(model)) columns.push_back(std::move(column));
+  columns.push_back({"collision", "1 (0 or 1)"});
   return columns;
 }
 
@@ -131,13 +132,18 @@ std::vector<std::vector<double>> field_rows(const Model& model, const Field& fie
                     h.exterior_derivative.y(), h.exterior_derivative.z(), h.bracket.x(),
                     h.bracket.y(), p.linearity_error});
     if (!model.limbs.empty()) append_contacts(rows.back(), p.contact, p.tipover);
+    rows.back().push_back(p.collision ? 1.0 : 0.0);
   }
   return rows;
 }
 
 nlohmann::json field_summary(const Model& model, const Field& field) {
   long tipped = 0;
-  for (const auto& point : field.points) tipped += point.tipover ? 1 : 0;
+  long colliding = 0;
+  for (const auto& point : field.points) {
+    tipped += point.tipover ? 1 : 0;
+    colliding += point.collision ? 1 : 0;
+  }
   return {
       {"model", model.name},
       {"law", law_name(model.law)},
@@ -156,6 +162,7 @@ nlohmann::json field_summary(const Model& model, const Field& field) {
       {"columns", io::describe_columns(field_columns(model))},
       {"limbs", limbs_json(model)},
       {"tipover_points", tipped},
+      {"collision_points", colliding},
   };
 }
 

@@ -28,8 +28,8 @@ nlohmann::json solver_stats_json(const mechanics::SolverStats& stats);
 nlohmann::json limbs_json(const Model& model);
 
 /// field.csv columns: r1, r2, A_x1 … A_theta2, H_x, H_y, H_theta, then dA and bracket parts and the
-/// linearity error, and with legs contact_<leg> per leg and tipover (0/1); units follow the
-/// model's shape unit.
+/// linearity error, with legs contact_<leg> per leg and tipover (0/1), and collision (0/1, the
+/// body crossing itself); units follow the model's shape unit.
 std::vector<io::Column> field_columns(const Model& model);
 std::vector<std::vector<double>> field_rows(const Model& model, const Field& field);
 /// field.json body: grid, solver statistics, worst linearity error, column units.
