@@ -18,6 +18,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Boost 1.74 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)  # NLopt::nlopt, the gait optimiser (Debian's libnlopt-cxx-dev)
 
 # Compile options shared by every undulate target.
 add_library(undulate_options INTERFACE)
