@@ -17,8 +17,7 @@ std::function<Twist(double)> reporting(std::function<Twist(double)> velocity,
                                        const std::function<void()>& on_work) {
   if (!on_work) return velocity;
   const int calls_per_step = integration.scheme == LieScheme::magnus4 ? 2 : 1;
-  return [velocity = std::move(velocity), calls_per_step, &on_work,
-          calls = 0](double phi) mutable {
+  return [velocity = std::move(velocity), calls_per_step, &on_work, calls = 0](double phi) mutable {
     const Twist xi = velocity(phi);
     if (++calls % calls_per_step == 0) on_work();
     return xi;
@@ -126,10 +125,16 @@ Eigen::Vector3d stokes_estimate(const Model& model, const FourierGait& gait,
   return total;
 }
 
+Pose exact_displacement(const Model& model, const FourierGait& gait,
+                        const LieIntegrationOptions& integration, MechanicsWorkspace& workspace) {
+  return integrate_exact(model, gait, integration, workspace, {});
+}
+
 std::size_t gait_work(const Model& model, const FourierGait& gait, const GaitOptions& options) {
   const auto steps = static_cast<std::size_t>(options.integration.steps);
   std::size_t work = steps;
-  if (options.estimate_error) work += static_cast<std::size_t>(std::max(1, options.integration.steps / 2));
+  if (options.estimate_error)
+    work += static_cast<std::size_t>(std::max(1, options.integration.steps / 2));
   if (!model.is_linear()) work += steps;
   if (has_stokes(model, gait)) work += static_cast<std::size_t>(options.stokes_angular);
   return work;
@@ -155,9 +160,9 @@ GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
                   std::abs(wrap_angle(out.exact.theta() - half.theta()))}) /
         factor;
   }
-  out.linear =
-      model.is_linear() ? out.exact
-                        : integrate_linear(model, gait, options.integration, workspace, options.on_work);
+  out.linear = model.is_linear()
+                   ? out.exact
+                   : integrate_linear(model, gait, options.integration, workspace, options.on_work);
   if (gait.shape_dim() != 2) {
     out.stokes_unavailable = "the Stokes estimate needs a 2-D shape space";
   } else if (!has_stokes(model, gait)) {

@@ -65,6 +65,10 @@ LoopContacts loop_contacts(const Model& model, const FourierGait& gait, int samp
 double tipover_fraction(const Model& model, const FourierGait& gait, int samples,
                         MechanicsWorkspace& workspace);
 
+/// GaitDisplacement::exact alone: ġ = g·ξ̂ with the nonlinear ξ(r, ṙ) over one cycle.
+Pose exact_displacement(const Model& model, const FourierGait& gait,
+                        const LieIntegrationOptions& integration, MechanicsWorkspace& workspace);
+
 GaitDisplacement gait_displacement(const Model& model, const FourierGait& gait,
                                    const GaitOptions& options, MechanicsWorkspace& workspace);
 
