@@ -1,5 +1,6 @@
 add_library(undulate_mechanics body.cpp force_law.cpp rft.cpp contact.cpp solver.cpp model.cpp
-                               connection.cpp gait.cpp displacement.cpp field.cpp)
+                               connection.cpp gait.cpp displacement.cpp field.cpp
+                               optimize.cpp)
 add_library(undulate::mechanics ALIAS undulate_mechanics)
 target_link_libraries(undulate_mechanics PUBLIC undulate::core
-                                         PRIVATE undulate_options OpenMP::OpenMP_CXX)
+                                         PRIVATE undulate_options OpenMP::OpenMP_CXX NLopt::nlopt)

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "undulate/mechanics/optimize.hpp"
+
+/// Text and JSON forms of gait optimisation (`undulate optimize`, docs/mechanics.md "Optimal
+/// gaits"): the command line's --family, --fix, --free and --amplitude, and optimize.json.
+namespace undulate::mechanics_io {
+
+/// `ellipse` or `fourier:K` (K ≥ 1) into options.family and options.harmonics; InputError naming
+/// --family.
+void parse_family(const std::string& text, mechanics::OptimizeOptions& options);
+
+/// `--fix KEY=VALUE`: KEY one of a, sigma, angle (degrees), cx, cy, or direction=cw|ccw;
+/// InputError naming the flag and the key.
+void apply_fix(const std::string& text, mechanics::OptimizeOptions& options);
+
+/// `--free KEY`: frees a parameter fixed by default (cx, cy, direction) or by an earlier --fix.
+void apply_free(const std::string& key, mechanics::OptimizeOptions& options);
+
+/// `--amplitude MIN:MAX` into options.amplitude; InputError naming the flag.
+void parse_amplitude(const std::string& text, mechanics::OptimizeOptions& options);
+
+/// The optimum as a gait SPEC that `undulate gait --gait` reads back: `ellipse:a=…,sigma=…,
+/// angle=…,cx=…,cy=…,direction=…` or `fourier:c0=x;y,a1=x;y,b1=x;y,…`.
+std::string optimum_spec(const mechanics::OptimizeOptions& options,
+                         const mechanics::OptimizeSummary& summary);
+
+/// optimize.json's body: the options (family, objective, bounds, fixed values, tolerances), the
+/// optimum (parameters, σ/amplitude/orientation or coefficients, the objective, the exact and
+/// Stokes displacements, the gait's full summary) and the history of every start.
+nlohmann::json optimize_summary(const mechanics::Model& model,
+                                const mechanics::OptimizeOptions& options,
+                                const mechanics::OptimizeSummary& summary);
+
+}  // namespace undulate::mechanics_io

@@ -1,0 +1,294 @@
+#include "undulate/mechanics/optimize.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "test_models.hpp"
+#include "undulate/core/error.hpp"
+#include "undulate/mechanics_io/optimize_report.hpp"
+
+namespace undulate::mechanics {
+namespace {
+
+using testing::preset;
+
+// The exact forward displacement per cycle (1000 Magnus steps), as the sweep and `undulate gait`
+// compute it.
+double exact_x(const Model& model, const FourierGait& gait) {
+  MechanicsWorkspace workspace;
+  return exact_displacement(model, gait, LieIntegrationOptions{LieScheme::magnus4, 1000}, workspace)
+      .x();
+}
+
+// The best exact_x of a σ × angle grid (σ = 0, 0.25, …, 1; angle −90, −60, …, 90°) of clockwise
+// centred ellipses of semi-major axis a.
+double best_of_sweep(const Model& model, double a) {
+  double best = -1e300;
+  for (int i = 0; i <= 4; ++i) {
+    for (int j = 0; j <= 6; ++j) {
+      const FourierGait gait =
+          ellipse_gait(Eigen::Vector2d::Zero(), a, 0.25 * i, -90.0 + 30.0 * j, true);
+      best = std::max(best, exact_x(model, gait));
+    }
+  }
+  return best;
+}
+
+class GranularSerpenoid : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = std::make_unique<Model>(preset("serpenoid-granular"));
+    ConnectionOptions connection;
+    connection.linearity_directions = 0;
+    const Field field =
+        compute_field(*model_, FieldGrid{{-8.0, 8.0}, {-8.0, 8.0}, 101, 101}, connection);
+    interpolant_ = std::make_unique<HeightInterpolant>(field);
+  }
+  static void TearDownTestSuite() {
+    interpolant_.reset();
+    model_.reset();
+  }
+  static std::unique_ptr<Model> model_;
+  static std::unique_ptr<HeightInterpolant> interpolant_;
+};
+std::unique_ptr<Model> GranularSerpenoid::model_;
+std::unique_ptr<HeightInterpolant> GranularSerpenoid::interpolant_;
+
+// The interpolated ∬H (101 × 101 field over [−8, 8]², bicubic) against stokes_estimate, which
+// solves for H at every quadrature node, on loops of several sizes, shapes and directions.
+TEST_F(GranularSerpenoid, InterpolatedStokesAgreesWithStokesEstimate) {
+  struct Loop {
+    Eigen::Vector2d centre;
+    double a, sigma, angle;
+    bool clockwise;
+  };
+  const std::vector<Loop> loops = {{{0.0, 0.0}, 6.0, 0.5, 45.0, true},
+                                   {{0.0, 0.0}, 4.0, 1.0, 0.0, true},
+                                   {{0.0, 0.0}, 7.5, 0.3, -30.0, false},
+                                   {{1.0, -2.0}, 3.0, 0.7, 80.0, true},
+                                   {{0.0, 0.0}, 1.5, 1.0, 0.0, true}};
+  MechanicsWorkspace workspace;
+  for (const Loop& loop : loops) {
+    const FourierGait gait =
+        ellipse_gait(loop.centre, loop.a, loop.sigma, loop.angle, loop.clockwise);
+    const Eigen::Vector3d solved = stokes_estimate(*model_, gait, GaitOptions{}, workspace);
+    const Eigen::Vector3d interpolated = interpolant_->stokes(gait);
+    const double scale = std::max(solved.cwiseAbs().maxCoeff(), 0.05);
+    const double error = (interpolated - solved).cwiseAbs().maxCoeff() / scale;
+    EXPECT_LT(error, 1e-3) << "a = " << loop.a << ", sigma = " << loop.sigma << ": solved "
+                           << solved.transpose() << ", interpolated " << interpolated.transpose();
+    RecordProperty("relative_error_a" + std::to_string(loop.a), std::to_string(error));
+  }
+}
+
+// Keys' cubic convolution reproduces polynomials of degree ≤ 2 in each coordinate exactly (away
+// from the edge cells, where the stencil is clamped).
+TEST(HeightInterpolant, ReproducesQuadraticPolynomials) {
+  Field field;
+  field.grid = FieldGrid{{-2.0, 2.0}, {-1.0, 3.0}, 21, 17};
+  auto h = [](const Eigen::Vector2d& r) {
+    return Eigen::Vector3d(1.0 + r.x() - 2.0 * r.y(), r.x() * r.x() * r.y(),
+                           r.x() * r.x() * r.y() * r.y() - r.y() * r.y());
+  };
+  for (int k = 0; k < field.grid.size(); ++k) {
+    FieldPoint point;
+    point.shape = field.grid.shape(k);
+    point.height.total = h(point.shape);
+    field.points.push_back(point);
+  }
+  const HeightInterpolant interpolant(field);
+  for (const Eigen::Vector2d& r :
+       {Eigen::Vector2d(0.13, 0.77), Eigen::Vector2d(-1.41, 2.3), Eigen::Vector2d(1.5, -0.5)}) {
+    EXPECT_LT((interpolant(r) - h(r)).cwiseAbs().maxCoeff(), 1e-12) << r.transpose();
+  }
+}
+
+// `undulate optimize serpenoid-granular --family ellipse --fix a=6` (the default exact objective:
+// the Stokes search, then the exact polish): the exact displacement of its optimum is at least the
+// best of a σ × angle sweep at a = 6. The Stokes stage alone maximises ∬H_x: its optimum is at
+// least the sweep's best interpolated ∬H_x.
+TEST_F(GranularSerpenoid, OptimumBeatsTheSigmaAngleSweepAtFixedAmplitude) {
+  OptimizeOptions options = default_optimize_options(*model_);
+  options.fixed[0] = 6.0;
+  const OptimizeSummary summary = optimize_gait(*model_, options);
+  ASSERT_TRUE(summary.success) << summary.message;
+  EXPECT_EQ(summary.algorithm, "LN_BOBYQA");
+  EXPECT_EQ(summary.parameters, (std::vector<std::string>{"sigma", "angle"}));
+  EXPECT_EQ(summary.runs.back().stage, "polish");
+  const double sweep = best_of_sweep(*model_, 6.0);
+  // To the polish's tolerance (ftol_rel 1e-6): at a = 6 the optimum is the circle, whose exact_x
+  // depends on the angle only through the phase the cycle starts at.
+  EXPECT_GE(summary.displacement.exact.x(), sweep - 1e-6)
+      << std::setprecision(10) << summary.displacement.exact.x() << " vs " << sweep << ", optimum "
+      << summary.parameters_at_optimum.transpose();
+  RecordProperty("exact_optimum_exact_x", std::to_string(summary.displacement.exact.x()));
+  RecordProperty("sweep_best_exact_x", std::to_string(sweep));
+  for (const auto& run : summary.runs) EXPECT_TRUE(run.converged) << run.result;
+
+  options.objective = OptimizeObjective::stokes;
+  const OptimizeSummary stokes = optimize_gait(*model_, options);
+  ASSERT_TRUE(stokes.success) << stokes.message;
+  double sweep_stokes = -1e300;
+  for (int i = 0; i <= 4; ++i) {
+    for (int j = 0; j <= 6; ++j) {
+      sweep_stokes = std::max(
+          sweep_stokes,
+          interpolant_
+              ->stokes(ellipse_gait(Eigen::Vector2d::Zero(), 6.0, 0.25 * i, -90.0 + 30.0 * j, true))
+              .x());
+    }
+  }
+  EXPECT_GE(stokes.objective, sweep_stokes - 1e-12);
+  EXPECT_DOUBLE_EQ(stokes.objective, stokes.interpolated_stokes.x());
+  ASSERT_TRUE(stokes.displacement.stokes.has_value());
+  EXPECT_NEAR(stokes.displacement.stokes->x(), stokes.objective, 2e-3);
+  RecordProperty("stokes_optimum_exact_x", std::to_string(stokes.displacement.exact.x()));
+}
+
+// Free amplitude: the optimum beats the sweep at its own amplitude.
+TEST_F(GranularSerpenoid, FreeAmplitudeOptimumBeatsTheSweepAtItsAmplitude) {
+  const OptimizeSummary summary = optimize_gait(*model_, default_optimize_options(*model_));
+  ASSERT_TRUE(summary.success) << summary.message;
+  const double a = summary.parameters_at_optimum[0];
+  const double sweep = best_of_sweep(*model_, a);
+  EXPECT_GE(summary.displacement.exact.x(), sweep) << "a = " << a;
+  RecordProperty("optimum", "a " + std::to_string(a) + " exact_x " +
+                                std::to_string(summary.displacement.exact.x()) + " sweep " +
+                                std::to_string(sweep));
+}
+
+// The exact objective polishes the Stokes optimum: never worse in exact_x than the Stokes optimum.
+TEST_F(GranularSerpenoid, ExactPolishImprovesTheExactDisplacement) {
+  OptimizeOptions options = default_optimize_options(*model_);
+  options.starts = 3;
+  options.objective = OptimizeObjective::stokes;
+  const OptimizeSummary stokes = optimize_gait(*model_, options);
+  options.objective = OptimizeObjective::exact;
+  const OptimizeSummary exact = optimize_gait(*model_, options);
+  ASSERT_TRUE(exact.success) << exact.message;
+  EXPECT_EQ(exact.runs.back().stage, "polish");
+  EXPECT_GE(exact.displacement.exact.x(), stokes.displacement.exact.x() - 1e-7);
+  EXPECT_NEAR(exact.objective, exact.displacement.exact.x(), 1e-4);  // 400 vs 1000 steps
+}
+
+// Per unit path length: the objective is ∬H_x / ∮|r'|.
+TEST_F(GranularSerpenoid, PerPathLengthObjective) {
+  OptimizeOptions options = default_optimize_options(*model_);
+  options.per_path_length = true;
+  options.objective = OptimizeObjective::stokes;
+  options.starts = 3;
+  const OptimizeSummary summary = optimize_gait(*model_, options);
+  ASSERT_TRUE(summary.success) << summary.message;
+  EXPECT_NEAR(summary.objective, summary.interpolated_stokes.x() / summary.path_length, 1e-12);
+  const FourierGait circle = ellipse_gait(Eigen::Vector2d::Zero(), 3.0, 1.0, 0.0, true);
+  EXPECT_NEAR(path_length(circle), 2.0 * std::numbers::pi * 3.0, 1e-9);
+}
+
+// The Fourier family with one harmonic contains every ellipse: it does at least as well.
+TEST_F(GranularSerpenoid, FourierOneHarmonicMatchesTheEllipseFamily) {
+  OptimizeOptions options = default_optimize_options(*model_);
+  options.objective = OptimizeObjective::stokes;
+  options.starts = 4;
+  const OptimizeSummary ellipse = optimize_gait(*model_, options);
+  mechanics_io::parse_family("fourier:1", options);
+  const OptimizeSummary fourier = optimize_gait(*model_, options);
+  ASSERT_TRUE(fourier.success) << fourier.message;
+  EXPECT_EQ(fourier.algorithm, "LN_COBYLA");
+  EXPECT_GE(fourier.objective, ellipse.objective - 1e-3 * std::abs(ellipse.objective));
+}
+
+// An optimiser that stops at its evaluation limit says so; never a silent value.
+TEST_F(GranularSerpenoid, EvaluationLimitIsAFailure) {
+  OptimizeOptions options = default_optimize_options(*model_);
+  options.max_evaluations = 3;
+  options.objective = OptimizeObjective::stokes;
+  options.starts = 2;
+  const OptimizeSummary summary = optimize_gait(*model_, options);
+  EXPECT_FALSE(summary.success);
+  EXPECT_FALSE(summary.gait.has_value());
+  EXPECT_NE(summary.message.find("evaluation limit"), std::string::npos) << summary.message;
+  for (const auto& run : summary.runs) {
+    EXPECT_EQ(run.nlopt_result, 5);
+    EXPECT_FALSE(run.converged);
+  }
+}
+
+// γ = 0.45: the unconstrained optimum tips over for a third of its cycle; with the constraint every
+// sampled phase of the optimum is upright, at a cost in displacement.
+TEST(Optimize, NoTipoverConstraintHolds) {
+  const Model model = preset("lizard-kadwa", {"limbs.gamma=0.45", "body.elements=32"});
+  OptimizeOptions options = default_optimize_options(model);
+  options.objective = OptimizeObjective::stokes;
+  options.field_points = 31;
+  options.starts = 4;
+  options.tipover_samples = 200;
+  options.report.integration.steps = 200;
+  const OptimizeSummary free = optimize_gait(model, options);
+  ASSERT_TRUE(free.success) << free.message;
+  EXPECT_GT(free.displacement.tipover_fraction, 0.1);
+  options.no_tipover = true;
+  const OptimizeSummary upright = optimize_gait(model, options);
+  ASSERT_TRUE(upright.success) << upright.message;
+  EXPECT_EQ(upright.algorithm, "LN_COBYLA");
+  MechanicsWorkspace workspace;
+  EXPECT_EQ(tipover_fraction(model, *upright.gait, 200, workspace), 0.0);
+  EXPECT_LT(upright.objective, free.objective);
+}
+
+TEST(Optimize, ArgumentsAreCheckedAndNamed) {
+  const Model model = preset("purcell-viscous");
+  OptimizeOptions options = default_optimize_options(model);
+  auto message = [&](auto call) {
+    try {
+      call();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([&] { mechanics_io::parse_family("spline", options); }).find("--family spline"),
+            std::string::npos);
+  EXPECT_NE(message([&] { mechanics_io::parse_family("fourier:0", options); }).find("--family"),
+            std::string::npos);
+  EXPECT_NE(
+      message([&] { mechanics_io::apply_fix("psi=3", options); }).find("--fix psi=3: unknown key"),
+      std::string::npos);
+  EXPECT_NE(message([&] { mechanics_io::apply_fix("sigma=2", options); }).find("[0, 1]"),
+            std::string::npos);
+  EXPECT_NE(message([&] { mechanics_io::apply_fix("direction=up", options); }).find("cw or ccw"),
+            std::string::npos);
+  EXPECT_NE(message([&] { mechanics_io::parse_amplitude("2:1", options); }).find("--amplitude"),
+            std::string::npos);
+  options.objective = OptimizeObjective::stokes;
+  mechanics_io::apply_free("direction", options);
+  EXPECT_FALSE(options.clockwise.has_value());
+  mechanics_io::apply_fix("sigma=0.5", options);
+  mechanics_io::apply_free("cx", options);
+  EXPECT_EQ(options.fixed[1], 0.5);
+  EXPECT_FALSE(options.fixed[3].has_value());
+  EXPECT_THROW(optimize_gait(preset("lizard-kadwa", {"limbs.contact=\"schedule\""}), options),
+               InputError);
+}
+
+TEST(Optimize, SpecOfTheOptimumReadsBack) {
+  const Model model = preset("purcell-viscous");
+  OptimizeOptions options = default_optimize_options(model);
+  options.starts = 2;
+  options.field_points = 41;
+  options.objective = OptimizeObjective::stokes;
+  options.clockwise.reset();
+  const OptimizeSummary summary = optimize_gait(model, options);
+  ASSERT_TRUE(summary.success) << summary.message;
+  EXPECT_EQ(summary.runs.size(), 4u);  // both directions per start
+  const FourierGait back = testing::parse_gait(mechanics_io::optimum_spec(options, summary));
+  for (double phi : {0.0, 1.0, 2.5}) {
+    EXPECT_LT((back.shape(phi) - summary.gait->shape(phi)).norm(), 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace undulate::mechanics
