@@ -28,7 +28,7 @@ expect_file() {  # expect_file NAME PATH PATTERN
 }
 
 check help 0 "field.*height function" -- "$undulate" --help
-for sub in analyze batch demo field gait presets sweep; do check "help-$sub" 0 "Usage" -- "$undulate" $sub --help; done
+for sub in analyze batch demo field gait optimize presets sweep; do check "help-$sub" 0 "Usage" -- "$undulate" $sub --help; done
 check version 0 "undulate [0-9]+\.[0-9]+" -- "$undulate" --version
 check no-subcommand 2 "subcommand" -- "$undulate"
 check unknown-option 2 "" -- "$undulate" field purcell-viscous --bogus
@@ -55,6 +55,23 @@ expect_file field-provenance f/field.json "\"command_line\": \".*field purcell-v
 check gait 0 "\"exact\"" -- "$undulate" -q gait serpenoid-granular --gait ellipse:a=6,sigma=0.5,angle=45,direction=cw --steps 200 --out g
 expect_file gait-json g/gait.json "\"speed_bl_per_cycle\""
 expect_file gait-stokes g/gait.json "\"stokes\": \{"
+
+# optimize: the optimum, its history and its loop; bad arguments (2); an optimiser or a solve that
+# does not converge (1) says so and leaves the history.
+check optimize 0 "\"exact_x\"" -- "$undulate" -q optimize serpenoid-granular --family ellipse --fix a=6 --starts 2 --grid 41 --steps 200 --out o
+expect_file optimize-json o/optimize.json "\"success\": true"
+expect_file optimize-history o/optimize.json "\"result\": \"converged: "
+expect_file optimize-sigma o/optimize.json "\"sigma\": "
+expect_file optimize-loop o/gait_loop.csv "^phi,r1,r2$"
+check optimize-spec-roundtrip 0 "\"exact\"" -- "$undulate" -q gait serpenoid-granular --gait "$(sed -n 's/.*"spec": "\([^"]*\)".*/\1/p' o/optimize.json)" --steps 200 --out og
+check optimize-bad-fix 2 "--fix psi=3: unknown key 'psi'" -- "$undulate" optimize serpenoid-granular --fix psi=3
+check optimize-bad-family 2 "--family spline: expected ellipse or fourier:K" -- "$undulate" optimize serpenoid-granular --family spline
+check optimize-bad-objective 2 "--objective" -- "$undulate" optimize serpenoid-granular --objective best
+check optimize-non-convergent-solve 1 "did not converge at shape r = \(" -- \
+  "$undulate" -q optimize serpenoid-granular --grid 5 --set solver.max_iterations=1 --out onc
+check optimize-evaluation-limit 1 "no start converged.*evaluation limit \(3\)" -- \
+  "$undulate" -q optimize serpenoid-granular --grid 21 --starts 2 --max-evaluations 3 --out oel
+expect_file optimize-failed-json oel/optimize.json "\"success\": false"
 
 "$undulate" presets show serpenoid-coulomb >edited.toml
 check preset-roundtrip 0 "" -- "$undulate" -q field edited.toml --grid 5 --set body.elements=16 --out p

@@ -10,8 +10,8 @@ namespace undulate::cli {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {analyze_command(), batch_command(), demo_command(),
-                                           field_command(),   gait_command(),  presets_command(),
-                                           sweep_command()};
+                                           field_command(),   gait_command(),  optimize_command(),
+                                           presets_command(), sweep_command()};
   return all;
 }
 

@@ -49,5 +49,6 @@ Command demo_command();
 Command analyze_command();
 Command batch_command();
 Command sweep_command();
+Command optimize_command();
 
 }  // namespace undulate::cli
