@@ -5,6 +5,7 @@
 #include "undulate/mechanics/connection.hpp"
 #include "undulate/mechanics/displacement.hpp"
 #include "undulate/mechanics/field.hpp"
+#include "undulate/mechanics/optimize.hpp"
 #include "undulate/mechanics_io/gait_spec.hpp"
 #include "undulate/mechanics_io/model_file.hpp"
 #include "undulate/mechanics_io/sweep.hpp"
@@ -84,6 +85,42 @@ BENCHMARK_CAPTURE(exact_gait_1000_steps, serpenoid_granular, "serpenoid-granular
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(exact_gait_1000_steps, serpenoid_coulomb, "serpenoid-coulomb")
     ->Unit(benchmark::kMillisecond);
+
+// `undulate optimize serpenoid-granular --family ellipse` with the Stokes objective (issue 9:
+// under 5 s): the 101×101 field on the window, 8 BOBYQA starts on the interpolated ∬H_x, and the
+// optimum's final exact, linear and Stokes evaluation. `Objective` alone: one interpolated Stokes
+// evaluation (12 × 96 quadrature nodes).
+void optimize_ellipse(benchmark::State& state, OptimizeObjective objective) {
+  const Model model = load_model("serpenoid-granular", {});
+  OptimizeOptions options = default_optimize_options(model);
+  options.objective = objective;
+  for (auto _ : state) {
+    const OptimizeSummary summary = optimize_gait(model, options);
+    if (!summary.success) state.SkipWithError(summary.message.c_str());
+    benchmark::DoNotOptimize(summary.objective);
+    state.counters["exact_x"] = summary.displacement.exact.x();
+    state.counters["evaluations"] = summary.total_evaluations;
+  }
+}
+BENCHMARK_CAPTURE(optimize_ellipse, stokes, OptimizeObjective::stokes)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(3);
+BENCHMARK_CAPTURE(optimize_ellipse, exact, OptimizeObjective::exact)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+void interpolated_stokes(benchmark::State& state) {
+  const Model model = load_model("serpenoid-granular", {});
+  ConnectionOptions connection;
+  connection.linearity_directions = 0;
+  const HeightInterpolant interpolant(
+      compute_field(model, FieldGrid{model.field.r1, model.field.r2, 101, 101}, connection));
+  const FourierGait gait = parse_gait("ellipse:a=6,sigma=0.5,angle=45,direction=cw");
+  for (auto _ : state) benchmark::DoNotOptimize(interpolant.stokes(gait).x());
+}
+BENCHMARK(interpolated_stokes)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace undulate::mechanics
