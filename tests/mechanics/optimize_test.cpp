@@ -217,6 +217,22 @@ TEST_F(GranularSerpenoid, EvaluationLimitIsAFailure) {
   }
 }
 
+// An exact polish stopped at its evaluation limit fails the optimisation; the Stokes optimum it
+// started from is still reported (with the reason), not passed off as converged.
+TEST_F(GranularSerpenoid, PolishThatDoesNotConvergeIsAFailure) {
+  OptimizeOptions options = default_optimize_options(*model_);
+  options.fixed[0] = 6.0;
+  options.starts = 1;
+  options.polish_evaluations = 1;
+  const OptimizeSummary summary = optimize_gait(*model_, options);
+  EXPECT_FALSE(summary.success);
+  EXPECT_NE(summary.message.find("the exact polish of start 0 did not converge"), std::string::npos)
+      << summary.message;
+  EXPECT_EQ(summary.runs.back().stage, "polish");
+  EXPECT_FALSE(summary.runs.back().converged);
+  EXPECT_TRUE(summary.gait.has_value());
+}
+
 // γ = 0.45: the unconstrained optimum tips over for a third of its cycle; with the constraint every
 // sampled phase of the optimum is upright, at a cost in displacement.
 TEST(Optimize, NoTipoverConstraintHolds) {

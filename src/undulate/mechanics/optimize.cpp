@@ -572,7 +572,7 @@ OptimizeSummary optimize_gait(const Model& model, const OptimizeOptions& options
 
   // The exact polish of the best start (with a Stokes stage; without one the starts were exact).
   if (options.objective == OptimizeObjective::exact && interpolant) {
-    const OptimizeRun& from = summary.runs[*best];
+    const OptimizeRun from = summary.runs[*best];  // a copy: runs grows below
     context.clockwise = from.clockwise;
     context.interpolant = nullptr;
     OptimizeRun polish =
