@@ -125,6 +125,11 @@ Eigen::Vector3d stokes_estimate(const Model& model, const FourierGait& gait,
   return total;
 }
 
+Pose exact_displacement(const Model& model, const FourierGait& gait,
+                        const LieIntegrationOptions& integration, MechanicsWorkspace& workspace) {
+  return integrate_exact(model, gait, integration, workspace, {});
+}
+
 std::size_t gait_work(const Model& model, const FourierGait& gait, const GaitOptions& options) {
   const auto steps = static_cast<std::size_t>(options.integration.steps);
   std::size_t work = steps;
