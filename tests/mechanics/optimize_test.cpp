@@ -72,10 +72,12 @@ TEST_F(GranularSerpenoid, InterpolatedStokesAgreesWithStokesEstimate) {
                                    {{1.0, -2.0}, 3.0, 0.7, 80.0, true},
                                    {{0.0, 0.0}, 1.5, 1.0, 0.0, true}};
   MechanicsWorkspace workspace;
+  // The interpolant's field uses the fields' quadrature: solve with the same one.
+  const Model split = resolve_quadrature(*model_, Model::TrunkQuadrature::split_segments);
   for (const Loop& loop : loops) {
     const FourierGait gait =
         ellipse_gait(loop.centre, loop.a, loop.sigma, loop.angle, loop.clockwise);
-    const Eigen::Vector3d solved = stokes_estimate(*model_, gait, GaitOptions{}, workspace);
+    const Eigen::Vector3d solved = stokes_estimate(split, gait, GaitOptions{}, workspace);
     const Eigen::Vector3d interpolated = interpolant_->stokes(gait);
     const double scale = std::max(solved.cwiseAbs().maxCoeff(), 0.05);
     const double error = (interpolated - solved).cwiseAbs().maxCoeff() / scale;
