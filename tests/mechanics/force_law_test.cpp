@@ -12,6 +12,26 @@ namespace {
 const ForceLaw kLaws[] = {ViscousLaw{2.0}, CoulombLaw{2.0, 1.0, 1.5},
                           GranularLaw{0.51, 0.28, 4.06}};
 
+TEST(ForceLaw, TurningDerivativeMatchesFiniteDifferences) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  for (const ForceLaw& law : kLaws) {
+    for (int trial = 0; trial < 50; ++trial) {
+      const Eigen::Vector2d v(d(rng), d(rng));
+      const double angle = 3.0 * d(rng);
+      if (std::abs(v.normalized().dot(Eigen::Vector2d(std::cos(angle), std::sin(angle)))) < 0.05) {
+        continue;  // the Coulomb μ_f/μ_b switch
+      }
+      const double h = 1e-6;
+      auto at = [&](double a) {
+        return element_force(law, v, Eigen::Vector2d(std::cos(a), std::sin(a)), 0.7, 1e-2);
+      };
+      const Eigen::Vector2d fd = (at(angle + h).force - at(angle - h).force) / (2 * h);
+      EXPECT_NEAR((at(angle).turning - fd).norm(), 0.0, 1e-6) << law_name(law);
+    }
+  }
+}
+
 TEST(ForceLaw, AnalyticJacobiansMatchFiniteDifferences) {
   std::mt19937 rng(6);
   std::uniform_real_distribution<double> d(-1.0, 1.0);

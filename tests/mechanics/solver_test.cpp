@@ -45,6 +45,31 @@ TEST(Solver, ForceBalanceJacobianMatchesFiniteDifferences) {
   }
 }
 
+TEST(Solver, SplitSegmentJacobianMatchesFiniteDifferences) {
+  // The split point moves with ξ: the Jacobian must include it (docs/mechanics.md "Quadrature").
+  for (const char* name : {"serpenoid-coulomb", "serpenoid-granular"}) {
+    const Model model = preset(name);
+    BodyState body;
+    model.body.evaluate(Eigen::Vector2d(3.0, -2.0), body, {}, true);
+    const ContactState state = single_group(model.law, body);
+    ASSERT_TRUE(state.groups[0].is_segments());
+    const ShapeMotion shape_part = motion_of(state, Eigen::Vector2d(0.6, 0.8));
+    const Twist xi{0.05, -0.02, 0.3};
+    Eigen::Vector3d f;
+    Eigen::Matrix3d j;
+    force_balance(state, shape_part, xi, 1e-2, f, &j);
+    const double h = 1e-7;
+    for (int c = 0; c < 3; ++c) {
+      Eigen::Vector3d d = Eigen::Vector3d::Zero();
+      d(c) = h;
+      Eigen::Vector3d fp, fm;
+      force_balance(state, shape_part, xi + Twist::from_vector(d), 1e-2, fp, nullptr);
+      force_balance(state, shape_part, xi - Twist::from_vector(d), 1e-2, fm, nullptr);
+      EXPECT_NEAR((j.col(c) - (fp - fm) / (2 * h)).norm(), 0.0, 1e-5) << name;
+    }
+  }
+}
+
 TEST(Solver, NonlinearSolveBalancesForcesAndIsHomogeneous) {
   for (const char* name : {"serpenoid-coulomb", "serpenoid-granular"}) {
     const Model model = preset(name);
