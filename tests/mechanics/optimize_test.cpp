@@ -41,7 +41,10 @@ double best_of_sweep(const Model& model, double a) {
 class GranularSerpenoid : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    model_ = std::make_unique<Model>(preset("serpenoid-granular"));
+    // 16 elements keep the sanitizer build's run short; the tests compare the optimiser with
+    // sweeps and solves of this same model.
+    model_ = std::make_unique<Model>(preset(
+        "serpenoid-granular", {"body.elements=16", "body.contact_quadrature=\"split-segments\""}));
     ConnectionOptions connection;
     connection.linearity_directions = 0;
     const Field field =

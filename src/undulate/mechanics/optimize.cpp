@@ -511,7 +511,10 @@ OptimizeOptions default_optimize_options(const Model& model) {
   return options;
 }
 
-OptimizeSummary optimize_gait(const Model& model, const OptimizeOptions& options) {
+OptimizeSummary optimize_gait(const Model& described, const OptimizeOptions& options) {
+  // The search integrates a field of H: the search, the polish and the report all use the
+  // fields' quadrature, so their numbers agree.
+  const Model model = resolve_quadrature(described, Model::TrunkQuadrature::split_segments);
   check_options(model, options);
   const Family family = make_family(options);
   OptimizeSummary summary;
