@@ -24,24 +24,29 @@ ShapeMotion motion_of(const ContactState& state, const Eigen::VectorXd& r_dot) {
   return motion;
 }
 
+// ∂F/∂ξ against central differences of F at a fixed shape velocity.
+void expect_jacobian_matches_finite_differences(const ContactState& state,
+                                                const std::string& name) {
+  const ShapeMotion shape_part = motion_of(state, Eigen::Vector2d(0.6, 0.8));
+  const Twist xi{0.05, -0.02, 0.3};
+  Eigen::Vector3d f;
+  Eigen::Matrix3d j;
+  force_balance(state, shape_part, xi, 1e-2, f, &j);
+  const double h = 1e-7;
+  for (int c = 0; c < 3; ++c) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d(c) = h;
+    Eigen::Vector3d fp, fm;
+    force_balance(state, shape_part, xi + Twist::from_vector(d), 1e-2, fp, nullptr);
+    force_balance(state, shape_part, xi - Twist::from_vector(d), 1e-2, fm, nullptr);
+    EXPECT_NEAR((j.col(c) - (fp - fm) / (2 * h)).norm(), 0.0, 1e-5) << name;
+  }
+}
+
 TEST(Solver, ForceBalanceJacobianMatchesFiniteDifferences) {
   for (const char* name : {"serpenoid-coulomb", "serpenoid-granular"}) {
     const Model model = preset(name);
-    const ContactState state = state_at(model, Eigen::Vector2d(3.0, -2.0));
-    const ShapeMotion shape_part = motion_of(state, Eigen::Vector2d(0.6, 0.8));
-    const Twist xi{0.05, -0.02, 0.3};
-    Eigen::Vector3d f;
-    Eigen::Matrix3d j;
-    force_balance(state, shape_part, xi, 1e-2, f, &j);
-    const double h = 1e-7;
-    for (int c = 0; c < 3; ++c) {
-      Eigen::Vector3d d = Eigen::Vector3d::Zero();
-      d(c) = h;
-      Eigen::Vector3d fp, fm;
-      force_balance(state, shape_part, xi + Twist::from_vector(d), 1e-2, fp, nullptr);
-      force_balance(state, shape_part, xi - Twist::from_vector(d), 1e-2, fm, nullptr);
-      EXPECT_NEAR((j.col(c) - (fp - fm) / (2 * h)).norm(), 0.0, 1e-5) << name;
-    }
+    expect_jacobian_matches_finite_differences(state_at(model, Eigen::Vector2d(3.0, -2.0)), name);
   }
 }
 
@@ -53,20 +58,7 @@ TEST(Solver, SplitSegmentJacobianMatchesFiniteDifferences) {
     model.body.evaluate(Eigen::Vector2d(3.0, -2.0), body, {}, true);
     const ContactState state = single_group(model.law, body);
     ASSERT_TRUE(state.groups[0].is_segments());
-    const ShapeMotion shape_part = motion_of(state, Eigen::Vector2d(0.6, 0.8));
-    const Twist xi{0.05, -0.02, 0.3};
-    Eigen::Vector3d f;
-    Eigen::Matrix3d j;
-    force_balance(state, shape_part, xi, 1e-2, f, &j);
-    const double h = 1e-7;
-    for (int c = 0; c < 3; ++c) {
-      Eigen::Vector3d d = Eigen::Vector3d::Zero();
-      d(c) = h;
-      Eigen::Vector3d fp, fm;
-      force_balance(state, shape_part, xi + Twist::from_vector(d), 1e-2, fp, nullptr);
-      force_balance(state, shape_part, xi - Twist::from_vector(d), 1e-2, fm, nullptr);
-      EXPECT_NEAR((j.col(c) - (fp - fm) / (2 * h)).norm(), 0.0, 1e-5) << name;
-    }
+    expect_jacobian_matches_finite_differences(state, name);
   }
 }
 
