@@ -157,13 +157,14 @@ double height_error(const std::string& name, const std::string& quadrature, int 
   return worst;
 }
 
-TEST(Connection, SplitSegmentsConvergeTheHeightFunctionOfRateIndependentLaws) {
-  // docs/mechanics.md "Quadrature of the trunk": 64 against 256 elements.
+// Issue 14: H at the default 64 elements within 2 % of a 4× finer field under both
+// rate-independent laws; the one-point rule is not (docs/mechanics.md "Quadrature of the trunk").
+TEST(Connection, ExactSegmentsConvergeTheHeightFunctionOfRateIndependentLaws) {
   for (const char* name : {"serpenoid-granular", "serpenoid-coulomb"}) {
-    const double split = height_error(name, "split-segments", 64);
+    const double exact = height_error(name, "split-segments", 64);
     const double points = height_error(name, "points", 64);
-    EXPECT_LT(split, 0.06) << name;
-    EXPECT_GT(points, 3.0 * split) << name << ": points " << points << ", split " << split;
+    EXPECT_LT(exact, 0.02) << name;
+    EXPECT_GT(points, 0.05) << name << ": points " << points;
   }
 }
 

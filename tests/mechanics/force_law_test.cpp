@@ -1,5 +1,6 @@
 #include "undulate/mechanics/force_law.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -12,23 +13,89 @@ namespace {
 const ForceLaw kLaws[] = {ViscousLaw{2.0}, CoulombLaw{2.0, 1.0, 1.5},
                           GranularLaw{0.51, 0.28, 4.06}};
 
-TEST(ForceLaw, TurningDerivativeMatchesFiniteDifferences) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> d(-1.0, 1.0);
-  for (const ForceLaw& law : kLaws) {
-    for (int trial = 0; trial < 50; ++trial) {
-      const Eigen::Vector2d v(d(rng), d(rng));
-      const double angle = 3.0 * d(rng);
-      if (std::abs(v.normalized().dot(Eigen::Vector2d(std::cos(angle), std::sin(angle)))) < 0.05) {
-        continue;  // the Coulomb μ_f/μ_b switch
+// ∫ u^k f du (k = 0, 1, 2) along an interval from the pointwise law (frame t = e_x): a
+// 20000-panel two-point Gauss rule.
+template <class Law>
+SegmentForce integrated_pointwise(const Law& law, const SegmentVelocity& v, double eps) {
+  SegmentForce sum = SegmentForce::Zero();
+  const int panels = 20000;
+  const double h = (v.ub - v.ua) / panels;
+  for (int k = 0; k < panels; ++k) {
+    for (const double x : {-1.0 / std::sqrt(3.0), 1.0 / std::sqrt(3.0)}) {
+      const double u = v.ua + (k + 0.5 + 0.5 * x) * h;
+      const Eigen::Vector2d f = law.evaluate(Eigen::Vector2d(v.a0 + v.a1 * u, v.b0 + v.b1 * u),
+                                             Eigen::Vector2d::UnitX(), 1.0, eps)
+                                    .force;
+      for (int j = 0; j < 3; ++j) {
+        sum(j) += 0.5 * h * std::pow(u, j) * f.x();
+        sum(3 + j) += 0.5 * h * std::pow(u, j) * f.y();
       }
-      const double h = 1e-6;
-      auto at = [&](double a) {
-        return element_force(law, v, Eigen::Vector2d(std::cos(a), std::sin(a)), 0.7, 1e-2);
-      };
-      const Eigen::Vector2d fd = (at(angle + h).force - at(angle - h).force) / (2 * h);
-      EXPECT_NEAR((at(angle).turning - fd).norm(), 0.0, 1e-6) << law_name(law);
     }
+  }
+  return sum;
+}
+
+// From smooth velocities (the Gauss rule) to intervals whose speed nearly vanishes inside them
+// (α and the crossing of z = 0 both small: the closed forms).
+SegmentVelocity random_interval(std::mt19937& rng) {
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  const double scale = std::pow(10.0, -4.0 * std::abs(d(rng)));
+  const double length = 0.01;
+  return {scale * d(rng),     0.3 * d(rng),  scale * d(rng),
+          3.0 * d(rng) + 0.1, -0.3 * length, 0.7 * length};
+}
+
+// Including the Coulomb law's μ_f/μ_b switch inside the interval.
+TEST(ForceLaw, SegmentIntegralsAreExact) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  const CoulombLaw coulomb{2.0, 1.0, 1.5};
+  const GranularLaw granular{0.51, 0.28, 4.06};
+  for (int trial = 0; trial < 60; ++trial) {
+    const SegmentVelocity v = random_interval(rng);
+    const double eps = 1e-3 * (1.0 + d(rng));
+    auto check = [&](const auto& law) {
+      const SegmentForce exact = law.segment_force(v, eps, nullptr);
+      const SegmentForce fine = integrated_pointwise(law, v, eps);
+      const double tolerance[3] = {1e-8, 1e-8, 1e-8};
+      for (int k = 0; k < 3; ++k) {
+        const double size = (std::abs(fine(0)) + std::abs(fine(3))) * std::pow(v.ub - v.ua, k);
+        EXPECT_NEAR(exact(k), fine(k), tolerance[k] * size) << law.name() << trial << " " << k;
+        EXPECT_NEAR(exact(3 + k), fine(3 + k), tolerance[k] * size) << law.name() << trial;
+      }
+    };
+    check(coulomb);
+    check(granular);
+  }
+}
+
+// The derivatives with respect to (a₀, a₁, b₀, b₁) against central differences.
+TEST(ForceLaw, SegmentIntegralDerivativesMatchFiniteDifferences) {
+  std::mt19937 rng(12);
+  const GranularLaw granular{0.51, 0.28, 4.06};
+  const CoulombLaw coulomb{2.0, 1.0, 1.5};
+  for (int trial = 0; trial < 60; ++trial) {
+    const SegmentVelocity base = random_interval(rng);
+    const double eps = 1e-3;
+    auto check = [&](const auto& law) {
+      SegmentForceJacobian jacobian;
+      law.segment_force(base, eps, &jacobian);
+      for (int k = 0; k < 4; ++k) {
+        SegmentVelocity plus = base, minus = base;
+        double* plus_p[4] = {&plus.a0, &plus.a1, &plus.b0, &plus.b1};
+        double* minus_p[4] = {&minus.a0, &minus.a1, &minus.b0, &minus.b1};
+        const double h = 1e-5 * std::max(1e-2, std::abs(*plus_p[k]));
+        *plus_p[k] += h;
+        *minus_p[k] -= h;
+        const SegmentForce fd =
+            (law.segment_force(plus, eps, nullptr) - law.segment_force(minus, eps, nullptr)) /
+            (2 * h);
+        const double size = fd.norm() + 1e-12 / h;
+        EXPECT_LT((jacobian.col(k) - fd).norm(), 1e-4 * size) << law.name() << trial << " " << k;
+      }
+    };
+    check(granular);
+    check(coulomb);
   }
 }
 

@@ -119,7 +119,7 @@ TEST(Claims, C4WithBellyTheStandingWaveBeatsTheTravellingWave) {
   const double standing = robot("robot-belly", 10);
   const double travelling = robot("robot-belly", 90);
   EXPECT_NEAR(standing, 0.2074, 1e-3);
-  EXPECT_NEAR(travelling, 0.0796, 1e-3);
+  EXPECT_NEAR(travelling, 0.0774, 1e-3);
   EXPECT_GT(standing, 2.0 * travelling);
   // psi = 0 runs back and forth along the contact switch line: no net motion.
   EXPECT_NEAR(robot("robot-belly", 0), 0.0, 1e-9);
@@ -190,11 +190,11 @@ TEST(Claims, C4WithoutBellyTheConnectionIsNotNearlyCurlFree) {
   // with or without.
   const auto belly = curl_shares("robot-belly");
   const auto nobelly = curl_shares("robot-nobelly");
-  EXPECT_NEAR(belly[0], 0.6767, 2e-3);
+  EXPECT_NEAR(belly[0], 0.6862, 2e-3);
   EXPECT_NEAR(nobelly[0], 0.9138, 2e-3);
-  EXPECT_NEAR(belly[1], 0.1084, 2e-3);
+  EXPECT_NEAR(belly[1], 0.1048, 2e-3);
   EXPECT_NEAR(nobelly[1], 0.0930, 2e-3);
-  EXPECT_NEAR(belly[2], 0.3081, 2e-3);
+  EXPECT_NEAR(belly[2], 0.3132, 2e-3);
   EXPECT_NEAR(nobelly[2], 0.4414, 2e-3);
   EXPECT_NEAR(curl_shares("robot-nobelly", kSmallRegulariser)[0], 0.6424, 2e-3);
 }

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "undulate/core/error.hpp"
+#include "undulate/mechanics/field.hpp"
+#include "undulate/mechanics_io/report.hpp"
 
 namespace undulate::mechanics_io {
 
@@ -87,6 +89,34 @@ TEST(Model, SwitchingTheLawWithSetDropsTheOldLawsCoefficients) {
             "coefficients)");
   EXPECT_THAT(error_of("[substrate]\nlaw = \"coulomb\"\nc_f = 0.28\n"),
               HasSubstr("m.toml:3: substrate.c_f: is a coefficient of the granular law"));
+}
+
+}  // namespace
+}  // namespace undulate::mechanics_io
+
+namespace undulate::mechanics_io {
+namespace {
+
+// Issue 14's convergence diagnostic: a backbone refined to twice its elements, a chain not at all;
+// the default granular field is within the 2 % tolerance, a 16-element one is not.
+TEST(ModelFile, RefinedModelsGiveTheFieldsDiscretisationError) {
+  const mechanics::Model model = load_model("serpenoid-granular", {});
+  const auto refined = load_refined_model("serpenoid-granular", {}, model);
+  ASSERT_TRUE(refined.has_value());
+  EXPECT_EQ(refined->body.segment_count(), 2 * model.body.segment_count());
+  EXPECT_FALSE(load_refined_model("robot-belly", {}, load_model("robot-belly", {})).has_value());
+  const mechanics::FieldGrid grid{model.field.r1, model.field.r2, 41, 41};
+  const mechanics::DiscretisationError fine =
+      mechanics::discretisation_error(model, *refined, grid);
+  EXPECT_EQ(fine.points, 36);
+  EXPECT_EQ(fine.refined_elements, 128);
+  EXPECT_LT(fine.height.maxCoeff(), kDiscretisationTolerance);
+  const std::vector<std::string> coarse_keys = {"body.elements=16"};
+  const mechanics::Model coarse = load_model("serpenoid-granular", coarse_keys);
+  const mechanics::DiscretisationError rough = mechanics::discretisation_error(
+      coarse, *load_refined_model("serpenoid-granular", coarse_keys, coarse), grid);
+  EXPECT_GT(rough.height.maxCoeff(), kDiscretisationTolerance);
+  EXPECT_GT(rough.height.maxCoeff(), 4.0 * fine.height.maxCoeff());
 }
 
 }  // namespace

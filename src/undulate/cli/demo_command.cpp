@@ -30,8 +30,8 @@ Command demo_command() {
           {
             io::RunInfo run{global.command_line, {}};
             const auto model = mechanics_io::load_model("purcell-viscous", {}, &run.parameters);
-            run_field(model, default_grid(model, std::nullopt), root / "purcell-viscous", run,
-                      global);
+            run_field(model, mechanics_io::load_refined_model("purcell-viscous", {}, model),
+                      default_grid(model, std::nullopt), root / "purcell-viscous", run, global);
             summary["purcell-viscous"] =
                 run_gait(model, mechanics_io::parse_gait("circle:r=1"), mechanics::GaitOptions{},
                          root / "purcell-viscous", run, global)["displacement"];

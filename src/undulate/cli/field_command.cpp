@@ -40,7 +40,10 @@ Command field_command() {
                               mechanics_io::loop_rows(model, gait, 200), run);
                 plot_args.push_back((out / "gait_loop.csv").string());
               }
-              run_field(model, grid, out, run, global);
+              run_field(
+                  model,
+                  mechanics_io::load_refined_model(args->model.model, args->model.overrides, model),
+                  grid, out, run, global);
               commit_with_figures(output, args->figures, "plot_field.py", plot_args);
             };
           }};

@@ -41,7 +41,12 @@ Command gait_command() {
           const std::filesystem::path out = output.folder();
           const nlohmann::json summary = run_gait(model, gait, options, out, run, global);
           const bool figures = args->figures && model.body.shape_dim() == 2;
-          if (figures) run_field(model, default_grid(model, std::nullopt), out, run, global);
+          if (figures) {
+            run_field(
+                model,
+                mechanics_io::load_refined_model(args->model.model, args->model.overrides, model),
+                default_grid(model, std::nullopt), out, run, global);
+          }
           commit_with_figures(output, figures, "plot_field.py",
                               {out.string(), (out / "gait_loop.csv").string()});
           std::cout << summary["displacement"].dump() << '\n';

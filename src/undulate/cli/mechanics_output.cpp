@@ -1,5 +1,6 @@
 #include "undulate/cli/mechanics_output.hpp"
 
+#include <iomanip>
 #include <iostream>
 
 #include "undulate/core/error.hpp"
@@ -22,9 +23,10 @@ mechanics::FieldGrid default_grid(const mechanics::Model& model, std::optional<i
   return {model.field.r1, model.field.r2, n, n};
 }
 
-mechanics::Field run_field(const mechanics::Model& model, const mechanics::FieldGrid& grid,
-                           const std::filesystem::path& out, const io::RunInfo& run,
-                           const GlobalOptions& global) {
+mechanics::Field run_field(const mechanics::Model& model,
+                           const std::optional<mechanics::Model>& refined,
+                           const mechanics::FieldGrid& grid, const std::filesystem::path& out,
+                           const io::RunInfo& run, const GlobalOptions& global) {
   io::ensure_folder(out);
   io::Progress progress("field " + model.name, static_cast<std::size_t>(grid.size()),
                         !global.quiet);
@@ -33,6 +35,17 @@ mechanics::Field run_field(const mechanics::Model& model, const mechanics::Field
   progress.finish();
   nlohmann::json document = io::provenance(run);
   document.update(mechanics_io::field_summary(model, field));
+  std::optional<mechanics::DiscretisationError> error;
+  if (refined) error = mechanics::discretisation_error(model, *refined, grid);
+  document["discretisation"] = mechanics_io::discretisation_summary(error);
+  // Printed even with --quiet: maps that are not converged are a result.
+  if (error && error->height.maxCoeff() > mechanics_io::kDiscretisationTolerance) {
+    std::cerr << "undulate field: warning: H changes by " << std::fixed << std::setprecision(1)
+              << 100.0 * error->height.maxCoeff() << std::defaultfloat
+              << " % of its largest value between " << error->elements << " and "
+              << error->refined_elements
+              << " body elements: the maps may show discretisation (raise --set body.elements)\n";
+  }
   io::write_csv(out / "field.csv", mechanics_io::field_columns(model),
                 mechanics_io::field_rows(model, field), run);
   io::write_json(out / "field.json", document);

@@ -11,10 +11,13 @@
 
 namespace undulate::cli {
 
-/// Computes a field with a progress bar and writes DIR/field.json and DIR/field.csv.
-mechanics::Field run_field(const mechanics::Model& model, const mechanics::FieldGrid& grid,
-                           const std::filesystem::path& out, const io::RunInfo& run,
-                           const GlobalOptions& global);
+/// Computes a field with a progress bar and writes DIR/field.json and DIR/field.csv; with a
+/// `refined` model (load_refined_model) field.json carries the convergence diagnostic, and a
+/// field whose H changes by more than the tolerance is warned about on stderr.
+mechanics::Field run_field(const mechanics::Model& model,
+                           const std::optional<mechanics::Model>& refined,
+                           const mechanics::FieldGrid& grid, const std::filesystem::path& out,
+                           const io::RunInfo& run, const GlobalOptions& global);
 
 /// Evaluates a gait with a progress bar (unless --quiet) and writes DIR/gait.json and
 /// DIR/gait_loop.csv; returns the summary JSON.

@@ -1,4 +1,4 @@
-add_library(undulate_mechanics body.cpp force_law.cpp rft.cpp contact.cpp solver.cpp model.cpp
+add_library(undulate_mechanics body.cpp force_law.cpp segment_integral.cpp rft.cpp contact.cpp solver.cpp model.cpp
                                connection.cpp gait.cpp displacement.cpp field.cpp hodge.cpp
                                optimal_frame.cpp
                                optimize.cpp)

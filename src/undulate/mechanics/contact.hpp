@@ -92,8 +92,8 @@ LoadShare load_share(const Limbs& limbs, const Eigen::VectorXd& contact);
 /// Contact points that share one force law, at one shape, in the body frame. Point q carries
 /// `weight[q]` (its length for per-length laws, its load for load-proportional ones).
 /// A group of straight segments (non-empty `segment_length`) has each segment's centre as its
-/// point: the solver integrates the law along the segment, split where the velocity's normal
-/// component changes sign (docs/mechanics.md "Quadrature of the trunk").
+/// point: the solver integrates the law exactly along the segment, in a frame it interpolates
+/// between the nodes' `law_tangent`s (docs/mechanics.md "Quadrature of the trunk").
 struct ContactGroup {
   const ForceLaw* law = nullptr;
   Eigen::Matrix2Xd position;
@@ -106,7 +106,7 @@ struct ContactGroup {
   Eigen::MatrixXd heading_jacobian;
   /// Segments only: the tangent the law sees at each segment's head node, centre and tail node
   /// (columns 3q, 3q + 1, 3q + 2). On a continuous backbone a node's tangent is the bisector of
-  /// its two segments' (the end nodes extrapolate), so the heading is continuous along the body;
+  /// its two segments' (the end nodes extrapolate), so the frame is continuous along the body;
   /// on a link chain all three are the link's.
   Eigen::Matrix2Xd law_tangent;
 

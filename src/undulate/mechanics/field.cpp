@@ -1,5 +1,6 @@
 #include "undulate/mechanics/field.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -116,6 +117,40 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
     }
   }
   return field;
+}
+
+DiscretisationError discretisation_error(const Model& model, const Model& refined,
+                                         const FieldGrid& grid, int points_per_axis) {
+  if (points_per_axis < 2) {
+    throw std::invalid_argument("discretisation_error: points_per_axis must be at least 2");
+  }
+  const FieldGrid subgrid{grid.r1, grid.r2, std::min(points_per_axis, grid.points1),
+                          std::min(points_per_axis, grid.points2)};
+  ConnectionOptions options;
+  options.linearity_directions = 0;
+  const Field coarse = compute_field(model, subgrid, options);
+  const Field fine = compute_field(refined, subgrid, options);
+  DiscretisationError out;
+  out.elements = model.body.segment_count();
+  out.refined_elements = refined.body.segment_count();
+  out.points = subgrid.size();
+  Eigen::Matrix<double, 3, 2> connection_error = Eigen::Matrix<double, 3, 2>::Zero();
+  Eigen::Vector3d row_scale = Eigen::Vector3d::Zero(), height_scale = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < fine.points.size(); ++k) {
+    const FieldPoint& c = coarse.points[k];
+    const FieldPoint& f = fine.points[k];
+    connection_error = connection_error.cwiseMax((c.connection - f.connection).cwiseAbs());
+    row_scale = row_scale.cwiseMax(f.connection.cwiseAbs().rowwise().maxCoeff());
+    out.height = out.height.cwiseMax((c.height.total - f.height.total).cwiseAbs());
+    height_scale = height_scale.cwiseMax(f.height.total.cwiseAbs());
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (row_scale(i) > 0.0) {
+      out.connection = std::max(out.connection, connection_error.row(i).maxCoeff() / row_scale(i));
+    }
+    out.height(i) = height_scale(i) > 0.0 ? out.height(i) / height_scale(i) : 0.0;
+  }
+  return out;
 }
 
 }  // namespace undulate::mechanics

@@ -54,4 +54,19 @@ struct Field {
 Field compute_field(const Model& model, const FieldGrid& grid, const ConnectionOptions& options,
                     const std::function<void()>& on_point = {});
 
+/// The discretisation error of a field's maps (docs/mechanics.md "Convergence diagnostic"): A and
+/// H on a `points_per_axis`² subgrid spanning the field's window, computed with `model` and with
+/// `refined` (the same model at a finer resolution, e.g. twice the elements), as
+/// max |model − refined| over the subgrid relative to max |refined| there: for A the worst entry
+/// relative to its row's largest, for H per component (x, y, θ).
+struct DiscretisationError {
+  int elements = 0;
+  int refined_elements = 0;
+  int points = 0;
+  double connection = 0.0;
+  Eigen::Vector3d height = Eigen::Vector3d::Zero();
+};
+DiscretisationError discretisation_error(const Model& model, const Model& refined,
+                                         const FieldGrid& grid, int points_per_axis = 6);
+
 }  // namespace undulate::mechanics

@@ -1,5 +1,7 @@
 #include "undulate/mechanics/force_law.hpp"
 
+#include <utility>
+
 namespace undulate::mechanics {
 
 std::string law_name(const ForceLaw& law) {
@@ -29,6 +31,40 @@ ForceLaw isotropic(const ForceLaw& law) {
 ElementForce element_force(const ForceLaw& law, const Eigen::Vector2d& v, const Eigen::Vector2d& t,
                            double weight, double epsilon) {
   return std::visit([&](const auto& l) { return l.evaluate(v, t, weight, epsilon); }, law);
+}
+
+SegmentForce CoulombLaw::segment_force(const SegmentVelocity& v, double epsilon,
+                                       SegmentForceJacobian* jacobian) const {
+  SegmentForce out = SegmentForce::Zero();
+  if (jacobian != nullptr) jacobian->setZero();
+  double split = v.ua;
+  if (v.a1 != 0.0) {
+    const double zero = -v.a0 / v.a1;
+    if (zero > v.ua && zero < v.ub) split = zero;
+  }
+  for (const auto& [from, to] : {std::pair{v.ua, split}, std::pair{split, v.ub}}) {
+    if (!(to > from)) continue;
+    SegmentVelocity piece = v;
+    piece.ua = from;
+    piece.ub = to;
+    const RootMoments m = root_moments(piece, 1.0, epsilon, jacobian != nullptr);
+    const double mu = v.tangential(0.5 * (from + to)) > 0.0 ? mu_f : mu_b;
+    add_moments(out, jacobian, 0, mu, v, 0, m);
+    add_moments(out, jacobian, 3, mu_t, v, 2, m);
+  }
+  return out;
+}
+
+SegmentForce GranularLaw::segment_force(const SegmentVelocity& v, double epsilon,
+                                        SegmentForceJacobian* jacobian) const {
+  SegmentForce out = SegmentForce::Zero();
+  if (jacobian != nullptr) jacobian->setZero();
+  const RootMoments m = root_moments(v, 1.0, epsilon, jacobian != nullptr);
+  const RootMoments mk = root_moments(v, 1.0 + gamma0 * gamma0, epsilon, jacobian != nullptr);
+  add_moments(out, jacobian, 0, c_f, v, 0, m);
+  add_moments(out, jacobian, 3, c_f, v, 2, m);
+  add_moments(out, jacobian, 3, c_s * gamma0, v, 2, mk);
+  return out;
 }
 
 }  // namespace undulate::mechanics

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "undulate/mechanics/segment_integral.hpp"
+
 namespace undulate::mechanics {
 
 /// Force on one contact element and its derivative with respect to the element's velocity.
@@ -13,8 +15,6 @@ struct ElementForce {
   Eigen::Vector2d force;
   /// ∂f/∂v.
   Eigen::Matrix2d jacobian;
-  /// ∂f/∂θ, θ the tangent's angle (the element turning at fixed velocity).
-  Eigen::Vector2d turning = Eigen::Vector2d::Zero();
 };
 
 /// Regularised unit velocity û = v/√(|v|² + ε²) and ∂û/∂v (science.md §3).
@@ -50,8 +50,6 @@ struct ViscousLaw {
     ElementForce out;
     out.jacobian = weight * linear_drag(t);
     out.force = out.jacobian * v;
-    // d(t tᵀ)/dθ = n tᵀ + t nᵀ = −d(n nᵀ)/dθ.
-    out.turning = -weight * (1.0 - drag_ratio) * (n * t.dot(v) + t * n.dot(v));
     return out;
   }
 };
@@ -87,9 +85,13 @@ struct CoulombLaw {
     regularised_direction(v, epsilon, u, du);
     const double mu_tangent = u.dot(t) > 0.0 ? mu_f : mu_b;
     const Eigen::Matrix2d m = mu_t * n * n.transpose() + mu_tangent * t * t.transpose();
-    const Eigen::Matrix2d dm = (mu_tangent - mu_t) * (n * t.transpose() + t * n.transpose());
-    return {-weight * (m * u), -weight * (m * du), -weight * (dm * u)};
+    return {-weight * (m * u), -weight * (m * du)};
   }
+
+  /// The law integrated exactly along an interval (segment_integral.hpp): f_t = −μ α/√Q,
+  /// f_n = −μ_t z/√Q, split where α changes sign (μ_f where α > 0, μ_b where α < 0).
+  SegmentForce segment_force(const SegmentVelocity& v, double epsilon,
+                             SegmentForceJacobian* jacobian) const;
 };
 
 /// Granular resistive force (Maladen et al. 2009 form; science.md §3), ψ the angle between v and t:
@@ -129,10 +131,13 @@ struct GranularLaw {
     ElementForce out;
     out.force = -weight * (c_f * u + c_s * g * n);
     out.jacobian = -weight * (c_f * du + c_s * dg * n * (n.transpose() * du));
-    // dn/dθ = −t.
-    out.turning = weight * c_s * (dg * u.dot(t) * n + g * t);
     return out;
   }
+
+  /// The law integrated exactly along an interval (segment_integral.hpp): f_t = −C_F α/√Q,
+  /// f_n = −C_F z/√Q − C_S γ₀ z/√Q_κ with κ = 1 + γ₀² (g(û·n) = γ₀ z/√Q_κ).
+  SegmentForce segment_force(const SegmentVelocity& v, double epsilon,
+                             SegmentForceJacobian* jacobian) const;
 };
 
 using ForceLaw = std::variant<ViscousLaw, CoulombLaw, GranularLaw>;

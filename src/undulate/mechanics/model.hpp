@@ -29,9 +29,9 @@ struct Model {
   Body body;
   /// The substrate's law on the trunk.
   ForceLaw law;
-  /// How the trunk's contact force is integrated under a nonlinear law: along each straight
-  /// segment, split where the velocity's normal component changes sign (smooth maps of A and H),
-  /// or at the segments' Gauss points (half the cost; displacements agree to < 0.1 %).
+  /// How the trunk's contact force is integrated under a nonlinear law: exactly along each
+  /// straight segment (converged maps of A and H), or at the segments' Gauss points (cheaper;
+  /// displacements agree to < 0.1 %).
   /// `automatic`: split segments for fields, points for gaits and sweeps (docs/mechanics.md
   /// "Quadrature of the trunk"). Linear laws always use the Gauss points (exact for them).
   enum class TrunkQuadrature { automatic, split_segments, points };

@@ -22,90 +22,75 @@ Eigen::Matrix<double, 2, 3> twist_to_point(const Eigen::Vector2d& p) {
   return g;
 }
 
-// The law integrated along the trunk's straight segments. On segment k (length L, centre p_c,
-// tangent t_k, normal n_k) the point u behind the centre (u ∈ [−L/2, L/2]) sits at p_c − u t_k
-// and moves at v(u) = v_c − u Ω n_k, Ω the segment's angular velocity: the chain's velocity,
-// continuous from segment to segment. On a backbone the law sees the tangent interpolated along
-// each half segment, from t_k at the centre to the bisector of t_k and its neighbour's at the
-// node (normalised linear interpolation), so the velocity's normal component y(u) is continuous
-// along the body; a link chain's links stay straight. Each half is split where y changes sign
-// (the secant zero) and each piece is evaluated at its midpoint with its length: the point where
-// a rate-independent law turns fastest is always a piece boundary and the forces are smooth in
-// the shape. The Jacobian includes the motion of the split point.
+// The law integrated exactly along the trunk's straight segments. On segment q (length L,
+// centre p_c, tangent t, normal n) the point u behind the centre (u ∈ [−L/2, L/2]) sits at
+// p_c − u t and moves at v(u) = v_c − u Ω n, the chain's velocity, continuous from segment to
+// segment. The frame the law sees is interpolated linearly from the head node's to the tail
+// node's (the bisector of the two segments' tangents on a backbone; the link's own on a chain),
+// t̃ = t_m + u dt, ñ = n_m + u dn, and so are the velocity's components in it,
+// α(u) = a₀ + a₁u and z(u) = b₀ + b₁u: both are continuous along the body, and the law
+// integrates in closed form (segment_integral.hpp). The force is ∫ (f_t t̃ + f_n ñ) du and its
+// torque ∫ (p_c − u t) × (f_t t̃ + f_n ñ) du, both linear in the law's six moments; the Jacobian
+// chains the law's derivatives in (a₀, a₁, b₀, b₁) with theirs in ξ.
 template <class Law>
 void accumulate_segments(const Law& law, const ContactGroup& group, const GroupMotion& motion,
                          const Twist& xi, double epsilon, Eigen::Vector3d& residual,
                          Eigen::Matrix3d* jacobian) {
-  const Eigen::RowVector3d spin(0.0, 0.0, 1.0);
   auto left_normal = [](const Eigen::Vector2d& t) { return Eigen::Vector2d(-t.y(), t.x()); };
+  const Eigen::RowVector3d spin(0.0, 0.0, 1.0);
+  SegmentForceJacobian law_jacobian;
   for (int q = 0; q < group.size(); ++q) {
     const Eigen::Vector2d p = group.position.col(q);
     const Eigen::Vector2d t = group.tangent.col(q);
     const Eigen::Vector2d n = left_normal(t);
-    const double half = 0.5 * group.segment_length(q);
-    const double density = group.weight(q) / group.segment_length(q);
-    const auto g = twist_to_point(p);
+    const double length = group.segment_length(q);
+    const double half = 0.5 * length;
     const Eigen::Vector2d v_c(xi.x - xi.theta * p.y() + motion.linear(0, q),
                               xi.y + xi.theta * p.x() + motion.linear(1, q));
     const double omega = xi.theta + motion.angular(q);
-    auto add = [&](double mid, double length, const Eigen::Vector2d& tangent,
-                   const Eigen::RowVector3d* dmid, const Eigen::RowVector3d* dlength,
-                   double turn_rate) {
-      const Eigen::Vector2d point = p - mid * t;
-      const ElementForce f =
-          law.evaluate(v_c - mid * omega * n, tangent, density * length, epsilon);
-      residual += Eigen::Vector3d(f.force.x(), f.force.y(),
-                                  point.x() * f.force.y() - point.y() * f.force.x());
-      if (jacobian == nullptr) return;
-      // dv/dξ = G(p_c) − n (m ∂Ω/∂ξ + Ω ∂m/∂ξ); dF = J dv [+ f_θ θ' dm + F/ℓ dℓ when split].
-      Eigen::Matrix<double, 2, 3> dv = g - (mid * n) * spin;
-      if (dmid != nullptr) dv -= (omega * n) * (*dmid);
-      Eigen::Matrix<double, 2, 3> dforce = f.jacobian * dv;
-      if (dmid != nullptr) {
-        dforce += f.turning * (turn_rate * (*dmid)) + (f.force / length) * (*dlength);
-      }
-      jacobian->topRows<2>() += dforce;
-      jacobian->row(2) += point.x() * dforce.row(1) - point.y() * dforce.row(0);
-      // d(point × F) also has −(t × F) dm.
-      if (dmid != nullptr) {
-        jacobian->row(2) -= (t.x() * f.force.y() - t.y() * f.force.x()) * (*dmid);
-      }
-    };
-    for (int side = 0; side < 2; ++side) {
-      // The half from ua to ub, with the law's tangents ta and tb at its ends.
-      const double ua = side == 0 ? -half : 0.0;
-      const double ub = side == 0 ? 0.0 : half;
-      const Eigen::Vector2d ta = group.law_tangent.col(3 * q + side);
-      const Eigen::Vector2d tb = group.law_tangent.col(3 * q + side + 1);
-      const Eigen::Vector2d na = left_normal(ta);
-      const Eigen::Vector2d nb = left_normal(tb);
-      const double ya = (v_c - ua * omega * n).dot(na);
-      const double yb = (v_c - ub * omega * n).dot(nb);
-      if ((ya < 0.0) == (yb < 0.0) || ya == yb) {
-        add(0.5 * (ua + ub), half, (ta + tb).normalized(), nullptr, nullptr, 0.0);
-        continue;
-      }
-      const double u_split = ua + (ub - ua) * ya / (ya - yb);
-      const Eigen::RowVector3d dya = na.transpose() * (g - (ua * n) * spin);
-      const Eigen::RowVector3d dyb = nb.transpose() * (g - (ub * n) * spin);
-      const Eigen::RowVector3d du_split =
-          (ub - ua) * (ya * dyb - yb * dya) / ((ya - yb) * (ya - yb));
-      const Eigen::RowVector3d dmid = 0.5 * du_split;
-      const Eigen::Vector2d dblend = (tb - ta) / (ub - ua);
-      const double ends[3] = {ua, u_split, ub};
-      for (int piece = 0; piece < 2; ++piece) {
-        const double length = ends[piece + 1] - ends[piece];
-        if (length <= 0.0) continue;
-        const double mid = 0.5 * (ends[piece] + ends[piece + 1]);
-        // The first piece ends at u*, the second starts there.
-        const Eigen::RowVector3d dlength = piece == 0 ? du_split : Eigen::RowVector3d(-du_split);
-        const double lambda = (mid - ua) / (ub - ua);
-        const Eigen::Vector2d blend = (1.0 - lambda) * ta + lambda * tb;
-        const double turn_rate =
-            (blend.x() * dblend.y() - blend.y() * dblend.x()) / blend.squaredNorm();
-        add(mid, length, blend.normalized(), &dmid, &dlength, turn_rate);
-      }
-    }
+    // Head node at u = −L/2, tail node at u = L/2.
+    const Eigen::Vector2d head_t = group.law_tangent.col(3 * q);
+    const Eigen::Vector2d tail_t = group.law_tangent.col(3 * q + 2);
+    const Eigen::Vector2d head_n = left_normal(head_t);
+    const Eigen::Vector2d tail_n = left_normal(tail_t);
+    const Eigen::Vector2d head_v = v_c + half * omega * n;
+    const Eigen::Vector2d tail_v = v_c - half * omega * n;
+    const double head_alpha = head_v.dot(head_t), tail_alpha = tail_v.dot(tail_t);
+    const double head_z = head_v.dot(head_n), tail_z = tail_v.dot(tail_n);
+    const SegmentVelocity v{0.5 * (head_alpha + tail_alpha),
+                            (tail_alpha - head_alpha) / length,
+                            0.5 * (head_z + tail_z),
+                            (tail_z - head_z) / length,
+                            -half,
+                            half};
+    const SegmentForce f =
+        law.segment_force(v, epsilon, jacobian != nullptr ? &law_jacobian : nullptr);
+    // (F_x, F_y, τ) = density · mix · (∫f_t, ∫u f_t, ∫u² f_t, ∫f_n, ∫u f_n, ∫u² f_n).
+    const Eigen::Vector2d t_m = 0.5 * (head_t + tail_t), dt = (tail_t - head_t) / length;
+    const Eigen::Vector2d n_m = 0.5 * (head_n + tail_n), dn = (tail_n - head_n) / length;
+    const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
+    Eigen::Matrix<double, 2, 6> force_mix, moment_mix;
+    force_mix << t_m, dt, zero, n_m, dn, zero;
+    moment_mix << zero, t_m, dt, zero, n_m, dn;
+    const double density = group.weight(q) / length;
+    Eigen::Matrix<double, 3, 6> mix;
+    mix.topRows<2>() = density * force_mix;
+    mix.row(2) = density * (p.x() * force_mix.row(1) - p.y() * force_mix.row(0) -
+                            (t.x() * moment_mix.row(1) - t.y() * moment_mix.row(0)));
+    residual.noalias() += mix * f;
+    if (jacobian == nullptr) continue;
+    // ∂(a₀, a₁, b₀, b₁)/∂ξ from the nodes' velocities, v' = G(p_c) ∓ (L/2) n e_θᵀ.
+    const auto g = twist_to_point(p);
+    const Eigen::Matrix<double, 2, 3> head_dv = g + (half * n) * spin;
+    const Eigen::Matrix<double, 2, 3> tail_dv = g - (half * n) * spin;
+    const Eigen::RowVector3d head_dalpha = head_t.transpose() * head_dv;
+    const Eigen::RowVector3d tail_dalpha = tail_t.transpose() * tail_dv;
+    const Eigen::RowVector3d head_dz = head_n.transpose() * head_dv;
+    const Eigen::RowVector3d tail_dz = tail_n.transpose() * tail_dv;
+    Eigen::Matrix<double, 4, 3> parameters;
+    parameters << 0.5 * (head_dalpha + tail_dalpha), (tail_dalpha - head_dalpha) / length,
+        0.5 * (head_dz + tail_dz), (tail_dz - head_dz) / length;
+    jacobian->noalias() += (mix * law_jacobian) * parameters;
   }
 }
 
@@ -113,10 +98,13 @@ template <class Law>
 void accumulate(const Law& law, const ContactGroup& group, const GroupMotion& group_motion,
                 const Twist& xi, double epsilon, Eigen::Vector3d& residual,
                 Eigen::Matrix3d* jacobian) {
-  if (group.is_segments()) {
-    accumulate_segments(law, group, group_motion, xi, epsilon, residual, jacobian);
-    return;
+  if constexpr (!Law::is_linear()) {
+    if (group.is_segments()) {
+      accumulate_segments(law, group, group_motion, xi, epsilon, residual, jacobian);
+      return;
+    }
   }
+  UNDULATE_ASSERT(!group.is_segments(), "a linear law integrates exactly at the Gauss points");
   const Eigen::Matrix2Xd& motion = group_motion.linear;
   for (int q = 0; q < group.size(); ++q) {
     const Eigen::Vector2d p = group.position.col(q);

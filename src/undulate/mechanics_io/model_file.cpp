@@ -343,4 +343,13 @@ Model load_model(const std::string& name_or_path, const std::vector<std::string>
   return model;
 }
 
+std::optional<Model> load_refined_model(const std::string& name_or_path,
+                                        const std::vector<std::string>& overrides,
+                                        const Model& model) {
+  if (model.body.modes().empty()) return std::nullopt;
+  std::vector<std::string> refined = overrides;
+  refined.push_back("body.elements=" + std::to_string(2 * model.body.segment_count()));
+  return load_model(name_or_path, refined);
+}
+
 }  // namespace undulate::mechanics_io

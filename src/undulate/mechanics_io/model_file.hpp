@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,5 +25,12 @@ io::ConfigDocument open_model_document(const std::string& name_or_path);
 mechanics::Model load_model(const std::string& name_or_path,
                             const std::vector<std::string>& overrides,
                             nlohmann::json* resolved_parameters = nullptr);
+
+/// The same model with its backbone's elements doubled (`body.elements`), for the fields'
+/// convergence diagnostic; none for a link chain, whose straight links the trunk quadrature
+/// integrates exactly (docs/mechanics.md "Convergence diagnostic").
+std::optional<mechanics::Model> load_refined_model(const std::string& name_or_path,
+                                                   const std::vector<std::string>& overrides,
+                                                   const mechanics::Model& model);
 
 }  // namespace undulate::mechanics_io

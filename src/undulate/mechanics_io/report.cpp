@@ -166,6 +166,24 @@ nlohmann::json decomposition_json(const Field& field) {
 
 }  // namespace
 
+nlohmann::json discretisation_summary(const std::optional<mechanics::DiscretisationError>& error) {
+  if (!error) {
+    return {{"method", "none: the trunk is a chain of straight links, integrated exactly"}};
+  }
+  const double worst = error->height.maxCoeff();
+  return {{"method",
+           "A and H on a subgrid of the window recomputed with twice the body elements; max "
+           "|difference| over the subgrid relative to the refined maximum (per row of A, per "
+           "component of H)"},
+          {"elements", error->elements},
+          {"refined_elements", error->refined_elements},
+          {"points", error->points},
+          {"connection_error", error->connection},
+          {"height_error", pose_json(error->height.x(), error->height.y(), error->height.z())},
+          {"tolerance", kDiscretisationTolerance},
+          {"converged", worst <= kDiscretisationTolerance}};
+}
+
 nlohmann::json field_summary(const Model& model, const Field& field) {
   long tipped = 0;
   long colliding = 0;

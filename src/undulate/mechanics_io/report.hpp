@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -34,6 +36,11 @@ std::vector<io::Column> field_columns(const Model& model);
 std::vector<std::vector<double>> field_rows(const Model& model, const Field& field);
 /// field.json body: grid, solver statistics, worst linearity error, column units.
 nlohmann::json field_summary(const Model& model, const Field& field);
+/// The largest relative change of H between a field's resolution and the refined one above which
+/// its maps are reported as not converged (issue 14's 2 %).
+inline constexpr double kDiscretisationTolerance = 0.02;
+/// field.json "discretisation": the convergence diagnostic, or why there is none (a link chain).
+nlohmann::json discretisation_summary(const std::optional<mechanics::DiscretisationError>& error);
 
 /// gait.json body: displacement.{exact,linear,stokes} (x, y, theta), gaps, speed, solver stats.
 nlohmann::json gait_summary(const Model& model, const FourierGait& gait, const GaitOptions& options,

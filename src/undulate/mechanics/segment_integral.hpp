@@ -1,0 +1,56 @@
+#pragma once
+
+#include <array>
+
+#include <Eigen/Core>
+
+/// Exact integrals of a rate-independent law along a straight trunk segment (docs/mechanics.md
+/// "Quadrature of the trunk"). The law sees the velocity's components in the segment's frame,
+/// interpolated linearly in u from its head node to its tail node:
+/// α(u) = a₀ + a₁u along the tangent, z(u) = b₀ + b₁u along the normal, so the regularised speed
+/// is √Q with Q(u) = α² + z² + ε² a quadratic in u, and every law here is a sum of terms α/√Q and
+/// z/√Q_c, Q_c = α² + c z² + ε².
+namespace undulate::mechanics {
+
+/// The velocity the law sees along u ∈ [u_a, u_b]: (a₀ + a₁u, b₀ + b₁u) in the element's frame.
+/// The interval is fixed: a law that splits it where its force has a kink (Coulomb's μ_f/μ_b)
+/// splits where the integrand vanishes, so the split point's motion adds nothing to a gradient.
+struct SegmentVelocity {
+  double a0 = 0.0;
+  double a1 = 0.0;
+  double b0 = 0.0;
+  double b1 = 0.0;
+  double ua = 0.0;
+  double ub = 0.0;
+
+  double tangential(double u) const { return a0 + a1 * u; }
+};
+
+/// The force per unit weight per length integrated over the interval, in the element's frame:
+/// (∫ f_t, ∫ u f_t, ∫ u² f_t, ∫ f_n, ∫ u f_n, ∫ u² f_n) du, and optionally its derivatives with
+/// respect to (a₀, a₁, b₀, b₁).
+using SegmentForce = Eigen::Matrix<double, 6, 1>;
+using SegmentForceJacobian = Eigen::Matrix<double, 6, 4>;
+
+/// ∫ u^k/√Q_c du for k = 0…3 and their derivatives with respect to (a₀, a₁, b₀, b₁) (row k).
+struct RootMoments {
+  Eigen::Vector4d value = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d derivative = Eigen::Matrix4d::Zero();
+};
+
+/// ∫ u^k/√Q_c du over [u_a, u_b], k = 0…3, Q_c = (a₀ + a₁u)² + c (b₀ + b₁u)² + ε², and with
+/// `derivatives` their gradients. Where Q_c's complex zeros lie within 4 interval lengths of the
+/// interval (the speed nearly vanishes near it), the closed forms, whose cancellation costs at
+/// most a factor 4³ in rounding (gradients by dual numbers); elsewhere the four-point Gauss rule,
+/// whose relative error is then about 1e-10 (the zeros lie outside its Bernstein ellipse of
+/// ρ = 16), so that the switch between them leaves no step a Newton solve could stall on, with
+/// ∂m_k/∂a₀ = −∫u^k α/Q^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q^{3/2} and c z for b₀, b₁.
+RootMoments root_moments(const SegmentVelocity& v, double c, double epsilon, bool derivatives);
+
+/// Adds −coefficient ∫ u^k (p₀ + p₁u)/√Q_c du (k = 0, 1, 2) to rows `row`…`row + 2` of `sum`,
+/// where (p₀, p₁) are the parameters numbered `parameter`, `parameter + 1` of (a₀, a₁, b₀, b₁);
+/// with a `jacobian`, their derivatives too.
+void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, double coefficient,
+                 const SegmentVelocity& v, int parameter, const RootMoments& moments);
+
+}  // namespace undulate::mechanics
