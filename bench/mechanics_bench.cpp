@@ -37,19 +37,25 @@ BENCHMARK_CAPTURE(field_101, lizard_kadwa, "lizard-kadwa")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+mechanics::GaitOptions sweep_options() {
+  mechanics::GaitOptions options;
+  options.integration.steps = 400;
+  options.estimate_error = false;
+  return options;
+}
+
 // The paper's Fig. 5c grid: 21 gamma x 3 xi x 3 limb lengths, one clockwise circle each, with the
 // exact, linear and Stokes displacements and the tip-over share (docs/claims.md, C3).
 void fig5c_sweep(benchmark::State& state) {
-  mechanics_io::SweepSpec spec;
-  spec.model = "lizard-kadwa";
-  spec.gait = "circle:r=5,direction=cw";
-  spec.axes = {mechanics_io::parse_sweep_axis("limbs.gamma=0:1:21"),
-               mechanics_io::parse_sweep_axis("body.spatial_frequency=1,0.75,0.5"),
-               mechanics_io::parse_sweep_axis("limbs.length=0.05,0.17,0.30")};
-  spec.options.integration.steps = 400;
-  spec.options.estimate_error = false;
+  const mechanics_io::Sweep sweep{
+      mechanics_io::SweepModel([] { return mechanics_io::open_model_document("lizard-kadwa"); }),
+      mechanics_io::SweepGait("circle:r=5,direction=cw"),
+      {mechanics_io::parse_sweep_axis("limbs.gamma=0:1:21"),
+       mechanics_io::parse_sweep_axis("body.spatial_frequency=1,0.75,0.5"),
+       mechanics_io::parse_sweep_axis("limbs.length=0.05,0.17,0.30")},
+      sweep_options()};
   for (auto _ : state) {
-    benchmark::DoNotOptimize(mechanics_io::run_sweep(spec, "", {}, {}).data());
+    benchmark::DoNotOptimize(mechanics_io::run_sweep(sweep, "", {}, {}).rows.data());
   }
 }
 BENCHMARK(fig5c_sweep)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);

@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -596,35 +597,59 @@ PYBIND11_MODULE(_core, m) {
   // ---- sweeps
   m.def(
       "run_sweep",
-      [](const std::string& model, const std::vector<std::string>& overrides,
-         const std::string& gait,
+      [](const mechanics::Model& model, const std::string& source,
+         const std::optional<std::string>& text, const std::vector<std::string>& overrides,
+         const mechanics::FourierGait& gait, const std::optional<std::string>& spec,
          const std::vector<std::pair<std::string, std::vector<double>>>& axes, int steps,
          const std::string& journal) {
-        mechanics_io::SweepSpec spec;
-        spec.model = model;
-        spec.overrides = overrides;
-        spec.gait = gait;
+        std::vector<mechanics_io::SweepAxis> list;
+        bool model_keys = false;
+        std::string gait_field;
         for (const auto& [key, values] : axes) {
           if (values.empty()) throw std::invalid_argument("vary " + key + ": no values");
-          spec.axes.push_back({key, values});
+          const auto target = mechanics_io::sweep_target(key);
+          model_keys = model_keys || target == mechanics_io::SweepTarget::model_key;
+          if (target == mechanics_io::SweepTarget::gait_field && gait_field.empty()) {
+            gait_field = key;
+          }
+          list.push_back({key, values, target});
         }
-        spec.options = gait_options(steps, false, 12, 96);
-        nlohmann::json fingerprint = {
-            {"model", model}, {"overrides", overrides}, {"gait", gait}, {"steps", steps}};
-        for (const auto& axis : spec.axes) fingerprint["axes"][axis.key] = axis.values;
-        std::vector<std::string> columns;
-        for (const auto& c : mechanics_io::sweep_columns(spec)) columns.push_back(c.name);
-        std::vector<mechanics_io::SweepRow> rows;
+        if (!gait_field.empty() && !spec) {
+          throw std::invalid_argument("vary " + gait_field +
+                                      ": a gait field can only be varied on a gait SPEC");
+        }
+        // A built model serves as is; model keys need its document, read afresh per point.
+        mechanics_io::SweepModel sweep_model =
+            model_keys ? mechanics_io::SweepModel([source, text, overrides] {
+              io::ConfigDocument document = text ? io::ConfigDocument::parse(*text, source)
+                                                 : mechanics_io::open_model_document(source);
+              for (const auto& assignment : overrides) document.set(assignment);
+              return document;
+            })
+                       : mechanics_io::SweepModel(model);
+        mechanics_io::SweepGait sweep_gait =
+            gait_field.empty() ? mechanics_io::SweepGait(gait) : mechanics_io::SweepGait(*spec);
+        const mechanics_io::Sweep sweep{std::move(sweep_model), std::move(sweep_gait), list,
+                                        gait_options(steps, false, 12, 96)};
+        nlohmann::json fingerprint = {{"model", source},
+                                      {"text", text.value_or("")},
+                                      {"overrides", overrides},
+                                      {"gait", spec.value_or(gait.description())},
+                                      {"steps", steps}};
+        for (const auto& axis : sweep.axes) fingerprint["axes"][axis.key] = axis.values;
+        mechanics_io::SweepResult result;
         {
           py::gil_scoped_release release;
           SignalPoll poll;
-          rows =
-              mechanics_io::run_sweep(spec, fingerprint.dump(), journal, [&poll] { poll.check(); });
+          result = mechanics_io::run_sweep(sweep, fingerprint.dump(), journal,
+                                           [&poll] { poll.check(); });
         }
+        std::vector<std::string> columns;
+        for (const auto& c : result.columns) columns.push_back(c.name);
         std::vector<std::vector<std::string>> cells;
-        for (auto& row : rows) cells.push_back(std::move(row.cells));
+        for (auto& row : result.rows) cells.push_back(std::move(row.cells));
         return py::make_tuple(columns, cells);
       },
-      py::arg("model"), py::arg("overrides"), py::arg("gait"), py::arg("axes"),
-      py::arg("steps") = 400, py::arg("journal") = "");
+      py::arg("model"), py::arg("source"), py::arg("text"), py::arg("overrides"), py::arg("gait"),
+      py::arg("spec"), py::arg("axes"), py::arg("steps") = 400, py::arg("journal") = "");
 }

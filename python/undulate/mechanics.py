@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -177,15 +176,6 @@ class Model:
         g = gait if isinstance(gait, Gait) else Gait.parse(gait)
         names, table = _core.loop_samples(self._core, g._core, int(samples))
         return {name: table[:, k] for k, name in enumerate(names)}
-
-    def _sweep_source(self) -> tuple[str, list[str], str | None]:
-        if self._text is None:
-            return self._source, self._overrides, None
-        handle = tempfile.NamedTemporaryFile("w", suffix=".toml", prefix="undulate-model-",
-                                             delete=False)
-        with handle:
-            handle.write(self._text)
-        return handle.name, self._overrides, handle.name
 
 
 def _vector(v: Any, name: str) -> np.ndarray:
@@ -392,26 +382,22 @@ def sweep(model: Model | str, gait: Gait | str, vary: Mapping[str, Iterable[floa
           steps: int = 400, journal: str | os.PathLike | None = None) -> SweepResult:
     """Evaluates the gait at every point of the grid of `vary`'s values (the last key varies
     fastest), in parallel without the GIL, as `undulate sweep`. A key is a gait SPEC field
-    (sigma, psi, a, ...) or a model key path (limbs.gamma, body.spatial_frequency, ...).
+    (sigma, psi, a, ...; the gait must then be a SPEC or a Gait parsed from one) or a model key
+    path (limbs.gamma, body.spatial_frequency, ...); a sweep of model keys only takes any Gait.
     A failed point has NaN numbers and its reason in `status`. With `journal`, finished rows are
     kept in that file and a rerun of the same sweep computes only the missing points.
     Ctrl-C raises KeyboardInterrupt."""
-    spec = gait.spec if isinstance(gait, Gait) else gait
-    if spec is None:
-        raise ValueError("sweep: the gait must be a SPEC (or a Gait parsed from one)")
     if isinstance(model, str):
         model = Model.load(model)
+    if not isinstance(gait, Gait):
+        gait = Gait.parse(gait)
     if not vary:
         raise ValueError("sweep: vary needs at least one key")
     axes = {str(k): np.atleast_1d(np.asarray(list(v), dtype=float)) for k, v in vary.items()}
-    source, overrides, temporary = model._sweep_source()
-    try:
-        columns, rows = _core.run_sweep(source, overrides, spec,
-                                        [(k, list(map(float, v))) for k, v in axes.items()],
-                                        int(steps), os.fspath(journal) if journal else "")
-    finally:
-        if temporary:
-            os.unlink(temporary)
+    columns, rows = _core.run_sweep(model._core, model._source, model._text, model._overrides,
+                                    gait._core, gait.spec,
+                                    [(k, list(map(float, v))) for k, v in axes.items()],
+                                    int(steps), os.fspath(journal) if journal else "")
     dtype = [(c, object if c == "status" else float) for c in columns]
     data = np.empty(len(rows), dtype=[(c, "U200" if t is object else t) for c, t in dtype])
     for i, cells in enumerate(rows):

@@ -67,102 +67,107 @@ void write_tables(const kinematics::Manifest& manifest,
 }  // namespace
 
 Command batch_command() {
-  return {
-      "batch", "analyse a manifest of trials: per-trial table, group summaries, t-tests, Pearson",
-      [](CLI::App& app, const GlobalOptions& global) {
-        struct Arguments {
-          std::string manifest;
-          std::string out = "results/batch";
-          std::vector<std::string> overrides;
-          std::vector<std::string> compare;
-          std::vector<std::string> correlate;
-        };
-        auto args = std::make_shared<Arguments>();
-        app.add_option(
-               "MANIFEST", args->manifest,
-               "CSV with a 'path' column, optional 'config' and 'fps', and grouping columns")
-            ->required();
-        app.add_option("--out", args->out, "output folder")->capture_default_str();
-        app.add_option("--set", args->overrides, "override a value of every trial's config")
-            ->allow_extra_args(false);
-        app.add_option("--compare", args->compare,
-                       "METRIC:COLUMN — Student and Welch t-tests between the column's groups")
-            ->allow_extra_args(false);
-        app.add_option("--correlate", args->correlate,
-                       "A:B — Pearson's rho between two metrics or numeric columns")
-            ->allow_extra_args(false);
-        return [args, &global] {
-          const kinematics::Manifest manifest = kinematics::read_manifest(args->manifest);
-          // A bad --set is a usage error of the whole batch (exit 2), not of every trial: check
-          // it once against the trial schema before any trial runs.
-          {
-            io::ConfigDocument defaults = kinematics::open_trial_document("", args->overrides);
-            kinematics::read_trial_config(defaults);
-          }
-          std::vector<std::pair<std::string, std::string>> comparisons, correlations;
-          for (const auto& c : args->compare) comparisons.push_back(split_pair(c, "--compare"));
-          for (const auto& c : args->correlate)
-            correlations.push_back(split_pair(c, "--correlate"));
-          io::RunInfo run{global.command_line,
-                          {{"manifest", args->manifest},
-                           {"set", args->overrides},
-                           {"compare", args->compare},
-                           {"correlate", args->correlate}}};
-          io::OutputSet output(args->out);
-          const std::filesystem::path out = output.folder();
-          io::Progress progress("batch", manifest.trials.size(), !global.quiet);
-          const auto rows =
-              kinematics::run_batch(manifest, args->overrides, [&progress] { progress.advance(); });
-          progress.finish();
-          nlohmann::json tests = {{"comparisons", nlohmann::json::array()},
-                                  {"correlations", nlohmann::json::array()}};
-          for (const auto& [metric, column] : comparisons) {
-            for (const auto& c : kinematics::compare_groups(manifest, rows, metric, column)) {
-              tests["comparisons"].push_back({{"metric", c.metric},
-                                              {"column", c.column},
-                                              {"groups", {c.group_a, c.group_b}},
-                                              {"n", {c.a.n, c.b.n}},
-                                              {"mean", {c.a.mean, c.b.mean}},
-                                              {"sd", {c.a.sd, c.b.sd}},
-                                              {"student", test_json(c.student)},
-                                              {"welch", test_json(c.welch)}});
-            }
-          }
-          for (const auto& [a, b] : correlations) {
-            const stats::Correlation c = kinematics::correlate(manifest, rows, a, b);
-            tests["correlations"].push_back(
-                {{"x", a}, {"y", b}, {"n", c.n}, {"pearson_rho", c.rho}, {"p", c.p}});
-          }
-          write_tables(manifest, rows, out, run);
-          int failed = 0;
-          std::map<std::string, int> quality;
-          for (const auto& row : rows) {
-            for (const auto& [label, value] : row.labels) {
-              if (label == "quality" && row.ok) ++quality[value];
-            }
-            if (!row.ok) {
-              ++failed;
-              std::cerr << "undulate: trial failed: " << args->manifest << ":" << row.trial.line
-                        << ": " << row.error << '\n';
-            }
-          }
-          nlohmann::json summary = io::provenance(run);
-          summary["trials"] = rows.size();
-          summary["failed"] = failed;
-          summary["quality"] = quality;
-          summary["tests"] = tests;
-          summary["files"] = {{"trials.csv", "one row per trial, its status and every value"},
-                              {"groups.csv", "mean, sd, n of every metric per group"}};
-          io::write_json(out / "batch.json", summary);
-          output.commit();
-          if (failed == static_cast<int>(rows.size())) {
-            throw ComputationError("every trial of " + args->manifest + " failed (" +
-                                   std::to_string(failed) + " of " + std::to_string(failed) +
-                                   "); trials.csv gives each error");
-          }
-          std::cout << tests.dump() << '\n';
-        };
-      }};
+  return {"batch",
+          "analyse a manifest of trials: per-trial table, group summaries, t-tests, Pearson",
+          [](CLI::App& app, const GlobalOptions& global) {
+            struct Arguments {
+              std::string manifest;
+              std::string out = "results/batch";
+              std::vector<std::string> overrides;
+              std::vector<std::string> compare;
+              std::vector<std::string> correlate;
+            };
+            auto args = std::make_shared<Arguments>();
+            app.add_option(
+                   "MANIFEST", args->manifest,
+                   "CSV with a 'path' column, optional 'config' and 'fps', and grouping columns")
+                ->required();
+            app.add_option("--out", args->out, "output folder")->capture_default_str();
+            app.add_option("--set", args->overrides, "override a value of every trial's config")
+                ->allow_extra_args(false);
+            app.add_option("--compare", args->compare,
+                           "METRIC:COLUMN — Student and Welch t-tests between the column's groups")
+                ->allow_extra_args(false);
+            app.add_option("--correlate", args->correlate,
+                           "A:B — Pearson's rho between two metrics or numeric columns")
+                ->allow_extra_args(false);
+            return [args, &global] {
+              const kinematics::Manifest manifest = kinematics::read_manifest(args->manifest);
+              // A bad --set is a usage error of the whole batch (exit 2), not of every trial: check
+              // it once against the trial schema before any trial runs.
+              {
+                io::ConfigDocument defaults = kinematics::open_trial_document("", args->overrides);
+                kinematics::read_trial_config(defaults);
+              }
+              std::vector<std::pair<std::string, std::string>> comparisons, correlations;
+              for (const auto& c : args->compare) comparisons.push_back(split_pair(c, "--compare"));
+              for (const auto& c : args->correlate)
+                correlations.push_back(split_pair(c, "--correlate"));
+              if (!global.root) {  // another rank of an MPI job: run what the first hands out
+                kinematics::run_batch(manifest, args->overrides, {}, *global.tasks);
+                return;
+              }
+              io::RunInfo run{global.command_line,
+                              {{"manifest", args->manifest},
+                               {"set", args->overrides},
+                               {"compare", args->compare},
+                               {"correlate", args->correlate}}};
+              io::OutputSet output(args->out);
+              const std::filesystem::path out = output.folder();
+              io::Progress progress("batch", manifest.trials.size(), !global.quiet);
+              const auto rows = kinematics::run_batch(
+                  manifest, args->overrides, [&progress] { progress.advance(); }, *global.tasks);
+              progress.finish();
+              nlohmann::json tests = {{"comparisons", nlohmann::json::array()},
+                                      {"correlations", nlohmann::json::array()}};
+              for (const auto& [metric, column] : comparisons) {
+                for (const auto& c : kinematics::compare_groups(manifest, rows, metric, column)) {
+                  tests["comparisons"].push_back({{"metric", c.metric},
+                                                  {"column", c.column},
+                                                  {"groups", {c.group_a, c.group_b}},
+                                                  {"n", {c.a.n, c.b.n}},
+                                                  {"mean", {c.a.mean, c.b.mean}},
+                                                  {"sd", {c.a.sd, c.b.sd}},
+                                                  {"student", test_json(c.student)},
+                                                  {"welch", test_json(c.welch)}});
+                }
+              }
+              for (const auto& [a, b] : correlations) {
+                const stats::Correlation c = kinematics::correlate(manifest, rows, a, b);
+                tests["correlations"].push_back(
+                    {{"x", a}, {"y", b}, {"n", c.n}, {"pearson_rho", c.rho}, {"p", c.p}});
+              }
+              write_tables(manifest, rows, out, run);
+              int failed = 0;
+              std::map<std::string, int> quality;
+              for (const auto& row : rows) {
+                for (const auto& [label, value] : row.labels) {
+                  if (label == "quality" && row.ok) ++quality[value];
+                }
+                if (!row.ok) {
+                  ++failed;
+                  std::cerr << "undulate: trial failed: " << args->manifest << ":" << row.trial.line
+                            << ": " << row.error << '\n';
+                }
+              }
+              nlohmann::json summary = io::provenance(run);
+              summary["trials"] = rows.size();
+              summary["failed"] = failed;
+              summary["quality"] = quality;
+              summary["tests"] = tests;
+              summary["files"] = {{"trials.csv", "one row per trial, its status and every value"},
+                                  {"groups.csv", "mean, sd, n of every metric per group"}};
+              io::write_json(out / "batch.json", summary);
+              output.commit();
+              if (failed == static_cast<int>(rows.size())) {
+                throw ComputationError("every trial of " + args->manifest + " failed (" +
+                                       std::to_string(failed) + " of " + std::to_string(failed) +
+                                       "); trials.csv gives each error");
+              }
+              std::cout << tests.dump() << '\n';
+            };
+          },
+          true};
 }
 
 }  // namespace undulate::cli

@@ -38,27 +38,37 @@ void build_app(CLI::App& app, GlobalOptions& global, std::function<void()>& acti
   for (const auto& command : commands()) {
     CLI::App* sub = app.add_subcommand(command.name, command.description);
     auto run_action = command.attach(*sub, global);
-    sub->callback([&action, run_action] { action = run_action; });
+    sub->callback([&action, &global, run_action, distributed = command.distributed] {
+      if (global.root || distributed) action = run_action;
+    });
   }
 }
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, const Context& context) {
   GlobalOptions global;
   for (int i = 0; i < argc; ++i) global.command_line += (i ? " " : "") + std::string(argv[i]);
+  global.tasks = context.tasks;
+  global.root = context.root;
+  // The one-line error: on stderr, or kept for the job where this process does not report.
+  const auto fail = [&context](int code, const std::string& line) {
+    if (context.root || context.error == nullptr) {
+      std::cerr << line << '\n';
+    } else {
+      *context.error = line;
+    }
+    return code;
+  };
   CLI::App app;
   std::function<void()> action;
   build_app(app, global, action);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "undulate: " << e.what() << " (see --help)\n";
-    return 2;
+    const bool usage = dynamic_cast<const CLI::CallForHelp*>(&e) != nullptr ||
+                       dynamic_cast<const CLI::CallForAllHelp*>(&e) != nullptr ||
+                       dynamic_cast<const CLI::CallForVersion*>(&e) != nullptr;
+    if (usage) return context.root ? app.exit(e) : e.get_exit_code();
+    return fail(2, "undulate: " + std::string(e.what()) + " (see --help)");
   }
   io::install_cleanup_handlers();
   try {
@@ -66,22 +76,15 @@ int run(int argc, char** argv) {
     // A full disk or a closed stdout must not pass for success (`presets show X > /dev/full`).
     std::cout.flush();
     if (!std::cout) {
-      std::cerr << "undulate: error: writing to standard output failed (disk full or closed?)\n";
-      return 1;
+      return fail(1, "undulate: error: writing to standard output failed (disk full or closed?)");
     }
     return 0;
   } catch (const std::bad_alloc&) {
-    std::cerr << "undulate: computation failed: out of memory\n";
-    return 1;
+    return fail(1, "undulate: computation failed: out of memory");
   } catch (const InputError& e) {
-    std::cerr << "undulate: error: " << e.what() << '\n';
-    return 2;
-  } catch (const ComputationError& e) {
-    std::cerr << "undulate: computation failed: " << e.what() << '\n';
-    return 1;
+    return fail(2, "undulate: error: " + std::string(e.what()));
   } catch (const std::exception& e) {
-    std::cerr << "undulate: computation failed: " << e.what() << '\n';
-    return 1;
+    return fail(1, "undulate: computation failed: " + std::string(e.what()));
   }
 }
 

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "undulate/io/results.hpp"
+#include "undulate/io/task_runner.hpp"
 
 namespace undulate::cli {
 
@@ -15,6 +16,18 @@ struct GlobalOptions {
   bool quiet = false;
   /// The command line as typed, recorded in results.
   std::string command_line;
+  /// Where sweeps and batches run their points and trials.
+  const io::TaskRunner* tasks = &io::local_tasks();
+  /// Whether this process reports: prints, writes the results (false on an MPI job's other ranks).
+  bool root = true;
+};
+
+/// Where this process stands in a job (undulate/parallel): the tasks, whether it reports, and,
+/// where it does not, the string that receives its one-line error instead of stderr.
+struct Context {
+  const io::TaskRunner* tasks = &io::local_tasks();
+  bool root = true;
+  std::string* error = nullptr;
 };
 
 /// A subcommand: `attach` adds its options to `app` and returns the action to run after parsing.
@@ -22,6 +35,8 @@ struct Command {
   std::string name;
   std::string description;
   std::function<std::function<void()>(CLI::App& app, const GlobalOptions& global)> attach;
+  /// Whether every rank of an MPI job takes part (sweep, batch); other commands run on the first.
+  bool distributed = false;
 };
 
 /// Every subcommand, registered in one place (command.cpp).
@@ -31,7 +46,7 @@ const std::vector<Command>& commands();
 void build_app(CLI::App& app, GlobalOptions& global, std::function<void()>& action);
 
 /// Runs undulate with argv; returns the exit code (0 ok, 1 computation failed, 2 bad input/usage).
-int run(int argc, char** argv);
+int run(int argc, char** argv, const Context& context = {});
 
 /// Options every model-taking subcommand shares: MODEL, --set, --out.
 struct ModelArguments {

@@ -10,6 +10,18 @@
 #include "undulate/mechanics_io/sweep.hpp"
 
 namespace undulate::cli {
+namespace {
+
+// The library names the text it could not read; the CLI adds the flag.
+mechanics_io::SweepAxis parse_vary(const std::string& text) {
+  try {
+    return mechanics_io::parse_sweep_axis(text);
+  } catch (const InputError& error) {
+    throw InputError("--vary " + std::string(error.what()));
+  }
+}
+
+}  // namespace
 
 Command sweep_command() {
   return {"sweep", "gait displacement over a grid of gait fields and model keys (resumable)",
@@ -34,43 +46,49 @@ Command sweep_command() {
                 ->check(CLI::Range(2, 1000000))
                 ->capture_default_str();
             return [args, &global] {
-              mechanics_io::SweepSpec spec;
-              spec.model = args->model.model;
-              spec.overrides = args->model.overrides;
-              spec.gait = args->gait;
-              for (const auto& text : args->vary) {
-                spec.axes.push_back(mechanics_io::parse_sweep_axis(text));
+              std::vector<mechanics_io::SweepAxis> axes;
+              for (const auto& text : args->vary) axes.push_back(parse_vary(text));
+              mechanics::GaitOptions options;
+              options.integration.steps = args->steps;
+              options.estimate_error = false;
+              const ModelArguments model = args->model;
+              const mechanics_io::Sweep sweep{mechanics_io::SweepModel([model] {
+                                                return mechanics_io::open_model_document(
+                                                    model.model, model.overrides);
+                                              }),
+                                              mechanics_io::SweepGait(args->gait), axes, options};
+              if (!global.root) {  // another rank of an MPI job: evaluate what the first hands out
+                mechanics_io::run_sweep(sweep, {}, {}, {}, *global.tasks);
+                return;
               }
-              spec.options.integration.steps = args->steps;
-              spec.options.estimate_error = false;
 
               io::RunInfo run{global.command_line, {}};
-              mechanics_io::load_model(spec.model, spec.overrides, &run.parameters);
-              nlohmann::json axes = nlohmann::json::array();
-              for (const auto& axis : spec.axes) {
-                axes.push_back({{"key", axis.key}, {"values", axis.values}});
+              mechanics_io::load_model(model.model, model.overrides, &run.parameters);
+              nlohmann::json axes_json = nlohmann::json::array();
+              for (const auto& axis : axes) {
+                axes_json.push_back({{"key", axis.key}, {"values", axis.values}});
               }
-              run.parameters["sweep"] = {{"axes", axes},
+              run.parameters["sweep"] = {{"axes", axes_json},
                                          {"order", "the last axis varies fastest"},
-                                         {"gait", spec.gait},
-                                         {"steps", spec.options.integration.steps}};
+                                         {"gait", args->gait},
+                                         {"steps", options.integration.steps}};
 
-              io::OutputSet output(args->model.out);
+              io::OutputSet output(model.out);
               const std::filesystem::path out = output.folder();
               // Beside the target, like the staging folder, so it outlives an interrupted run.
               const std::filesystem::path target = output.target();
               const std::filesystem::path journal =
                   target.parent_path() / ("." + target.filename().string() + ".sweep-journal");
-              io::Progress progress("sweep", spec.size(), !global.quiet);
-              const auto rows = mechanics_io::run_sweep(spec, run.parameters.dump(), journal,
-                                                        [&progress] { progress.advance(); });
+              io::Progress progress("sweep", sweep.size(), !global.quiet);
+              const auto [columns, rows] = mechanics_io::run_sweep(
+                  sweep, run.parameters.dump(), journal, [&progress] { progress.advance(); },
+                  *global.tasks);
               progress.finish();
 
-              const auto columns = mechanics_io::sweep_columns(spec);
               std::vector<std::vector<std::string>> cells;
               std::size_t best = rows.size();
               std::size_t failed = 0;
-              const std::size_t exact_x = spec.axes.size();
+              const std::size_t exact_x = axes.size();
               for (std::size_t i = 0; i < rows.size(); ++i) {
                 cells.push_back(rows[i].cells);
                 if (!rows[i].ok) {
@@ -119,12 +137,13 @@ Command sweep_command() {
                     throw ComputationError(
                         std::to_string(failed) + " of " + std::to_string(rows.size()) +
                         " sweep points failed (see the status column of " +
-                        (out / "sweep.csv").string() + "); first: " + row.status);
+                        (target / "sweep.csv").string() + "); first: " + row.status);
                   }
                 }
               }
             };
-          }};
+          },
+          true};
 }
 
 }  // namespace undulate::cli

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "undulate/core/error.hpp"
+#include "undulate/io/bytes.hpp"
 #include "undulate/io/csv_reader.hpp"
 #include "undulate/io/results.hpp"
 
@@ -114,27 +115,44 @@ std::vector<std::string> metric_names() {
 }
 
 std::vector<BatchRow> run_batch(const Manifest& manifest, const std::vector<std::string>& overrides,
-                                const std::function<void()>& on_trial) {
-  std::vector<BatchRow> rows(manifest.trials.size());
-  const auto count = static_cast<int>(manifest.trials.size());
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < count; ++i) {
-    BatchRow& row = rows[static_cast<std::size_t>(i)];
-    row.trial = manifest.trials[static_cast<std::size_t>(i)];
+                                const std::function<void()>& on_trial,
+                                const io::TaskRunner& tasks) {
+  // A trial's outcome as bytes: ok, error, then each metric and label by name.
+  const auto evaluate = [&manifest, &overrides](std::size_t index) {
+    io::ByteWriter out;
     try {
-      const TrialReport report = run_one(row.trial, overrides);
-      row.metrics = report_metrics(report);
-      row.labels = report_labels(report);
-      row.ok = true;
+      const TrialReport report = run_one(manifest.trials[index], overrides);
+      out.count(1);
+      out.text("");
+      for (const auto& [name, value] : report_metrics(report)) out.number(value);
+      for (const auto& [name, value] : report_labels(report)) out.text(value);
     } catch (const std::exception& e) {
-      row.error = e.what();
-      row.metrics = report_metrics(TrialReport{});
-      for (auto& [name, value] : row.metrics) value = std::numeric_limits<double>::quiet_NaN();
-      row.labels = report_labels(TrialReport{});
-      for (auto& [name, value] : row.labels) value.clear();
+      out = io::ByteWriter();
+      out.count(0);
+      out.text(e.what());
     }
-    if (on_trial) on_trial();
+    return out.take();
+  };
+  if (!tasks.collects()) {
+    tasks.run(manifest.trials.size(), {}, evaluate, {});
+    return {};
   }
+  std::vector<BatchRow> rows(manifest.trials.size());
+  tasks.run(rows.size(), {}, evaluate, [&](std::size_t index, std::string bytes) {
+    BatchRow& row = rows[index];
+    row.trial = manifest.trials[index];
+    row.metrics = report_metrics(TrialReport{});
+    row.labels = report_labels(TrialReport{});
+    io::ByteReader in(bytes);
+    row.ok = in.count() == 1;
+    row.error = in.text();
+    for (auto& [name, value] : row.metrics) {
+      value = row.ok ? in.number() : std::numeric_limits<double>::quiet_NaN();
+    }
+    for (auto& [name, value] : row.labels) value = row.ok ? in.text() : std::string();
+    in.finish();
+    if (on_trial) on_trial();
+  });
   return rows;
 }
 

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "undulate/io/task_runner.hpp"
 #include "undulate/kinematics/report.hpp"
 #include "undulate/stats/hypothesis.hpp"
 
@@ -41,11 +42,14 @@ struct BatchRow {
   std::vector<std::pair<std::string, std::string>> labels;
 };
 
-/// Runs every trial (in parallel over all cores); a failing trial is reported in its row and does
-/// not stop the batch. `overrides` are `--set` assignments applied to every trial's config.
-/// `on_trial` is called once per finished trial, from any thread.
+/// Runs every trial on `tasks` (by default over this process's cores); a failing trial is reported
+/// in its row and does not stop the batch. `overrides` ("key.path=value") are applied to every
+/// trial's config. `on_trial` is called once per finished trial, one call at a time. The rows come
+/// back in manifest order, the same wherever the trials ran; where `tasks` does not collect (an
+/// MPI job's other ranks) there are none.
 std::vector<BatchRow> run_batch(const Manifest& manifest, const std::vector<std::string>& overrides,
-                                const std::function<void()>& on_trial = {});
+                                const std::function<void()>& on_trial = {},
+                                const io::TaskRunner& tasks = io::local_tasks());
 
 /// Names of the metrics a row carries (the same for every trial).
 std::vector<std::string> metric_names();

@@ -334,10 +334,16 @@ io::ConfigDocument open_model_document(const std::string& name_or_path) {
   throw InputError(name_or_path + ": no such model file or preset (presets: " + names + ")");
 }
 
-Model load_model(const std::string& name_or_path, const std::vector<std::string>& overrides,
-                 nlohmann::json* resolved_parameters) {
+io::ConfigDocument open_model_document(const std::string& name_or_path,
+                                       const std::vector<std::string>& overrides) {
   io::ConfigDocument document = open_model_document(name_or_path);
   for (const auto& assignment : overrides) document.set(assignment);
+  return document;
+}
+
+Model load_model(const std::string& name_or_path, const std::vector<std::string>& overrides,
+                 nlohmann::json* resolved_parameters) {
+  io::ConfigDocument document = open_model_document(name_or_path, overrides);
   Model model = read_model(document);
   if (resolved_parameters != nullptr) *resolved_parameters = document.resolved();
   return model;

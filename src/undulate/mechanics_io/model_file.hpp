@@ -20,7 +20,11 @@ mechanics::Model read_model(io::ConfigDocument& document);
 /// neither.
 io::ConfigDocument open_model_document(const std::string& name_or_path);
 
-/// Opens, applies `--set` overrides, and reads a model.
+/// Opens MODEL and applies the overrides ("key.path=value" each).
+io::ConfigDocument open_model_document(const std::string& name_or_path,
+                                       const std::vector<std::string>& overrides);
+
+/// Opens, applies the overrides, and reads a model.
 mechanics::Model load_model(const std::string& name_or_path,
                             const std::vector<std::string>& overrides,
                             nlohmann::json* resolved_parameters = nullptr);

@@ -1,16 +1,14 @@
 #include "undulate/mechanics_io/sweep.hpp"
 
-#include <atomic>
 #include <cmath>
 #include <cstdint>
-#include <exception>
 #include <fstream>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <sstream>
 
 #include "undulate/core/error.hpp"
+#include "undulate/io/bytes.hpp"
 #include "undulate/io/csv_reader.hpp"
 #include "undulate/mechanics_io/gait_spec.hpp"
 #include "undulate/mechanics_io/model_file.hpp"
@@ -67,19 +65,34 @@ struct Evaluation {
   mechanics::FourierGait gait;
 };
 
-Evaluation prepare(const SweepSpec& spec, std::size_t index) {
-  std::vector<std::string> overrides = spec.overrides;
-  std::string gait = spec.gait;
-  const std::vector<double> values = spec.point(index);
-  for (std::size_t a = 0; a < spec.axes.size(); ++a) {
-    const std::string value = io::format_double(values[a]);
-    if (spec.axes[a].is_model_key()) {
-      overrides.push_back(spec.axes[a].key + "=" + value);
-    } else {
-      gait = with_gait_field(gait, spec.axes[a].key, value);
-    }
+Evaluation prepare(const Sweep& sweep, std::size_t index) {
+  std::vector<std::pair<std::string, double>> keys, fields;
+  const std::vector<double> values = sweep.point(index);
+  for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+    auto& list = sweep.axes[a].target == SweepTarget::model_key ? keys : fields;
+    list.emplace_back(sweep.axes[a].key, values[a]);
   }
-  return {load_model(spec.model, overrides), parse_gait(gait)};
+  return {sweep.model.at(keys), sweep.gait.at(fields)};
+}
+
+std::string row_bytes(const SweepRow& row) {
+  io::ByteWriter out;
+  out.count(row.ok ? 1 : 0);
+  out.text(row.status);
+  out.count(row.cells.size());
+  for (const auto& cell : row.cells) out.text(cell);
+  return out.take();
+}
+
+SweepRow row_from_bytes(const std::string& bytes) {
+  io::ByteReader in(bytes);
+  SweepRow row;
+  row.ok = in.count() == 1;
+  row.status = in.text();
+  row.cells.resize(in.count());
+  for (auto& cell : row.cells) cell = in.text();
+  in.finish();
+  return row;
 }
 
 // Rows already in the journal, by grid index; a journal of another spec gives none.
@@ -111,14 +124,60 @@ std::map<std::size_t, SweepRow> read_journal(const std::filesystem::path& path,
 
 }  // namespace
 
+SweepTarget sweep_target(const std::string& key) {
+  return key.find('.') != std::string::npos ? SweepTarget::model_key : SweepTarget::gait_field;
+}
+
+SweepModel::SweepModel(mechanics::Model model) : model_(std::move(model)) {}
+
+SweepModel::SweepModel(std::function<io::ConfigDocument()> open) : open_(std::move(open)) {
+  UNDULATE_ASSERT(open_, "a sweep model needs its document");
+}
+
+mechanics::Model SweepModel::at(const std::vector<std::pair<std::string, double>>& keys) const {
+  if (model_) {
+    if (!keys.empty()) {
+      throw InputError("sweep key " + keys.front().first +
+                       ": a built model has no keys to set; sweep its model document instead");
+    }
+    return *model_;
+  }
+  io::ConfigDocument document = open_();
+  for (const auto& [key, value] : keys) document.set(key + "=" + io::format_double(value));
+  return read_model(document);
+}
+
+SweepGait::SweepGait(mechanics::FourierGait gait) : gait_(std::move(gait)) {}
+
+SweepGait::SweepGait(std::string spec) : spec_(std::move(spec)) {
+  parse_gait(spec_);
+}
+
+mechanics::FourierGait SweepGait::at(
+    const std::vector<std::pair<std::string, double>>& fields) const {
+  if (gait_) {
+    if (!fields.empty()) {
+      throw InputError("sweep field " + fields.front().first + ": the gait " +
+                       gait_->description() + " is a fixed loop; sweep a gait SPEC instead");
+    }
+    return *gait_;
+  }
+  std::string spec = spec_;
+  for (const auto& [field, value] : fields) {
+    spec = with_gait_field(spec, field, io::format_double(value));
+  }
+  return parse_gait(spec);
+}
+
 SweepAxis parse_sweep_axis(const std::string& text) {
-  const std::string label = "--vary " + text;
+  const std::string& label = text;
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
     throw InputError(label + ": expected KEY=START:STOP:COUNT or KEY=v1,v2,...");
   }
   SweepAxis axis;
   axis.key = text.substr(0, eq);
+  axis.target = sweep_target(axis.key);
   const std::string range = text.substr(eq + 1);
   if (range.find(':') != std::string::npos) {
     const auto c1 = range.find(':');
@@ -144,13 +203,13 @@ SweepAxis parse_sweep_axis(const std::string& text) {
   return axis;
 }
 
-std::size_t SweepSpec::size() const {
+std::size_t Sweep::size() const {
   std::size_t total = 1;
   for (const auto& axis : axes) total *= axis.values.size();
   return total;
 }
 
-std::vector<double> SweepSpec::point(std::size_t index) const {
+std::vector<double> Sweep::point(std::size_t index) const {
   std::vector<double> values(axes.size());
   for (std::size_t a = axes.size(); a-- > 0;) {
     const std::size_t n = axes[a].values.size();
@@ -160,9 +219,9 @@ std::vector<double> SweepSpec::point(std::size_t index) const {
   return values;
 }
 
-std::vector<io::Column> sweep_columns(const SweepSpec& spec) {
+std::vector<io::Column> sweep_columns(const Sweep& sweep) {
   std::vector<io::Column> columns;
-  for (const auto& axis : spec.axes) columns.push_back({axis.key, "as the parameter"});
+  for (const auto& axis : sweep.axes) columns.push_back({axis.key, "as the parameter"});
   const std::vector<io::Column> results = {
       {"exact_x", "BL/cycle"},
       {"exact_y", "BL/cycle"},
@@ -182,16 +241,16 @@ std::vector<io::Column> sweep_columns(const SweepSpec& spec) {
   return columns;
 }
 
-SweepRow evaluate_sweep_point(const SweepSpec& spec, std::size_t index) {
+SweepRow evaluate_sweep_point(const Sweep& sweep, std::size_t index) {
   SweepRow row;
-  for (const double value : spec.point(index)) row.cells.push_back(io::format_double(value));
+  for (const double value : sweep.point(index)) row.cells.push_back(io::format_double(value));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> numbers(13, nan);
   try {
-    const Evaluation evaluation = prepare(spec, index);
+    const Evaluation evaluation = prepare(sweep, index);
     mechanics::MechanicsWorkspace workspace;
     const auto d =
-        mechanics::gait_displacement(evaluation.model, evaluation.gait, spec.options, workspace);
+        mechanics::gait_displacement(evaluation.model, evaluation.gait, sweep.options, workspace);
     numbers = {d.exact.x(),
                d.exact.y(),
                d.exact.theta(),
@@ -219,23 +278,31 @@ SweepRow evaluate_sweep_point(const SweepSpec& spec, std::size_t index) {
   return row;
 }
 
-std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& fingerprint,
-                                const std::filesystem::path& journal,
-                                const std::function<void()>& on_row) {
-  const std::size_t total = spec.size();
+SweepResult run_sweep(const Sweep& sweep, const std::string& fingerprint,
+                      const std::filesystem::path& journal, const std::function<void()>& on_row,
+                      const io::TaskRunner& tasks) {
+  const std::size_t total = sweep.size();
   if (total == 0 || total > static_cast<std::size_t>(kMaxPoints)) {
     throw InputError("the sweep grid has " + std::to_string(total) + " points (at most " +
                      std::to_string(kMaxPoints) + ")");
   }
   // Bad keys and values are the caller's, not a point's failure: check every point first.
-  for (std::size_t i = 0; i < total; ++i) prepare(spec, i);
+  for (std::size_t i = 0; i < total; ++i) prepare(sweep, i);
 
-  const std::size_t columns = sweep_columns(spec).size();
-  std::vector<SweepRow> rows(total);
+  SweepResult result{sweep_columns(sweep), {}};
+  const auto evaluate = [&sweep](std::size_t index) {
+    return row_bytes(evaluate_sweep_point(sweep, index));
+  };
+  if (!tasks.collects()) {
+    tasks.run(total, {}, evaluate, {});
+    return result;
+  }
+  std::vector<SweepRow>& rows = result.rows;
+  rows.resize(total);
   std::vector<bool> done(total, false);
   std::ofstream log;
   if (!journal.empty()) {
-    for (auto& [index, row] : read_journal(journal, fingerprint, columns, total)) {
+    for (auto& [index, row] : read_journal(journal, fingerprint, result.columns.size(), total)) {
       rows[index] = std::move(row);
       done[index] = true;
     }
@@ -250,30 +317,14 @@ std::vector<SweepRow> run_sweep(const SweepSpec& spec, const std::string& finger
     }
     log.flush();
   }
-  std::mutex mutex;
   // An exception thrown by `on_row` (a caller's cancellation) stops the sweep: the points not yet
   // started are skipped (the journal keeps the finished ones) and it is rethrown.
-  std::exception_ptr stopped;
-  std::atomic<bool> stopping = false;
-  const auto count = static_cast<long>(total);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long i = 0; i < count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    if (done[k] || stopping.load(std::memory_order_relaxed)) continue;
-    SweepRow row = evaluate_sweep_point(spec, k);
-    std::lock_guard lock(mutex);
-    if (log.is_open()) log << journal_line(k, row) << std::flush;
-    rows[k] = std::move(row);
-    if (!on_row || stopped) continue;
-    try {
-      on_row();
-    } catch (...) {
-      stopped = std::current_exception();
-      stopping = true;
-    }
-  }
-  if (stopped) std::rethrow_exception(stopped);
-  return rows;
+  tasks.run(total, done, evaluate, [&](std::size_t index, std::string bytes) {
+    rows[index] = row_from_bytes(bytes);
+    if (log.is_open()) log << journal_line(index, rows[index]) << std::flush;
+    if (on_row) on_row();
+  });
+  return result;
 }
 
 }  // namespace undulate::mechanics_io

@@ -1,0 +1,38 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace undulate::io {
+
+/// A flat byte record of a result that may cross processes (the tasks of io/task_runner.hpp):
+/// numbers bit for bit, counts as 64-bit words, text with its length.
+class ByteWriter {
+ public:
+  void number(double value);
+  void count(std::uint64_t value);
+  void text(std::string_view value);
+  /// The record so far (the writer is left empty).
+  std::string take() { return std::move(bytes_); }
+
+ private:
+  std::string bytes_;
+};
+
+/// Reads a ByteWriter's record back in the order it was written; ComputationError when the
+/// record ends early or has bytes left at finish().
+class ByteReader {
+ public:
+  explicit ByteReader(std::string_view bytes) : bytes_(bytes) {}
+  double number();
+  std::uint64_t count();
+  std::string text();
+  void finish() const;
+
+ private:
+  void read(void* out, std::size_t size);
+  std::string_view bytes_;
+};
+
+}  // namespace undulate::io
