@@ -23,6 +23,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Boost 1.74 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)  # NLopt::nlopt, the gait optimiser (Debian's libnlopt-cxx-dev)
+find_package(MPI REQUIRED COMPONENTS C)  # MPI::MPI_C, `mpirun undulate sweep|batch` (libopenmpi-dev)
 
 # Compile options shared by every undulate target.
 add_library(undulate_options INTERFACE)

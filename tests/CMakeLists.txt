@@ -29,6 +29,15 @@ undulate_test(mechanics_io_test mechanics_io/model_file_test.cpp mechanics_io/sw
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
+# sweep and batch under `mpirun --oversubscribe -np 2|3` against serial runs (docs/parallel.md).
+# Not under the sanitizers: OpenMPI's own allocations that it never frees make LeakSanitizer fail
+# every rank at exit; the MPI code is the same in both builds.
+if(NOT UNDULATE_SANITIZE)
+  add_test(NAME mpi_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh
+                                 $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/mpi_work
+                                 ${UNDULATE_DATA_DIR})
+  set_tests_properties(mpi_test PROPERTIES TIMEOUT 900)
+endif()
 # The release build runs the quick paper, interrupts and resumes it; under the sanitizers (where a
 # quick paper takes about 10 minutes of CI) only the argument checks run.
 if(UNDULATE_SANITIZE)

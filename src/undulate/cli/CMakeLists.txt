@@ -8,5 +8,5 @@ target_link_libraries(undulate_cli PUBLIC undulate::mechanics_io undulate::kinem
                                    PRIVATE undulate_options OpenMP::OpenMP_CXX)
 
 add_executable(undulate main.cpp)
-target_link_libraries(undulate PRIVATE undulate::cli undulate_options)
+target_link_libraries(undulate PRIVATE undulate::cli undulate::parallel undulate_options)
 set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
