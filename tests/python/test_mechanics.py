@@ -106,3 +106,14 @@ def test_sweep_of_a_model_built_from_text_and_a_gait_field():
     model = undulate.Model.from_toml(preset.toml, substrate={"drag_ratio": 3})
     result = undulate.sweep(model, "circle:r=0.5", {"r": [0.25, 0.5]}, steps=100)
     assert result["exact_x"][1] > result["exact_x"][0] > 0
+
+
+def test_sweep_of_model_keys_takes_a_fitted_gait_and_gait_fields_need_a_spec():
+    circle = undulate.Gait.parse("circle:r=0.5")
+    fitted = undulate.Gait.fourier(circle._core.offset, [[0.5], [0.0]], [[0.0], [0.5]])
+    keys = undulate.sweep("purcell-viscous", fitted, {"substrate.drag_ratio": [2.0]}, steps=100)
+    spec = undulate.sweep("purcell-viscous", circle, {"substrate.drag_ratio": [2.0]}, steps=100)
+    assert keys.ok.all()
+    assert keys["exact_x"][0] == pytest.approx(spec["exact_x"][0], rel=1e-9)
+    with pytest.raises(ValueError, match="gait field can only be varied on a gait SPEC"):
+        undulate.sweep("purcell-viscous", fitted, {"r": [0.5]})
