@@ -33,9 +33,11 @@ set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
 # Not under the sanitizers: OpenMPI's own allocations that it never frees make LeakSanitizer fail
 # every rank at exit; the MPI code is the same in both builds.
 if(NOT UNDULATE_SANITIZE)
+  add_executable(parallel_job_test parallel/job_test.cpp)
+  target_link_libraries(parallel_job_test PRIVATE undulate::parallel undulate::core undulate_options)
   add_test(NAME mpi_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh
                                  $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/mpi_work
-                                 ${UNDULATE_DATA_DIR})
+                                 ${UNDULATE_DATA_DIR} $<TARGET_FILE:parallel_job_test>)
   set_tests_properties(mpi_test PROPERTIES TIMEOUT 900)
 endif()
 # The release build runs the quick paper, interrupts and resumes it; under the sanitizers (where a

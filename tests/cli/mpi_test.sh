@@ -2,11 +2,12 @@
 # `undulate sweep` and `undulate batch` under mpirun (docs/parallel.md): the files of 2 and 3 ranks
 # equal a serial run's byte for byte; a failed point is a failed row; a rank-0 error ends the
 # job with one line; a killed MPI sweep resumes from its journal to the serial bytes.
-# Usage: mpi_test.sh PATH/TO/undulate WORKDIR DATA_DIR
+# Usage: mpi_test.sh PATH/TO/undulate WORKDIR DATA_DIR PATH/TO/parallel_job_test
 set -u
 undulate=$(realpath "$1")
 work=$2
 data=$(realpath "$3")
+job_test=$(realpath "$4")
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 passed=0
 failed=0
@@ -123,6 +124,13 @@ same batch-np2-stdout serial np2 out.txt
 run batch-np3 0 np3 mpi 3 2 "$undulate" "${batch[@]}"
 same batch-np3 serial/t np3/t trials.csv groups.csv batch.json
 grep -q "missing.csv.*,error," np2/t/trials.csv && ok || fail "batch-np2: no failed row for the missing trial"
+
+# The task protocol itself (tests/parallel/job_test.cpp): its last rank leaves early with code 3.
+for ranks in 2 3; do
+  run job-np$ranks 3 job mpi $ranks 2 "$job_test"
+  grep -q "^left early (rank $((ranks - 1)))$" job/err.txt && ! grep -q FAIL job/err.txt && ok ||
+    { fail "job-np$ranks"; cat job/err.txt; }
+done
 
 echo "mpi_test: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

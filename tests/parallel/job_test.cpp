@@ -1,0 +1,110 @@
+// The task protocol of undulate::parallel::Job under mpirun (tests/cli/mpi_test.sh runs it on 2
+// and 3 ranks): every task delivered once on rank 0 from several ranks; an exception on another
+// rank's evaluation, and one from rank 0's deliver, stop the run without a hang; a rank that
+// leaves before a run is left out of it, and its code and line end the job.
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "undulate/core/error.hpp"
+#include "undulate/parallel/job.hpp"
+
+namespace {
+
+int failures = 0;
+
+void expect(bool condition, const std::string& what) {
+  if (!condition) {
+    std::cerr << "FAIL " << what << '\n';
+    ++failures;
+  }
+}
+
+// Rank 0's own threads take longer, so that the other ranks surely ask for tasks even when the
+// machine is busy.
+void nap(bool root) {
+  std::this_thread::sleep_for(std::chrono::milliseconds(root ? 25 : 5));
+}
+
+}  // namespace
+
+int main() {
+  undulate::parallel::Job job;
+  const auto& tasks = job.tasks();
+  const std::string rank = std::to_string(job.rank());
+
+  // Every task once, in any order, from more than one rank.
+  std::map<std::size_t, std::string> results;
+  tasks.run(
+      40, {},
+      [&](std::size_t i) {
+        nap(job.root());
+        return std::to_string(i * i) + "@" + rank;
+      },
+      [&](std::size_t i, std::string r) { expect(results.emplace(i, r).second, "twice"); });
+  if (job.root()) {
+    std::set<std::string> ranks;
+    for (std::size_t i = 0; i < 40; ++i) {
+      const std::string& r = results[i];
+      expect(r.substr(0, r.find('@')) == std::to_string(i * i), "task " + std::to_string(i));
+      ranks.insert(r.substr(r.find('@') + 1));
+    }
+    expect(results.size() == 40, "every task delivered");
+    expect(ranks.size() == static_cast<std::size_t>(job.size()), "every rank took tasks");
+  }
+
+  // Another rank's evaluation throws: rank 0 gets a ComputationError naming it.
+  try {
+    tasks.run(
+        40, {},
+        [&](std::size_t) -> std::string {
+          nap(job.root());
+          if (!job.root()) throw std::runtime_error("bad luck");
+          return "";
+        },
+        [](std::size_t, std::string) {});
+    expect(!job.root(), "an exception on another rank was not rethrown");
+  } catch (const undulate::ComputationError& e) {
+    expect(std::string(e.what()).find(", task ") != std::string::npos &&
+               std::string(e.what()).find(": bad luck") != std::string::npos,
+           std::string("message: ") + e.what());
+  }
+
+  // Rank 0's deliver throws (a cancellation): rethrown there, the other ranks stop.
+  int delivered = 0;
+  try {
+    tasks.run(
+        40, {},
+        [&](std::size_t) {
+          nap(job.root());
+          return std::string();
+        },
+        [&](std::size_t, std::string) {
+          if (++delivered == 3) throw std::invalid_argument("cancelled");
+        });
+    expect(!job.root(), "deliver's exception was not rethrown");
+  } catch (const std::invalid_argument&) {
+    expect(delivered == 3, "no delivery after the exception");
+  }
+
+  // The last rank leaves before the run: the others do the work; its code ends the job.
+  const bool leaves = job.size() > 1 && job.rank() == job.size() - 1;
+  if (!leaves) {
+    std::size_t count = 0;
+    tasks.run(
+        10, {},
+        [&](std::size_t) {
+          nap(job.root());
+          return std::string();
+        },
+        [&](std::size_t, std::string) { ++count; });
+    if (job.root()) expect(count == 10, "the remaining ranks did every task");
+  }
+  const int code = job.finish(failures > 0 ? 1 : leaves ? 3 : 0, leaves ? "left early" : "");
+  if (job.root()) std::cerr << "job_test: exit " << code << '\n';
+  return code;
+}
