@@ -31,7 +31,7 @@ add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
 # sweep and batch under `mpirun --oversubscribe -np 2|3` against serial runs (docs/parallel.md).
 # Not under the sanitizers: OpenMPI's own allocations that it never frees make LeakSanitizer fail
-# every rank at exit; the MPI code is the same in both builds.
+# every rank at exit, from unloaded components that no suppression can name (docs/parallel.md).
 if(NOT UNDULATE_SANITIZE)
   add_executable(parallel_job_test parallel/job_test.cpp)
   target_link_libraries(parallel_job_test PRIVATE undulate::parallel undulate::core undulate_options)
