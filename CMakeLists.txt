@@ -23,6 +23,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Boost 1.74 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)  # NLopt::nlopt, the gait optimiser (Debian's libnlopt-cxx-dev)
+find_package(MPI REQUIRED COMPONENTS C)  # MPI::MPI_C, `mpirun undulate sweep|batch` (libopenmpi-dev)
 
 # Compile options shared by every undulate target.
 add_library(undulate_options INTERFACE)
@@ -60,7 +61,7 @@ install(TARGETS ${UNDULATE_LIBRARY_TARGETS} undulate_options EXPORT undulateTarg
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS undulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY src/undulate DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE)
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE PATTERN "parallel" EXCLUDE)
 install(FILES ${PROJECT_BINARY_DIR}/src/undulate/core/generated/undulate/core/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/undulate/core)
 install(EXPORT undulateTargets NAMESPACE undulate::

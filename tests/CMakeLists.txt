@@ -10,7 +10,7 @@ endfunction()
 
 undulate_test(core_test core/se2_test.cpp core/lie_integrator_test.cpp)
 undulate_test(io_test io/config_test.cpp io/results_test.cpp io/csv_reader_test.cpp io/tracks_test.cpp
-              io/hostile_input_test.cpp io/output_set_test.cpp)
+              io/hostile_input_test.cpp io/output_set_test.cpp io/task_runner_test.cpp)
 target_link_libraries(io_test PRIVATE HDF5::HDF5)
 undulate_test(stats_test stats/hypothesis_test.cpp)
 undulate_test(fuzz_test io/fuzz_test.cpp)
@@ -29,6 +29,17 @@ undulate_test(mechanics_io_test mechanics_io/model_file_test.cpp mechanics_io/sw
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
+# sweep and batch under `mpirun --oversubscribe -np 2|3` against serial runs (docs/parallel.md).
+# Not under the sanitizers: OpenMPI's own allocations that it never frees make LeakSanitizer fail
+# every rank at exit, from unloaded components that no suppression can name (docs/parallel.md).
+if(NOT UNDULATE_SANITIZE)
+  add_executable(parallel_job_test parallel/job_test.cpp)
+  target_link_libraries(parallel_job_test PRIVATE undulate::parallel undulate::core undulate_options)
+  add_test(NAME mpi_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh
+                                 $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/mpi_work
+                                 ${UNDULATE_DATA_DIR} $<TARGET_FILE:parallel_job_test>)
+  set_tests_properties(mpi_test PROPERTIES TIMEOUT 900)
+endif()
 # The release build runs the quick paper, interrupts and resumes it; under the sanitizers (where a
 # quick paper takes about 10 minutes of CI) only the argument checks run.
 if(UNDULATE_SANITIZE)
