@@ -1,9 +1,54 @@
 #!/usr/bin/env bash
-# Reproducible timing of the performance targets (docs/performance.md): runs the Google Benchmark
-# suite twice in one go, on all cores and on one core (OMP_NUM_THREADS=1, the baseline), and prints
-# each benchmark's time and the all-cores/one-core ratio.
+# Reproducible timing of the performance targets (docs/performance.md).
+#
+#   scripts/timing.sh [FILTER]   the Google Benchmark suite twice in one go, on all cores and on one
+#                                core (OMP_NUM_THREADS=1, the baseline), with each benchmark's time
+#                                and the all-cores/one-core ratio
+#   scripts/timing.sh analyze [RUNS]
+#                                `undulate analyze` on 10,000 frames x 21 points (scripts/
+#                                bench_tracks.py), whole process, against numpy.loadtxt merely
+#                                reading the same file (Debian's /usr/bin/python3), interleaved,
+#                                medians of RUNS (5) each, and their ratios; analyze runs on all
+#                                cores and on one (OMP_NUM_THREADS=1: faster on a loaded machine)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = analyze ]; then
+  exe=${UNDULATE:-build/release/undulate}  # UNDULATE=path times another build
+  [ -x "$exe" ] || { echo "timing: build the release preset first (scripts/setup)" >&2; exit 2; }
+  runs=${2:-5}
+  tracks=build/release/bench-tracks-10000x21.csv
+  [ -f "$tracks" ] || /usr/bin/python3 scripts/bench_tracks.py "$tracks" 10000 21
+  out=$(mktemp -d)
+  trap 'rm -rf "$out"' EXIT
+  /usr/bin/python3 - "$exe" "$tracks" "$out" "$runs" <<'PY'
+import os, statistics, subprocess, sys, time
+exe, tracks, out, runs = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+analyze = [exe, "-q", "analyze", tracks, "--fps", "150", "--out", out + "/analyze"]
+commands = {
+    "undulate analyze": analyze,
+    "  one thread": analyze,
+    "numpy.loadtxt": ["/usr/bin/python3", "-c",
+                      "import sys, numpy; numpy.loadtxt(sys.argv[1], delimiter=',', skiprows=3)",
+                      tracks],
+}
+times = {name: [] for name in commands}
+for _ in range(runs):
+    for name, command in commands.items():
+        start = time.perf_counter()
+        env = dict(os.environ, **({"OMP_NUM_THREADS": "1"} if name == "  one thread" else {}))
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL, env=env)
+        times[name].append(time.perf_counter() - start)
+median = {name: statistics.median(t) for name, t in times.items()}
+load = os.getloadavg()[0]
+print(f"10,000 frames x 21 points, whole process, median of {runs} (load average {load:.1f}):")
+for name, t in times.items():
+    print(f"  {name:17s} {median[name] * 1e3:8.1f} ms   (runs: "
+          + ", ".join(f"{x * 1e3:.0f}" for x in t) + ")")
+for name in ["undulate analyze", "  one thread"]:
+    print(f"  ratio {name.strip()} / loadtxt: {median[name] / median['numpy.loadtxt']:.2f}")
+PY
+  exit 0
+fi
 bench=build/release/bench/undulate_bench
 [ -x "$bench" ] || { echo "timing: build the release preset first (scripts/setup)" >&2; exit 2; }
 filter=${1:-.}

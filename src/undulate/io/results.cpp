@@ -1,5 +1,6 @@
 #include "undulate/io/results.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -43,13 +44,23 @@ std::string first_non_finite(const nlohmann::json& document, const std::string& 
   return "";
 }
 
-std::string format_double(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+namespace {
+
+// Writes the shortest round-trip form of `value` at `out` (room for 32 chars); returns the end.
+char* put_double(char* out, double value) {
+  const auto put = [out](const char* text, std::size_t n) { return std::copy_n(text, n, out); };
+  if (std::isnan(value)) return put("nan", 3);
+  if (std::isinf(value)) return value > 0 ? put("inf", 3) : put("-inf", 4);
+  const auto result = std::to_chars(out, out + 32, value);
   UNDULATE_ASSERT(result.ec == std::errc(), "to_chars failed");
-  return std::string(buffer, result.ptr);
+  return result.ptr;
+}
+
+}  // namespace
+
+std::string format_double(double value) {
+  char buffer[32];
+  return std::string(buffer, put_double(buffer, value));
 }
 
 nlohmann::json describe_columns(const std::vector<Column>& columns) {
@@ -69,15 +80,23 @@ std::string quoted(const std::string& cell) {
 
 }  // namespace
 
-void write_csv_text(const std::filesystem::path& target, const std::vector<Column>& columns,
-                    const std::vector<std::vector<std::string>>& rows, const RunInfo& run) {
-  AtomicFile file(target);
-  std::ostream& out = file.stream();
+namespace {
+
+void write_csv_header(std::ostream& out, const std::vector<Column>& columns, const RunInfo& run) {
   out << "# undulate " << kVersion << "\n# command: " << run.command_line << "\n# units:";
   for (const auto& c : columns) out << ' ' << c.name << '[' << c.unit << ']';
   out << '\n';
   for (std::size_t j = 0; j < columns.size(); ++j) out << (j ? "," : "") << quoted(columns[j].name);
   out << '\n';
+}
+
+}  // namespace
+
+void write_csv_text(const std::filesystem::path& target, const std::vector<Column>& columns,
+                    const std::vector<std::vector<std::string>>& rows, const RunInfo& run) {
+  AtomicFile file(target);
+  std::ostream& out = file.stream();
+  write_csv_header(out, columns, run);
   for (const auto& row : rows) {
     UNDULATE_ASSERT(row.size() == columns.size(), "CSV row width differs from the header");
     for (std::size_t j = 0; j < row.size(); ++j) out << (j ? "," : "") << quoted(row[j]);
@@ -88,14 +107,30 @@ void write_csv_text(const std::filesystem::path& target, const std::vector<Colum
 
 void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
                const std::vector<std::vector<double>>& rows, const RunInfo& run) {
-  std::vector<std::vector<std::string>> text;
-  text.reserve(rows.size());
   for (const auto& row : rows) {
-    std::vector<std::string> cells;
-    for (double v : row) cells.push_back(format_double(v));
-    text.push_back(std::move(cells));
+    UNDULATE_ASSERT(row.size() == columns.size(), "CSV row width differs from the header");
   }
-  write_csv_text(target, columns, text, run);
+  // Numbers never need quotes: rows are formatted straight into one buffer, written a block of
+  // rows at a time.
+  constexpr std::size_t kBlockRows = 256;
+  const std::size_t width = 33 * columns.size() + 1;
+  std::string block;
+  AtomicFile file(target);
+  std::ostream& out = file.stream();
+  write_csv_header(out, columns, run);
+  for (std::size_t first = 0; first < rows.size(); first += kBlockRows) {
+    block.resize(std::min(kBlockRows, rows.size() - first) * width);
+    char* p = block.data();
+    for (std::size_t r = first; r < std::min(rows.size(), first + kBlockRows); ++r) {
+      for (std::size_t j = 0; j < rows[r].size(); ++j) {
+        if (j > 0) *p++ = ',';
+        p = put_double(p, rows[r][j]);
+      }
+      *p++ = '\n';
+    }
+    out.write(block.data(), p - block.data());
+  }
+  file.commit();
 }
 
 }  // namespace undulate::io

@@ -6,8 +6,10 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
+#include <span>
 
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
@@ -20,35 +22,26 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct RawCsv {
-  std::vector<std::vector<std::string>> rows;
-  std::vector<int> lines;
-};
-
-RawCsv read_raw_csv(const std::string& path) {
-  std::ifstream in = open_text_input(path);
-  RawCsv raw;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line == "\r") continue;
-    raw.rows.push_back(split_csv_line(line));
-    raw.lines.push_back(number);
+// A cell as a number; empty and "nan" are missing (NaN). False for anything else.
+bool cell_number(std::string_view cell, double& v) {
+  if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA") {
+    v = kNaN;
+    return true;
   }
-  if (raw.rows.empty()) throw InputError(path + ":1: empty file");
-  return raw;
+  return parse_double(cell, v);
 }
 
-// A cell as a number; empty and "nan" are missing (NaN); anything else is an error naming it.
+[[noreturn]] void bad_cell(const std::string& path, int line, const std::string& field,
+                           std::string_view cell) {
+  throw InputError(path + ":" + std::to_string(line) + ": " + field + ": expected a number, got '" +
+                   std::string(cell) + "'");
+}
+
+// A cell as a number, or an InputError naming the file, line and field.
 double cell_value(const std::string& path, int line, const std::string& field,
-                  const std::string& cell) {
-  if (cell.empty() || cell == "nan" || cell == "NaN" || cell == "NA") return kNaN;
+                  std::string_view cell) {
   double v = 0.0;
-  if (!parse_double(cell, v)) {
-    throw InputError(path + ":" + std::to_string(line) + ": " + field +
-                     ": expected a number, got '" + cell + "'");
-  }
+  if (!cell_number(cell, v)) bad_cell(path, line, field, cell);
   return v;
 }
 
@@ -58,17 +51,28 @@ class TrackBuilder {
   TrackBuilder(std::vector<std::string> names, std::string path, std::string format)
       : names_(std::move(names)), path_(std::move(path)), format_(std::move(format)) {}
 
-  // Row for `frame`, created on first use, all NaN / likelihood 1.
-  std::vector<std::array<double, 3>>& frame(long number, int line) {
-    auto [it, inserted] = frames_.try_emplace(number);
-    if (inserted) {
-      it->second.assign(names_.size(), {kNaN, kNaN, 1.0});
-      lines_.emplace(number, line);
-    } else if (!allow_repeats_) {
-      throw InputError(path_ + ":" + std::to_string(line) + ": frame " + std::to_string(number) +
-                       " appears twice");
+  // Row for `frame` (one entry per point), created on first use, all NaN / likelihood 1.
+  std::span<std::array<double, 3>> frame(long number, int line) {
+    // Files list frames in order: a new last frame is added at the end without a search.
+    const auto at = frames_.empty() || number > frames_.rbegin()->first
+                        ? frames_.end()
+                        : frames_.lower_bound(number);
+    if (at != frames_.end() && at->first == number) {
+      if (!allow_repeats_) {
+        throw InputError(path_ + ":" + std::to_string(line) + ": frame " + std::to_string(number) +
+                         " appears twice");
+      }
+      return values(at->second.slot);
     }
-    return it->second;
+    const std::size_t slot = frames_.size();
+    if (slot % chunk_frames_ == 0) {
+      chunks_.push_back(
+          std::make_unique_for_overwrite<std::array<double, 3>[]>(chunk_frames_ * names_.size()));
+    }
+    frames_.emplace_hint(at, number, Entry{slot, line});
+    const auto row = values(slot);
+    std::fill(row.begin(), row.end(), std::array<double, 3>{kNaN, kNaN, 1.0});
+    return row;
   }
   void allow_repeats() { allow_repeats_ = true; }
 
@@ -87,10 +91,10 @@ class TrackBuilder {
     t.y = Eigen::MatrixXd::Constant(count, points, kNaN);
     t.likelihood = Eigen::MatrixXd::Zero(count, points);
     for (long f = first; f <= last; ++f) t.frames.push_back(f);
-    for (const auto& [number, values] : frames_) {
+    for (const auto& [number, entry] : frames_) {
       const auto row = static_cast<Eigen::Index>(number - first);
       for (Eigen::Index p = 0; p < points; ++p) {
-        const auto& v = values[static_cast<std::size_t>(p)];
+        const auto& v = values(entry.slot)[static_cast<std::size_t>(p)];
         t.x(row, p) = v[0];
         t.y(row, p) = v[1];
         t.likelihood(row, p) = std::isnan(v[2]) ? 0.0 : v[2];
@@ -111,7 +115,7 @@ class TrackBuilder {
     const bool last_is_outlier = static_cast<double>(last) - static_cast<double>(median->first) >=
                                  static_cast<double>(median->first) - static_cast<double>(first);
     const long outlier = last_is_outlier ? last : first;
-    throw InputError(path_ + ":" + std::to_string(lines_.at(outlier)) + ": frame " +
+    throw InputError(path_ + ":" + std::to_string(frames_.at(outlier).line) + ": frame " +
                      std::to_string(outlier) + ": the frames would span " + std::to_string(first) +
                      " to " + std::to_string(last) + " for only " + std::to_string(frames_.size()) +
                      " frames present (a stray frame number?); at most " +
@@ -124,17 +128,28 @@ class TrackBuilder {
   std::vector<std::string> names_;
   std::string path_;
   std::string format_;
-  std::map<long, std::vector<std::array<double, 3>>> frames_;
-  std::map<long, int> lines_;
+  struct Entry {
+    std::size_t slot;  // order of appearance
+    int line;
+  };
+  std::span<std::array<double, 3>> values(std::size_t slot) const {
+    return {chunks_[slot / chunk_frames_].get() + (slot % chunk_frames_) * names_.size(),
+            names_.size()};
+  }
+  std::map<long, Entry> frames_;
+  // Rows stored in chunks of about 64k points: growing never moves what is stored.
+  std::size_t chunk_frames_ =
+      std::max<std::size_t>(1, 65536 / std::max<std::size_t>(names_.size(), 1));
+  std::vector<std::unique_ptr<std::array<double, 3>[]>> chunks_;
   bool allow_repeats_ = false;
 };
 
-long frame_number(const std::string& path, int line, const std::string& cell, long fallback) {
+long frame_number(const std::string& path, int line, std::string_view cell, long fallback) {
   double v = 0.0;
   if (!parse_double(cell, v)) return fallback;
   if (v != std::floor(v) || std::abs(v) > 1e15) {
-    throw InputError(path + ":" + std::to_string(line) + ": frame: not a whole number '" + cell +
-                     "'");
+    throw InputError(path + ":" + std::to_string(line) + ": frame: not a whole number '" +
+                     std::string(cell) + "'");
   }
   return static_cast<long>(v);
 }
@@ -154,23 +169,38 @@ std::pair<int, int> plane_axes(const std::string& plane, const std::string& path
   throw InputError(path + ": plane: expected xy, xz or yz, got '" + plane + "'");
 }
 
-TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
+// The current row's cells as strings.
+std::vector<std::string> row_text(const CsvReader& reader) {
+  return {reader.cells().begin(), reader.cells().end()};
+}
+
+// `reader` is on the first row (scorer).
+TrackSet read_deeplabcut_csv(const std::string& path, CsvReader& reader,
                              const TrackReadOptions& options) {
+  // The header rows are among the first five; those after 'coords' are data.
+  constexpr std::size_t kHeadRows = 5;
+  std::vector<std::vector<std::string>> head;
+  std::vector<int> head_lines;
+  bool more = true;
+  do {
+    head.push_back(row_text(reader));
+    head_lines.push_back(reader.line());
+  } while (head.size() < kHeadRows && (more = reader.next()));
   int individuals_row = -1, bodyparts_row = -1, coords_row = -1;
-  for (int r = 0; r < static_cast<int>(std::min<std::size_t>(raw.rows.size(), 5)); ++r) {
-    const std::string& first = raw.rows[static_cast<std::size_t>(r)][0];
+  for (int r = 0; r < static_cast<int>(head.size()); ++r) {
+    const std::string& first = head[static_cast<std::size_t>(r)][0];
     if (first == "individuals") individuals_row = r;
     if (first == "bodyparts") bodyparts_row = r;
     if (first == "coords") coords_row = r;
   }
   if (bodyparts_row < 0 || coords_row < 0 || coords_row != bodyparts_row + 1) {
-    throw InputError(path + ":" + std::to_string(raw.lines[0]) +
+    throw InputError(path + ":" + std::to_string(head_lines[0]) +
                      ": DeepLabCut header needs rows 'bodyparts' then 'coords' after 'scorer'");
   }
-  const auto& bodyparts = raw.rows[static_cast<std::size_t>(bodyparts_row)];
-  const auto& coords = raw.rows[static_cast<std::size_t>(coords_row)];
+  const auto& bodyparts = head[static_cast<std::size_t>(bodyparts_row)];
+  const auto& coords = head[static_cast<std::size_t>(coords_row)];
   const std::vector<std::string>* individuals =
-      individuals_row >= 0 ? &raw.rows[static_cast<std::size_t>(individuals_row)] : nullptr;
+      individuals_row >= 0 ? &head[static_cast<std::size_t>(individuals_row)] : nullptr;
   std::size_t index_columns = 1;
   while (index_columns < coords.size() && coords[index_columns].empty()) ++index_columns;
   std::string chosen = options.individual;
@@ -194,7 +224,7 @@ TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
     }
     if (c >= bodyparts.size() || bodyparts[c].empty()) {
       throw InputError(path + ":" +
-                       std::to_string(raw.lines[static_cast<std::size_t>(bodyparts_row)]) +
+                       std::to_string(head_lines[static_cast<std::size_t>(bodyparts_row)]) +
                        ": column " + std::to_string(c + 1) + ": empty body part name");
     }
     auto it = std::find(names.begin(), names.end(), bodyparts[c]);
@@ -204,13 +234,13 @@ TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
     const int axis = coordinate_axis(coord);
     if (axis < 0) {
       throw InputError(path + ":" +
-                       std::to_string(raw.lines[static_cast<std::size_t>(coords_row)]) +
+                       std::to_string(head_lines[static_cast<std::size_t>(coords_row)]) +
                        ": column " + std::to_string(c + 1) + ": unknown coordinate '" + coord +
                        "' (expected x, y, z or likelihood)");
     }
     if (!seen_columns.emplace(bodyparts[c], coord).second) {
       throw InputError(path + ":" +
-                       std::to_string(raw.lines[static_cast<std::size_t>(bodyparts_row)]) +
+                       std::to_string(head_lines[static_cast<std::size_t>(bodyparts_row)]) +
                        ": column " + std::to_string(c + 1) + ": body part '" + bodyparts[c] +
                        "' has a second '" + coord + "' column (duplicate body-part name)");
     }
@@ -227,50 +257,55 @@ TrackSet read_deeplabcut_csv(const std::string& path, const RawCsv& raw,
   if (names.empty()) throw InputError(path + ": no body parts in the header");
   TrackBuilder builder(names, path, "deeplabcut-csv");
   long sequence = 0;
-  for (std::size_t r = static_cast<std::size_t>(coords_row) + 1; r < raw.rows.size(); ++r) {
-    const auto& row = raw.rows[r];
-    const int line = raw.lines[r];
+  const auto add_row = [&](std::span<const std::string_view> row, int line) {
     if (row.size() != coords.size()) {
       throw InputError(path + ":" + std::to_string(line) + ": expected " +
                        std::to_string(coords.size()) + " fields as in the header, got " +
                        std::to_string(row.size()));
     }
-    auto& values = builder.frame(frame_number(path, line, row[0], sequence), line);
+    const auto values = builder.frame(frame_number(path, line, row[0], sequence), line);
     ++sequence;
     for (std::size_t c = index_columns; c < row.size(); ++c) {
       const auto [point, slot] = map[c];
       if (point < 0 || slot < 0) continue;
-      values[static_cast<std::size_t>(point)][static_cast<std::size_t>(slot)] =
-          cell_value(path, line, bodyparts[c] + "." + coords[c], row[c]);
+      double& value = values[static_cast<std::size_t>(point)][static_cast<std::size_t>(slot)];
+      if (!cell_number(row[c], value)) bad_cell(path, line, bodyparts[c] + "." + coords[c], row[c]);
     }
+  };
+  for (std::size_t r = static_cast<std::size_t>(coords_row) + 1; r < head.size(); ++r) {
+    const std::vector<std::string_view> row(head[r].begin(), head[r].end());
+    add_row(row, head_lines[r]);
   }
+  while (more && reader.next()) add_row(reader.cells(), reader.line());
   return builder.build();
 }
 
-TrackSet read_sleap_csv(const std::string& path, const RawCsv& raw,
+// `reader` is on the header row.
+TrackSet read_sleap_csv(const std::string& path, CsvReader& reader,
                         const TrackReadOptions& options) {
-  const auto& header = raw.rows[0];
+  const auto header = row_text(reader);
+  const int header_line = reader.line();
   std::vector<std::string> names;
   for (std::size_t c = 3; c + 2 < header.size(); c += 3) {
     const std::string& h = header[c];
     if (h.size() < 3 || h.substr(h.size() - 2) != ".x" ||
         header[c + 1] != h.substr(0, h.size() - 2) + ".y" ||
         header[c + 2] != h.substr(0, h.size() - 2) + ".score") {
-      throw InputError(path + ":" + std::to_string(raw.lines[0]) + ": column " +
+      throw InputError(path + ":" + std::to_string(header_line) + ": column " +
                        std::to_string(c + 1) + ": expected <node>.x, <node>.y, <node>.score");
     }
     names.push_back(h.substr(0, h.size() - 2));
   }
   if (names.empty() || (header.size() - 3) % 3 != 0) {
-    throw InputError(path + ":" + std::to_string(raw.lines[0]) + ": no <node>.x/.y/.score columns");
+    throw InputError(path + ":" + std::to_string(header_line) + ": no <node>.x/.y/.score columns");
   }
   std::string chosen = options.individual;
-  if (chosen.empty() && raw.rows.size() > 1) chosen = raw.rows[1][0];
   TrackBuilder builder(names, path, "sleap-csv");
   bool found = false;
-  for (std::size_t r = 1; r < raw.rows.size(); ++r) {
-    const auto& row = raw.rows[r];
-    const int line = raw.lines[r];
+  for (bool first = true; reader.next(); first = false) {
+    const auto row = reader.cells();
+    const int line = reader.line();
+    if (first && chosen.empty()) chosen = row[0];  // the first row's track
     if (row.size() != header.size()) {
       throw InputError(path + ":" + std::to_string(line) + ": expected " +
                        std::to_string(header.size()) + " fields as in the header, got " +
@@ -281,9 +316,9 @@ TrackSet read_sleap_csv(const std::string& path, const RawCsv& raw,
     double f = 0.0;
     if (!parse_double(row[1], f) || f != std::floor(f) || std::abs(f) > 1e15) {
       throw InputError(path + ":" + std::to_string(line) + ": frame_idx: not a frame number '" +
-                       row[1] + "'");
+                       std::string(row[1]) + "'");
     }
-    auto& values = builder.frame(static_cast<long>(f), line);
+    const auto values = builder.frame(static_cast<long>(f), line);
     for (std::size_t p = 0; p < names.size(); ++p) {
       for (int k = 0; k < 3; ++k) {
         const std::size_t c = 3 + 3 * p + static_cast<std::size_t>(k);
@@ -343,7 +378,7 @@ TrackSet read_long_csv(const std::string& path, const TrackReadOptions& options)
       throw InputError(path + ":" + std::to_string(line) + ": point '" + row[cp] + "' in frame " +
                        std::to_string(frame) + " appears twice");
     }
-    auto& v = builder.frame(frame, line)[point];
+    auto& v = builder.frame(frame, line)[point];  // used before the next frame()
     v[0] = cell_value(path, line, names.x, row[cx]);
     v[1] = cell_value(path, line, names.y, row[cy]);
     v[2] = cl ? cell_value(path, line, names.likelihood, row[*cl]) : 1.0;
@@ -583,29 +618,33 @@ bool looks_like_curvature_matrix(const std::string& path) {
 }
 
 Eigen::MatrixXd read_curvature_matrix(const std::string& path) {
-  const RawCsv raw = read_raw_csv(path);
-  std::size_t first = 0;
+  CsvReader reader(path, false);
+  if (!reader.next()) throw InputError(path + ":1: empty file");
   double probe = 0.0;
-  if (!parse_double(raw.rows[0][0], probe)) first = 1;  // a header row
-  if (raw.rows.size() <= first) throw InputError(path + ": no curvature rows");
-  const std::size_t width = raw.rows[first].size();
+  const bool header = !parse_double(reader.cells()[0], probe);
+  if (header && !reader.next()) throw InputError(path + ": no curvature rows");
+  const std::size_t width = reader.cells().size();
   if (width < 3)
-    throw InputError(path + ":" + std::to_string(raw.lines[first]) +
+    throw InputError(path + ":" + std::to_string(reader.line()) +
                      ": a curvature row needs at least 3 arc-length samples");
-  Eigen::MatrixXd kappa(static_cast<Eigen::Index>(raw.rows.size() - first),
-                        static_cast<Eigen::Index>(width));
-  for (std::size_t r = first; r < raw.rows.size(); ++r) {
-    const int line = raw.lines[r];
-    if (raw.rows[r].size() != width) {
+  std::vector<double> values;  // row-major
+  do {
+    const int line = reader.line();
+    const auto row = reader.cells();
+    if (row.size() != width) {
       throw InputError(path + ":" + std::to_string(line) + ": expected " + std::to_string(width) +
-                       " samples, got " + std::to_string(raw.rows[r].size()));
+                       " samples, got " + std::to_string(row.size()));
     }
     for (std::size_t c = 0; c < width; ++c) {
-      kappa(static_cast<Eigen::Index>(r - first), static_cast<Eigen::Index>(c)) =
-          cell_value(path, line, "sample " + std::to_string(c + 1), raw.rows[r][c]);
+      double value = 0.0;
+      if (!cell_number(row[c], value))
+        bad_cell(path, line, "sample " + std::to_string(c + 1), row[c]);
+      values.push_back(value);
     }
-  }
-  return kappa;
+  } while (reader.next());
+  const auto rows = static_cast<Eigen::Index>(values.size() / width);
+  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      values.data(), rows, static_cast<Eigen::Index>(width));
 }
 
 void write_deeplabcut_csv(const std::string& path, const TrackSet& tracks) {
@@ -640,18 +679,19 @@ TrackSet read_tracks(const std::string& path, const TrackReadOptions& options) {
                      ": HDF5 file is neither a SLEAP analysis file (tracks, node_names) nor "
                      "a DeepLabCut file (df_with_missing)");
   }
-  const RawCsv raw = read_raw_csv(path);
-  const auto& first = raw.rows[0];
-  if (first[0] == "scorer") return read_deeplabcut_csv(path, raw, options);
+  CsvReader reader(path, false);
+  if (!reader.next()) throw InputError(path + ":1: empty file");
+  const auto first = row_text(reader);
+  if (first[0] == "scorer") return read_deeplabcut_csv(path, reader, options);
   if (first.size() >= 3 && first[0] == "track" && first[1] == "frame_idx") {
-    return read_sleap_csv(path, raw, options);
+    return read_sleap_csv(path, reader, options);
   }
   const auto has = [&](const std::string& name) {
     return std::find(first.begin(), first.end(), name) != first.end();
   };
   if (has(options.columns.frame) && has(options.columns.point)) return read_long_csv(path, options);
   throw InputError(
-      path + ":" + std::to_string(raw.lines[0]) +
+      path + ":" + std::to_string(reader.line()) +
       ": unrecognised header (expected DeepLabCut 'scorer' rows, SLEAP 'track,frame_idx,...', "
       "or a long CSV with columns '" +
       options.columns.frame + "', '" + options.columns.point + "', '" + options.columns.x + "', '" +

@@ -178,12 +178,12 @@ void finish_wave(TrialAnalysis& a, const TrialConfig& config) {
 
 // Dominant frequency (Hz) of the last marker's lateral excursion: its signed distance from the
 // line through the head and the centroid of the midline markers, interpolated over gaps.
-double tail_frequency(const std::vector<Eigen::Matrix2Xd>& points, const std::vector<int>& frame,
+double tail_frequency(const std::vector<FramePoints>& frames, const std::vector<int>& frame,
                       int frames_total, double fps) {
-  if (points.size() < 8) return std::numeric_limits<double>::quiet_NaN();
+  if (frames.size() < 8) return std::numeric_limits<double>::quiet_NaN();
   Eigen::VectorXd lateral = Eigen::VectorXd::Constant(frames_total, kNaN);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Matrix2Xd& p = points[i];
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const Eigen::Matrix2Xd& p = frames[i].points;
     const Eigen::Vector2d centre = p.rowwise().mean();
     const Eigen::Vector2d axis = p.col(0) - centre;
     if (!(axis.norm() > 0)) continue;
@@ -261,13 +261,25 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
       }
     }
   }
-  std::vector<ChordAngles> chords;
-  std::vector<int> chord_frame;
-  std::vector<FramePoints> point_frames;
-  std::vector<double> lengths;
-  Eigen::Vector2d heading_sum = Eigen::Vector2d::Zero();
+  // Each usable frame's midline, κ, centre and heading (frames in parallel), then gathered in
+  // frame order.
+  std::vector<int> candidates;
   for (int t = 0; t < a.frames_total; ++t) {
-    if (!a.usable[static_cast<std::size_t>(t)]) continue;
+    if (a.usable[static_cast<std::size_t>(t)]) candidates.push_back(t);
+  }
+  struct FrameResult {
+    bool ok = false;
+    double length = 0.0;
+    Eigen::Vector2d centre;
+    Eigen::Vector2d heading;
+    FramePoints frame;
+  };
+  std::vector<FrameResult> results(candidates.size());
+  const auto n_candidates = static_cast<int>(candidates.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int i = 0; i < n_candidates; ++i) {
+    const int t = candidates[static_cast<std::size_t>(i)];
+    FrameResult& out = results[static_cast<std::size_t>(i)];
     Eigen::Matrix2Xd points(2, n_points);
     Eigen::VectorXd s(n_points);
     int count = 0;
@@ -278,43 +290,46 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
     }
     Midline m = make_midline(points.leftCols(count));
     m.s = s.head(count);
-    if (!(m.chord_length > 0.0)) {
+    if (!(m.chord_length > 0.0)) continue;
+    out.ok = true;
+    a.curvature.row(t) = midline_curvature(m, a.s_grid, config.curvature, &out.length).transpose();
+    // Centre of mass of the polyline (uniform line density).
+    out.centre = Eigen::Vector2d::Zero();
+    for (Eigen::Index c = 0; c + 1 < m.points.cols(); ++c) {
+      out.centre += 0.5 * (m.points.col(c) + m.points.col(c + 1)) * (m.s(c + 1) - m.s(c));
+    }
+    out.heading = (m.points.col(0) - m.points.col(m.points.cols() - 1)).normalized();
+    out.frame = {m.points, m.s, chord_angles(m)};
+  }
+  std::vector<int> chord_frame;
+  std::vector<FramePoints> point_frames;
+  std::vector<double> lengths;
+  Eigen::Vector2d heading_sum = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const int t = candidates[i];
+    FrameResult& r = results[i];
+    if (!r.ok) {
       a.usable[static_cast<std::size_t>(t)] = false;
       --a.frames_used;
       continue;
     }
-    double length = 0.0;
-    a.curvature.row(t) = midline_curvature(m, a.s_grid, config.curvature, &length).transpose();
-    lengths.push_back(length);
-    // Centre of mass of the polyline (uniform line density).
-    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-    for (Eigen::Index c = 0; c + 1 < m.points.cols(); ++c) {
-      centre += 0.5 * (m.points.col(c) + m.points.col(c + 1)) * (m.s(c + 1) - m.s(c));
-    }
-    a.centre_of_mass.col(t) = centre;
-    heading_sum += (m.points.col(0) - m.points.col(m.points.cols() - 1)).normalized();
-    chords.push_back(chord_angles(m));
+    lengths.push_back(r.length);
+    a.centre_of_mass.col(t) = r.centre;
+    heading_sum += r.heading;
     chord_frame.push_back(t);
-    point_frames.push_back({m.points, m.s, chords.back()});
+    point_frames.push_back(std::move(r.frame));
   }
   require_usable_frames(a);
-  {
-    std::vector<Eigen::Matrix2Xd> midlines;
-    for (const auto& f : point_frames) midlines.push_back(f.points);
-    a.tail_frequency_hz = tail_frequency(midlines, chord_frame, a.frames_total, config.fps);
-  }
+  a.tail_frequency_hz = tail_frequency(point_frames, chord_frame, a.frames_total, config.fps);
   // ξ and w per frame from the marker positions (maximum likelihood for position noise), each
   // fit started from the chord-angle least squares.
   if (progress.start) {
     progress.start(xi_search_frame_fits(point_frames.size(), config.wave) + point_frames.size());
   }
   a.xi = fit_xi_to_points(point_frames, config.wave, progress.advance);
-  const auto fitted = static_cast<int>(point_frames.size());
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < fitted; ++i) {
-    a.shape.col(chord_frame[static_cast<std::size_t>(i)]) =
-        fit_frame_shape(point_frames, static_cast<std::size_t>(i), a.xi);
-    if (progress.advance) progress.advance(1);
+  const Eigen::Matrix2Xd shapes = fit_frame_shapes(point_frames, a.xi, progress.advance);
+  for (std::size_t i = 0; i < chord_frame.size(); ++i) {
+    a.shape.col(chord_frame[i]) = shapes.col(static_cast<Eigen::Index>(i));
   }
   Eigen::MatrixXd usable_kappa(a.frames_used, config.samples);
   for (int t = 0, row = 0; t < a.frames_total; ++t) {

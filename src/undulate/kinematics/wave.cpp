@@ -1,6 +1,7 @@
 #include "undulate/kinematics/wave.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -29,10 +30,16 @@ double chord_residual(const ChordAngles& chords, double xi, Eigen::Vector2d* sha
   Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
   Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
   double total = 0.0;
+  // Chords of a midline share their ends: Φ at one chord's end is Φ at the next one's start.
+  double end_s = 0.0;
+  Eigen::Vector2d end_integral = Eigen::Vector2d::Zero();
   for (Eigen::Index c = 0; c < chords.angle.size(); ++c) {
     const double a = chords.s_start(c), b = chords.s_end(c);
-    const Eigen::Vector2d mean_basis =
-        (double_integral(b, omega) - double_integral(a, omega)) / std::max(b - a, 1e-12);
+    const Eigen::Vector2d start_integral =
+        c > 0 && a == end_s ? end_integral : double_integral(a, omega);
+    end_s = b;
+    end_integral = double_integral(b, omega);
+    const Eigen::Vector2d mean_basis = (end_integral - start_integral) / std::max(b - a, 1e-12);
     const Eigen::Vector3d row(1.0, mean_basis.x(), mean_basis.y());
     normal.noalias() += row * row.transpose();
     rhs += row * chords.angle(c);
@@ -43,15 +50,21 @@ double chord_residual(const ChordAngles& chords, double xi, Eigen::Vector2d* sha
   return std::max(total - solution.dot(rhs), 0.0);
 }
 
-template <class Cost>
-double minimise_xi(const Cost& coarse, const Cost& fine, const WaveFitOptions& options) {
+// `coarse` maps the grid's ξ values to their costs (all at once, so that they may be computed
+// together); `fine` is one cost.
+template <class Grid, class Cost>
+double minimise_xi(const Grid& coarse, const Cost& fine, const WaveFitOptions& options) {
+  std::vector<double> grid;
+  for (double xi = options.xi_min; xi <= options.xi_max + 1e-12; xi += options.xi_step) {
+    grid.push_back(xi);
+  }
+  const std::vector<double> costs = coarse(grid);
   double best = options.xi_min;
   double best_cost = std::numeric_limits<double>::infinity();
-  for (double xi = options.xi_min; xi <= options.xi_max + 1e-12; xi += options.xi_step) {
-    const double c = coarse(xi);
-    if (c < best_cost) {
-      best_cost = c;
-      best = xi;
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    if (costs[k] < best_cost) {
+      best_cost = costs[k];
+      best = grid[k];
     }
   }
   // Golden section on [best − step, best + step].
@@ -114,36 +127,80 @@ Eigen::Vector2d fit_shape_to_chords(const ChordAngles& chords, double xi, double
 
 namespace {
 
-// Body points c(s_i) and ∂c/∂w_j for unit length and heading, by the midpoint rule with
-// `substeps` steps per marker interval.
-void body_points(const Eigen::VectorXd& s, double xi, const Eigen::Vector2d& w, Eigen::Matrix2Xd& c,
-                 Eigen::Matrix2Xd& dc1, Eigen::Matrix2Xd& dc2) {
-  constexpr int kSubsteps = 3;
+constexpr int kSubsteps = 3;
+
+// What body_points needs that depends on the marker positions and ξ only: each marker
+// interval's substep length and B₁, B₂ at its substep midpoints (once per fit, not per step).
+struct SubstepBasis {
+  Eigen::VectorXd h;
+  Eigen::VectorXd b1;
+  Eigen::VectorXd b2;
+};
+
+SubstepBasis substep_basis(const Eigen::VectorXd& s, double xi) {
   const double omega = kTwoPi * xi;
   const auto n = s.size();
+  SubstepBasis basis{Eigen::VectorXd(n), Eigen::VectorXd(kSubsteps * n),
+                     Eigen::VectorXd(kSubsteps * n)};
+  double previous = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double h = (s(i) - previous) / kSubsteps;
+    basis.h(i) = h;
+    for (int k = 0; k < kSubsteps; ++k) {
+      const double u = previous + (k + 0.5) * h;
+      basis.b1(kSubsteps * i + k) = (1.0 - std::cos(omega * u)) / omega;
+      basis.b2(kSubsteps * i + k) = std::sin(omega * u) / omega;
+    }
+    previous = s(i);
+  }
+  return basis;
+}
+
+// Body points c(s_i) and ∂c/∂w_j for unit length and heading, by the midpoint rule with
+// kSubsteps steps per marker interval.
+void body_points(const SubstepBasis& basis, const Eigen::Vector2d& w, Eigen::Matrix2Xd& c,
+                 Eigen::Matrix2Xd& dc1, Eigen::Matrix2Xd& dc2) {
+  const auto n = basis.h.size();
   c.resize(2, n);
   dc1.resize(2, n);
   dc2.resize(2, n);
   Eigen::Vector2d p = Eigen::Vector2d::Zero(), d1 = Eigen::Vector2d::Zero(),
                   d2 = Eigen::Vector2d::Zero();
-  double previous = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double h = (s(i) - previous) / kSubsteps;
+    const double h = basis.h(i);
     for (int k = 0; k < kSubsteps; ++k) {
-      const double u = previous + (k + 0.5) * h;
-      const double b1 = (1.0 - std::cos(omega * u)) / omega;
-      const double b2 = std::sin(omega * u) / omega;
+      const double b1 = basis.b1(kSubsteps * i + k);
+      const double b2 = basis.b2(kSubsteps * i + k);
       const double phi = w.x() * b1 + w.y() * b2;
       const double cp = std::cos(phi), sp = std::sin(phi);
       p -= h * Eigen::Vector2d(cp, sp);
       d1 -= h * b1 * Eigen::Vector2d(-sp, cp);
       d2 -= h * b2 * Eigen::Vector2d(-sp, cp);
     }
-    previous = s(i);
     c.col(i) = p;
     dc1.col(i) = d1;
     dc2.col(i) = d2;
   }
+}
+
+// The componentwise median of chord fits `fits` over frames t − 3 … t + 3 (those that exist).
+Eigen::Vector2d window_median(const std::vector<Eigen::Vector2d>& fits, std::size_t from,
+                              std::size_t t) {
+  constexpr std::size_t kHalfWindow = 3;
+  const std::size_t first = t >= kHalfWindow ? t - kHalfWindow : 0;
+  const std::size_t last = std::min(from + fits.size(), t + kHalfWindow + 1);
+  std::array<double, 2 * kHalfWindow + 1> w1{}, w2{};
+  std::size_t count = 0;
+  for (std::size_t k = first; k < last; ++k, ++count) {
+    w1[count] = fits[k - from].x();
+    w2[count] = fits[k - from].y();
+  }
+  auto median = [count](auto& v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(count / 2),
+                     v.begin() + static_cast<long>(count));
+    return v[count / 2];
+  };
+  return {median(w1), median(w2)};
 }
 
 }  // namespace
@@ -158,9 +215,10 @@ Eigen::Vector2d fit_shape_to_points(const Eigen::Matrix2Xd& points, const Eigen:
   Eigen::Matrix<double, 6, 1> x;
   x << points.col(0), std::atan2(axis.y(), axis.x()), length, start;
   Eigen::Matrix2Xd c, dc1, dc2;
+  const SubstepBasis basis = substep_basis(s, xi);
   auto evaluate = [&](const Eigen::Matrix<double, 6, 1>& q, Eigen::VectorXd& r,
                       Eigen::Matrix<double, Eigen::Dynamic, 6>* jacobian) {
-    body_points(s, xi, q.tail<2>(), c, dc1, dc2);
+    body_points(basis, q.tail<2>(), c, dc1, dc2);
     const double ct = std::cos(q(2)), st = std::sin(q(2));
     Eigen::Matrix2d rot;
     rot << ct, -st, st, ct;
@@ -223,23 +281,35 @@ Eigen::Vector2d robust_start(const std::vector<FramePoints>& frames, std::size_t
   constexpr std::size_t kHalfWindow = 3;
   const std::size_t from = t >= kHalfWindow ? t - kHalfWindow : 0;
   const std::size_t to = std::min(frames.size(), t + kHalfWindow + 1);
-  std::vector<double> w1, w2;
-  for (std::size_t k = from; k < to; ++k) {
-    const Eigen::Vector2d w = fit_shape_to_chords(frames[k].chords, xi);
-    w1.push_back(w.x());
-    w2.push_back(w.y());
-  }
-  auto median = [](std::vector<double>& v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  return {median(w1), median(w2)};
+  std::vector<Eigen::Vector2d> fits;
+  for (std::size_t k = from; k < to; ++k) fits.push_back(fit_shape_to_chords(frames[k].chords, xi));
+  return window_median(fits, from, t);
 }
 
 Eigen::Vector2d fit_frame_shape(const std::vector<FramePoints>& frames, std::size_t t, double xi,
                                 double* residual) {
   return fit_shape_to_points(frames[t].points, frames[t].s, xi, robust_start(frames, t, xi),
                              residual);
+}
+
+Eigen::Matrix2Xd fit_frame_shapes(const std::vector<FramePoints>& frames, double xi,
+                                  const std::function<void(std::size_t)>& on_frame) {
+  const auto count = static_cast<int>(frames.size());
+  std::vector<Eigen::Vector2d> chord_fits(frames.size());
+#pragma omp parallel for schedule(dynamic, 256)
+  for (int i = 0; i < count; ++i) {
+    chord_fits[static_cast<std::size_t>(i)] =
+        fit_shape_to_chords(frames[static_cast<std::size_t>(i)].chords, xi);
+  }
+  Eigen::Matrix2Xd shapes(2, count);
+#pragma omp parallel for schedule(dynamic, 32)
+  for (int i = 0; i < count; ++i) {
+    const auto t = static_cast<std::size_t>(i);
+    shapes.col(i) =
+        fit_shape_to_points(frames[t].points, frames[t].s, xi, window_median(chord_fits, 0, t));
+    if (on_frame) on_frame(1);
+  }
+  return shapes;
 }
 
 std::size_t xi_search_frame_fits(std::size_t frames, const WaveFitOptions& options) {
@@ -259,37 +329,48 @@ std::size_t xi_search_frame_fits(std::size_t frames, const WaveFitOptions& optio
 double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOptions& options,
                         const std::function<void(std::size_t)>& on_frames) {
   UNDULATE_ASSERT(!frames.empty(), "no frames to fit");
-  auto cost_over = [&frames, &on_frames](std::size_t frame_budget) {
+  // The costs of the ξ values in `xis`, each the residual summed over every `stride`-th frame:
+  // all (ξ, frame) fits in one parallel loop, each sum in frame order (the same result for any
+  // thread count).
+  const auto costs = [&frames, &on_frames](std::size_t frame_budget,
+                                           const std::vector<double>& xis) {
     const std::size_t stride =
         std::max<std::size_t>(1, frames.size() / std::max<std::size_t>(frame_budget, 1));
-    return std::function<double(double)>([&frames, &on_frames, stride](double xi) {
-      const auto count = static_cast<int>((frames.size() + stride - 1) / stride);
-      std::vector<double> residuals(static_cast<std::size_t>(count));
-#pragma omp parallel for schedule(static)
-      for (int i = 0; i < count; ++i) {
-        fit_frame_shape(frames, static_cast<std::size_t>(i) * stride, xi,
-                        &residuals[static_cast<std::size_t>(i)]);
-      }
-      double total = 0.0;  // summed in order: the same result for any thread count
-      for (double r : residuals) total += r;
-      if (on_frames) on_frames(static_cast<std::size_t>(count));
-      return total;
-    });
+    const std::size_t count = (frames.size() + stride - 1) / stride;
+    std::vector<double> residuals(count * xis.size());
+    const auto fits = static_cast<int>(residuals.size());
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int job = 0; job < fits; ++job) {
+      const auto j = static_cast<std::size_t>(job);
+      fit_frame_shape(frames, (j % count) * stride, xis[j / count], &residuals[j]);
+    }
+    std::vector<double> totals(xis.size(), 0.0);
+    for (std::size_t x = 0; x < xis.size(); ++x) {
+      for (std::size_t i = 0; i < count; ++i) totals[x] += residuals[x * count + i];
+      if (on_frames) on_frames(count);
+    }
+    return totals;
   };
   const auto coarse_count = static_cast<std::size_t>(options.coarse_frames);
-  return minimise_xi(cost_over(coarse_count), cost_over(3 * coarse_count), options);
+  return minimise_xi([&](const std::vector<double>& xis) { return costs(coarse_count, xis); },
+                     [&](double xi) { return costs(3 * coarse_count, {xi})[0]; }, options);
 }
 
 double fit_xi_to_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& s,
                            const WaveFitOptions& options) {
   const double total = kappa.squaredNorm();
-  std::function<double(double)> cost = [&](double xi) {
+  const auto cost = [&](double xi) {
     const Eigen::Matrix2Xd b = basis(s, xi);
     const Eigen::Matrix2d gram = b * b.transpose();
     const Eigen::MatrixXd projections = b * kappa.transpose();  // 2 × frames
     return total - (projections.array() * (gram.inverse() * projections).array()).sum();
   };
-  return minimise_xi(cost, cost, options);
+  const auto grid = [&](const std::vector<double>& xis) {
+    std::vector<double> costs;
+    for (double xi : xis) costs.push_back(cost(xi));
+    return costs;
+  };
+  return minimise_xi(grid, cost, options);
 }
 
 Eigen::Matrix2Xd project_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& s,
