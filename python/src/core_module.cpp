@@ -432,6 +432,14 @@ PYBIND11_MODULE(_core, m) {
     return out;
   });
   m.def(
+      "preset_model",
+      [](const std::string& name, const std::vector<std::string>& overrides) {
+        nlohmann::json resolved;
+        mechanics::Model model = mechanics_io::preset_model(name, overrides, &resolved);
+        return loaded(std::move(model), resolved);
+      },
+      py::arg("name"), py::arg("overrides") = std::vector<std::string>{});
+  m.def(
       "load_model",
       [](const std::string& name_or_path, const std::vector<std::string>& overrides) {
         nlohmann::json resolved;

@@ -85,11 +85,10 @@ class Model:
     @classmethod
     def preset(cls, name: str, /, *, set: Mapping[str, Any] | Iterable[str] | None = None,
                **sections: Any) -> "Model":
-        """A built-in model (see `presets()`)."""
-        if name not in {p.name for p in presets()}:
-            raise ValueError(f"{name}: no such preset (presets: "
-                             f"{', '.join(p.name for p in presets())})")
-        return cls.load(name, set=set, **sections)
+        """A built-in model (see `presets()`), never a file of that name."""
+        overrides = _toml.overrides(set, sections)
+        core, parameters = _core.preset_model(name, overrides)
+        return cls(core, parameters, name, None, overrides)
 
     @classmethod
     def from_toml(cls, text: str, /, *, set: Mapping[str, Any] | Iterable[str] | None = None,

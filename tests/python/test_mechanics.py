@@ -106,3 +106,15 @@ def test_sweep_of_a_model_built_from_text_and_a_gait_field():
     model = undulate.Model.from_toml(preset.toml, substrate={"drag_ratio": 3})
     result = undulate.sweep(model, "circle:r=0.5", {"r": [0.25, 0.5]}, steps=100)
     assert result["exact_x"][1] > result["exact_x"][0] > 0
+
+
+def test_preset_is_the_builtin_model_even_beside_a_file_of_that_name(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "purcell-viscous").write_text('name = "impostor"\n')
+    model = undulate.Model.preset("purcell-viscous")
+    assert model.name == "purcell-viscous"
+    assert np.array_equal(model.connection([0.3, -0.2]),
+                          undulate.Model.from_toml(undulate.presets()[0].toml)
+                          .connection([0.3, -0.2]))
+    with pytest.raises(ValueError, match="no-such: no such preset"):
+        undulate.Model.preset("no-such")

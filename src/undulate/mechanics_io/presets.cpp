@@ -1,6 +1,12 @@
 #include "undulate/mechanics_io/presets.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
+#include "undulate/core/error.hpp"
+#include "undulate/io/config.hpp"
 #include "undulate/io/results.hpp"
+#include "undulate/mechanics_io/model_file.hpp"
 
 namespace undulate::mechanics_io {
 namespace {
@@ -101,6 +107,38 @@ std::string robot(const std::string& name, const std::string& summary, double ga
          "[field]\nr1 = [-1.5708, 1.5708]\nr2 = [-1.5708, 1.5708]\npoints = 51\n";
 }
 
+// The lizard presets by their legs.
+struct LizardPreset {
+  const char* name;
+  const char* summary;
+  presets::Girdles girdles;
+  double length;
+};
+constexpr LizardPreset kLizards[] = {
+    {"lizard-kadwa", "Short-limbed, elongate lizard with four legs.", presets::Girdles::both, 0.17},
+    {"lizard-fore-only", "Hypothetical lizard with fore legs only (paper Fig. 4c, middle).",
+     presets::Girdles::fore, 0.17},
+    {"lizard-hind-only", "Hypothetical lizard with hind legs only (paper Fig. 4c, right).",
+     presets::Girdles::hind, 0.17},
+    {"lizard-short", "Lizard with short legs (paper Fig. 5c.1).", presets::Girdles::both, 0.05},
+    {"lizard-long", "Lizard with long legs (paper Fig. 5c.3).", presets::Girdles::both, 0.30},
+};
+
+const char* girdles_key(presets::Girdles girdles) {
+  return girdles == presets::Girdles::both   ? "both"
+         : girdles == presets::Girdles::fore ? "fore"
+                                             : "hind";
+}
+
+std::string lizard(const LizardPreset& p) {
+  return lizard(p.name, p.summary, girdles_key(p.girdles), p.length);
+}
+
+mechanics::Model read_text(const std::string& toml, const std::string& name) {
+  io::ConfigDocument document = io::ConfigDocument::parse(toml, "preset " + name);
+  return read_model(document);
+}
+
 }  // namespace
 
 const std::vector<Preset>& model_presets() {
@@ -118,17 +156,12 @@ const std::vector<Preset>& model_presets() {
                  "law = \"granular\"\nc_s = 0.51\nc_f = 0.28\ngamma0 = 4.06\n")},
       {"lizard-kadwa",
        "short-limbed lizard: serpenoid-granular body, xi 0.65, four legs l 0.17, gamma 0.17",
-       lizard("lizard-kadwa", "Short-limbed, elongate lizard with four legs.", "both", 0.17)},
-      {"lizard-fore-only", "lizard-kadwa with the fore legs only",
-       lizard("lizard-fore-only",
-              "Hypothetical lizard with fore legs only (paper Fig. 4c, middle).", "fore", 0.17)},
-      {"lizard-hind-only", "lizard-kadwa with the hind legs only",
-       lizard("lizard-hind-only", "Hypothetical lizard with hind legs only (paper Fig. 4c, right).",
-              "hind", 0.17)},
+       lizard(kLizards[0])},
+      {"lizard-fore-only", "lizard-kadwa with the fore legs only", lizard(kLizards[1])},
+      {"lizard-hind-only", "lizard-kadwa with the hind legs only", lizard(kLizards[2])},
       {"lizard-short", "lizard-kadwa with short legs, l 0.05 (paper Fig. 5c.1)",
-       lizard("lizard-short", "Lizard with short legs (paper Fig. 5c.1).", "both", 0.05)},
-      {"lizard-long", "lizard-kadwa with long legs, l 0.30 (paper Fig. 5c.3)",
-       lizard("lizard-long", "Lizard with long legs (paper Fig. 5c.3).", "both", 0.30)},
+       lizard(kLizards[3])},
+      {"lizard-long", "lizard-kadwa with long legs, l 0.30 (paper Fig. 5c.3)", lizard(kLizards[4])},
       {"robot-belly",
        "three-link robot, four legs (half-plane contact), granular belly plates, "
        "gamma 0.5",
@@ -141,4 +174,48 @@ const std::vector<Preset>& model_presets() {
   return presets;
 }
 
+mechanics::Model preset_model(std::string_view name, const std::vector<std::string>& overrides,
+                              nlohmann::json* resolved) {
+  for (const auto& preset : model_presets()) {
+    if (preset.name != name) continue;
+    io::ConfigDocument document = io::ConfigDocument::parse(preset.toml, "preset " + preset.name);
+    for (const auto& assignment : overrides) document.set(assignment);
+    mechanics::Model model = read_model(document);
+    if (resolved != nullptr) *resolved = document.resolved();
+    return model;
+  }
+  std::string names;
+  for (const auto& preset : model_presets()) names += (names.empty() ? "" : ", ") + preset.name;
+  throw InputError(std::string(name) + ": no such preset (presets: " + names + ")");
+}
+
+namespace presets {
+
+mechanics::Model purcell() {
+  return preset_model("purcell-viscous");
+}
+
+mechanics::Model serpenoid(SerpenoidLaw law) {
+  return preset_model(law == SerpenoidLaw::viscous   ? "serpenoid-viscous"
+                      : law == SerpenoidLaw::coulomb ? "serpenoid-coulomb"
+                                                     : "serpenoid-granular");
+}
+
+mechanics::Model lizard(Girdles girdles, double limb_length) {
+  if (!(std::isfinite(limb_length) && limb_length > 0.0)) {
+    throw std::invalid_argument("lizard: limb length " + io::format_double(limb_length) +
+                                " BL: must be > 0");
+  }
+  for (const auto& p : kLizards) {
+    if (p.girdles == girdles && p.length == limb_length) return preset_model(p.name);
+  }
+  const LizardPreset custom{"lizard", "Lizard with legs of a chosen length.", girdles, limb_length};
+  return read_text(undulate::mechanics_io::lizard(custom), custom.name);
+}
+
+mechanics::Model robot(bool belly_plates) {
+  return preset_model(belly_plates ? "robot-belly" : "robot-nobelly");
+}
+
+}  // namespace presets
 }  // namespace undulate::mechanics_io
