@@ -84,3 +84,22 @@ def test_synthetic_wave_from_arrays():
     assert analysis.sigma > 0.8
     assert analysis.frequency_hz == pytest.approx(1.0, rel=0.05)
     assert analysis.to_pandas().shape[0] == frames
+
+
+def test_plot_draws_the_cli_figures_from_python_results(cli, lamprey, tmp_path):
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import undulate.plot
+
+    tracks, config = lamprey
+    out = tmp_path / "cli"
+    subprocess.run([cli, "-q", "analyze", str(tracks), "--config", str(config), "--out", str(out),
+                    "--figures"], check=True, stdout=subprocess.DEVNULL)
+    own = tmp_path / "python"
+    own.mkdir()
+    written = undulate.plot.analysis_figures(undulate.analyze(tracks, config=config), str(own))
+    assert [p.split("/")[-1] for p in written] == ["curvature.png", "shape.png"]
+    for name in ("curvature.png", "shape.png"):  # the same drawing code, the same bytes
+        assert (own / name).read_bytes() == (out / name).read_bytes()
