@@ -117,3 +117,15 @@ def test_sweep_of_model_keys_takes_a_fitted_gait_and_gait_fields_need_a_spec():
     assert keys["exact_x"][0] == pytest.approx(spec["exact_x"][0], rel=1e-9)
     with pytest.raises(ValueError, match="gait field can only be varied on a gait SPEC"):
         undulate.sweep("purcell-viscous", fitted, {"r": [0.5]})
+
+
+def test_preset_is_the_builtin_model_even_beside_a_file_of_that_name(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "purcell-viscous").write_text('name = "impostor"\n')
+    model = undulate.Model.preset("purcell-viscous")
+    assert model.name == "purcell-viscous"
+    assert np.array_equal(model.connection([0.3, -0.2]),
+                          undulate.Model.from_toml(undulate.presets()[0].toml)
+                          .connection([0.3, -0.2]))
+    with pytest.raises(ValueError, match="no-such: no such preset"):
+        undulate.Model.preset("no-such")
