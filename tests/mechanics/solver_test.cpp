@@ -50,8 +50,8 @@ TEST(Solver, ForceBalanceJacobianMatchesFiniteDifferences) {
   }
 }
 
-TEST(Solver, SplitSegmentJacobianMatchesFiniteDifferences) {
-  // The split point moves with ξ: the Jacobian must include it (docs/mechanics.md "Quadrature").
+TEST(Solver, ExactSegmentJacobianMatchesFiniteDifferences) {
+  // The segment integrals' derivatives chained to ξ (docs/mechanics.md "Quadrature of the trunk").
   for (const char* name : {"serpenoid-coulomb", "serpenoid-granular"}) {
     const Model model = preset(name);
     BodyState body;

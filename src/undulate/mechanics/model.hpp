@@ -31,7 +31,7 @@ struct Model {
   ForceLaw law;
   /// How the trunk's contact force is integrated under a nonlinear law: exactly along each
   /// straight segment (converged maps of A and H), or at the segments' Gauss points (cheaper;
-  /// displacements agree to < 0.1 %).
+  /// gait displacements agree to about 0.15 %).
   /// `automatic`: split segments for fields, points for gaits and sweeps (docs/mechanics.md
   /// "Quadrature of the trunk"). Linear laws always use the Gauss points (exact for them).
   enum class TrunkQuadrature { automatic, split_segments, points };
