@@ -1,10 +1,15 @@
 include(GoogleTest)
 
-function(undulate_test name)
+function(undulate_test_executable name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE undulate::cli GTest::gtest_main undulate_options)
   target_compile_definitions(${name} PRIVATE UNDULATE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data/real"
                                              UNDULATE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endfunction()
+
+# One CTest test per GoogleTest test.
+function(undulate_test name)
+  undulate_test_executable(${name} ${ARGN})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -22,7 +27,11 @@ undulate_test(mechanics_test mechanics/body_test.cpp mechanics/force_law_test.cp
               mechanics/displacement_test.cpp mechanics/rft_test.cpp mechanics/contact_test.cpp
               mechanics/hodge_test.cpp mechanics/optimal_frame_test.cpp
               mechanics/entry_points_test.cpp)
-undulate_test(optimize_test mechanics/optimize_test.cpp)
+# The optimiser's tests share one 101 x 101 field (GranularSerpenoid::SetUpTestSuite), so they run
+# as one process: one field computed instead of one per test (minutes under the sanitizers).
+undulate_test_executable(optimize_test mechanics/optimize_test.cpp)
+add_test(NAME optimize_test COMMAND optimize_test)
+set_tests_properties(optimize_test PROPERTIES TIMEOUT 1500)
 undulate_test(mechanics_io_test mechanics_io/model_file_test.cpp mechanics_io/sweep_test.cpp
               mechanics_io/claims_test.cpp)
 
