@@ -76,6 +76,36 @@ TEST(Connection, ColumnsAreExactForLinearLawsAndTheLinearityErrorIsReportedOther
   EXPECT_LT(error, 1.0);
 }
 
+// The height function reuses ∂F/∂ξ from the connection's own solves when its arguments are that
+// solve's shape and connection, and evaluates it otherwise: the two agree. So do the linearity
+// diagnostic's solves from A(r)u and from a nearby shape's solutions.
+TEST(Connection, ReusedSolverJacobiansAndWarmStartsChangeNothing) {
+  const Model model = preset("serpenoid-granular");
+  const Eigen::Vector2d r(2.0, 3.0), nearby(2.1, 3.05);
+  MechanicsWorkspace ws;
+  const Eigen::Matrix3Xd a = local_connection(model, r, ws);
+  ASSERT_EQ(ws.column_stiffness.stiffness.size(), 2u);
+  const HeightFunction reused = height_function(model, r, a, {}, ws);
+  MechanicsWorkspace fresh;
+  const HeightFunction evaluated = height_function(model, r, a, {}, fresh);
+  EXPECT_LT((reused.total - evaluated.total).norm(), 1e-9 * evaluated.total.norm());
+  // A connection that is not the last solve's is not paired with its Jacobians.
+  const Eigen::Matrix3Xd other = local_connection(model, nearby, ws);
+  EXPECT_LT((height_function(model, r, a, {}, ws).total - evaluated.total).norm(),
+            1e-9 * evaluated.total.norm());
+  EXPECT_GT((height_function(model, nearby, other, {}, ws).total - evaluated.total).norm(),
+            1e-3 * evaluated.total.norm());
+
+  const Eigen::Matrix3Xd a_nearby = local_connection(model, nearby, ws);
+  Eigen::Matrix3Xd directions;
+  linearity_error(model, nearby, a_nearby, {}, ws, &directions);
+  ASSERT_EQ(directions.cols(), 2);
+  const double cold = linearity_error(model, r, a, {}, ws);
+  const double warm = linearity_error(model, r, a, {}, ws, &directions);
+  EXPECT_GT(cold, 1e-3);
+  EXPECT_NEAR(warm, cold, 1e-7);
+}
+
 TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
   // dA from the connection at r ± h with a different, larger step and a 4-point stencil: solved
   // differences (anisotropic Coulomb) and implicit differentiation (granular, the lizard).

@@ -1,5 +1,7 @@
 #include "undulate/mechanics/connection.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -23,10 +25,12 @@ std::string format_vector(const Eigen::VectorXd& v) {
 }
 
 Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
-                     MechanicsWorkspace& workspace, const Twist* initial_guess) {
+                     MechanicsWorkspace& workspace, const Twist* initial_guess,
+                     Eigen::Matrix3d* stiffness = nullptr, const SolverOptions* options = nullptr) {
   SolverSummary summary;
   const Twist xi =
-      solve_body_velocity(workspace.contacts, r_dot, model.solver, summary, initial_guess);
+      solve_body_velocity(workspace.contacts, r_dot, options != nullptr ? *options : model.solver,
+                          summary, initial_guess);
   workspace.stats.add(summary);
   if (!summary.converged) {
     std::ostringstream message;
@@ -36,17 +40,19 @@ Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::
             << summary.residual << ")";
     throw ComputationError(message.str());
   }
+  if (stiffness != nullptr) *stiffness = summary.jacobian;
   return xi;
 }
 
 // Column j of A at the shape already evaluated into workspace.state. An odd model needs only the
-// forward solve: ξ(r, −e_j) = −ξ(r, e_j).
+// forward solve, ξ(r, −e_j) = −ξ(r, e_j), whose ∂F/∂ξ goes to `stiffness` if given.
 Eigen::Vector3d connection_column(const Model& model, const Eigen::VectorXd& r, int j,
-                                  MechanicsWorkspace& workspace, const Eigen::Vector3d* hint) {
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(r.size());
-  e(j) = 1.0;
+                                  MechanicsWorkspace& workspace, const Eigen::Vector3d* hint,
+                                  Eigen::Matrix3d* stiffness = nullptr) {
+  const Eigen::VectorXd e = Eigen::VectorXd::Unit(r.size(), j);
   const Twist guess = hint != nullptr ? Twist::from_vector(*hint) : Twist{};
-  const Twist forward = solve_at_state(model, r, e, workspace, hint != nullptr ? &guess : nullptr);
+  const Twist forward =
+      solve_at_state(model, r, e, workspace, hint != nullptr ? &guess : nullptr, stiffness);
   if (model.is_odd()) return forward.vector();
   const Twist backward_guess = -forward;
   const Twist backward = solve_at_state(model, r, -e, workspace, &backward_guess);
@@ -55,6 +61,7 @@ Eigen::Vector3d connection_column(const Model& model, const Eigen::VectorXd& r, 
 
 Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& r,
                                      MechanicsWorkspace& workspace, const Eigen::Matrix3Xd* hint) {
+  workspace.column_stiffness.stiffness.clear();
   if (model.is_linear()) {
     SolverSummary summary;
     summary.converged = true;
@@ -63,36 +70,62 @@ Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& 
     return linear_connection(workspace.contacts);
   }
   Eigen::Matrix3Xd a(3, r.size());
+  auto& cached = workspace.column_stiffness;
+  cached.stiffness.resize(model.is_odd() ? static_cast<std::size_t>(r.size()) : 0);
   for (int j = 0; j < r.size(); ++j) {
     const Eigen::Vector3d column_hint =
         hint != nullptr ? Eigen::Vector3d(hint->col(j)) : Eigen::Vector3d();
-    a.col(j) = connection_column(model, r, j, workspace, hint != nullptr ? &column_hint : nullptr);
+    a.col(j) = connection_column(
+        model, r, j, workspace, hint != nullptr ? &column_hint : nullptr,
+        model.is_odd() ? &cached.stiffness[static_cast<std::size_t>(j)] : nullptr);
   }
+  cached.shape = r;
+  cached.connection = a;
   return a;
 }
 
+// ∂F/∂ξ of the force balance for ṙ = e_j at ξ = A_j(r), j = 0, 1: from the last local_connection
+// if it was this shape and connection, else evaluated (and the contact state left at r).
+std::array<Eigen::Matrix3d, 2> column_stiffness(const Model& model, const Eigen::VectorXd& r,
+                                                const Eigen::Matrix3Xd& connection,
+                                                MechanicsWorkspace& workspace) {
+  const auto& cached = workspace.column_stiffness;
+  if (cached.stiffness.size() == 2 && cached.shape.size() == r.size() && cached.shape == r &&
+      cached.connection.cols() == connection.cols() && cached.connection == connection) {
+    return {cached.stiffness[0], cached.stiffness[1]};
+  }
+  evaluate_contacts(model, r, std::nullopt, workspace);
+  std::array<Eigen::Matrix3d, 2> out;
+  ShapeMotion motion;
+  Eigen::Vector3d residual;
+  for (int j = 0; j < 2; ++j) {
+    shape_motion(workspace.contacts, Eigen::VectorXd::Unit(r.size(), j), motion);
+    force_balance(workspace.contacts, motion, Twist::from_vector(connection.col(j)),
+                  model.solver.regulariser, residual, &out[static_cast<std::size_t>(j)]);
+  }
+  return out;
+}
+
 // ∂A_j/∂r_axis of a smooth odd model by implicit differentiation of F(ξ, r) = 0 at ξ = A_j(r):
-// at r ± h, one Newton step δ± = −(∂F/∂ξ)⁻¹ F from ξ (F = 0 at r) gives the solution there to
-// O(h²), so (δ₊ − δ₋)/2h is the central difference of A_j without solving at the shifted shapes;
-// each side's own ∂F/∂ξ keeps the difference symmetric where the quadrature's pieces change.
+// dξ/dr = −(∂F/∂ξ)⁻¹ ∂F/∂r, with ∂F/∂ξ at the solution (`stiffness`) and ∂F/∂r by the central
+// difference of the residual at fixed ξ, (F(ξ, r + h) − F(ξ, r − h))/2h, exact to O(h²).
 Eigen::Vector3d implicit_column_derivative(const Model& model, const Eigen::VectorXd& r, int j,
-                                           int axis, const Eigen::Vector3d& column, double h,
+                                           int axis, const Eigen::Vector3d& column,
+                                           const Eigen::Matrix3d& stiffness, double h,
                                            MechanicsWorkspace& workspace) {
   const Eigen::VectorXd e = Eigen::VectorXd::Unit(r.size(), j);
   const Twist xi = Twist::from_vector(column);
   ShapeMotion motion;
-  Eigen::Vector3d residual;
-  Eigen::Matrix3d stiffness;
-  Eigen::Vector3d steps[2];
+  Eigen::Vector3d residual[2];
   for (int side = 0; side < 2; ++side) {
     Eigen::VectorXd shifted = r;
     shifted(axis) += side == 0 ? h : -h;
     evaluate_contacts(model, shifted, std::nullopt, workspace);
     shape_motion(workspace.contacts, e, motion);
-    force_balance(workspace.contacts, motion, xi, model.solver.regulariser, residual, &stiffness);
-    steps[side] = -stiffness.partialPivLu().solve(residual);
+    force_balance(workspace.contacts, motion, xi, model.solver.regulariser, residual[side],
+                  nullptr);
   }
-  return (steps[0] - steps[1]) / (2.0 * h);
+  return -stiffness.partialPivLu().solve((residual[0] - residual[1]) / (2.0 * h));
 }
 
 // ∂A_j/∂r_axis by central differences of A_j, each side solved afresh from A_j(r).
@@ -125,7 +158,10 @@ Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
                                   MechanicsWorkspace& workspace, const Eigen::Matrix3Xd* hint,
                                   std::optional<double> phase) {
   evaluate_contacts(model, r, phase, workspace);
-  return connection_at_state(model, r, workspace, hint);
+  Eigen::Matrix3Xd a = connection_at_state(model, r, workspace, hint);
+  // The height function differentiates the phase-free state only.
+  if (phase) workspace.column_stiffness.stiffness.clear();
+  return a;
 }
 
 HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
@@ -142,10 +178,14 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
   const double h = options.derivative_step;
   // ∂A_column/∂r_axis: implicit differentiation where the force balance is smooth and odd,
   // central differences of solved columns otherwise (linear laws: exact linear solves).
+  const bool implicit = !model.is_linear() && model.is_odd() && model.is_smooth();
+  const auto stiffness = implicit ? column_stiffness(model, r, connection_at_r, workspace)
+                                  : std::array<Eigen::Matrix3d, 2>{};
   auto derivative = [&](int column, int axis) -> Eigen::Vector3d {
     const Eigen::Vector3d at_r = connection_at_r.col(column);
-    if (!model.is_linear() && model.is_odd() && model.is_smooth()) {
-      return implicit_column_derivative(model, r, column, axis, at_r, h, workspace);
+    if (implicit) {
+      return implicit_column_derivative(model, r, column, axis, at_r,
+                                        stiffness[static_cast<std::size_t>(column)], h, workspace);
     }
     return solved_column_derivative(model, r, column, axis, at_r, h, workspace);
   };
@@ -160,7 +200,7 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
 
 double linearity_error(const Model& model, const Eigen::VectorXd& r,
                        const Eigen::Matrix3Xd& connection_at_r, const ConnectionOptions& options,
-                       MechanicsWorkspace& workspace) {
+                       MechanicsWorkspace& workspace, Eigen::Matrix3Xd* solutions) {
   if (model.is_linear() || options.linearity_directions <= 0) return 0.0;
   if (r.size() != 2 || connection_at_r.cols() != 2) {
     throw std::invalid_argument(model.name +
@@ -169,20 +209,30 @@ double linearity_error(const Model& model, const Eigen::VectorXd& r,
                                 std::to_string(r.size()) + " coordinates");
   }
   evaluate_contacts(model, r, std::nullopt, workspace);
+  // The diagnostic reports relative differences of ξ (≳ 1e-4 where it matters); solving the
+  // directions to a residual of 1e-8 of the weight leaves ξ's own error far below them. Its
+  // solves stay out of the solver statistics, which describe the connection's.
+  SolverOptions solver = model.solver;
+  solver.tolerance = std::max(solver.tolerance, 1e-8);
+  const SolverStats connection_stats = workspace.stats;
   double worst = 0.0;
   // An odd model's error at −u equals its error at u.
   const int n = options.linearity_directions;
   const int distinct = model.is_odd() && n % 2 == 0 ? n / 2 : n;
+  const bool warm = solutions != nullptr && solutions->cols() == distinct;
+  Eigen::Matrix3Xd solved(3, distinct);
   for (int k = 0; k < distinct; ++k) {
     // Directions between the axes, where superposition of the columns is actually tested.
     const double angle = (k + 0.5) * 2.0 * std::numbers::pi / n;
     const Eigen::VectorXd u = Eigen::Vector2d(std::cos(angle), std::sin(angle));
     const Eigen::Vector3d linear = connection_at_r * u;
-    const Twist guess = Twist::from_vector(linear);
-    const Eigen::Vector3d exact = solve_at_state(model, r, u, workspace, &guess).vector();
-    const double norm = exact.norm();
-    if (norm > 0.0) worst = std::max(worst, (exact - linear).norm() / norm);
+    const Twist guess = Twist::from_vector(warm ? Eigen::Vector3d(solutions->col(k)) : linear);
+    solved.col(k) = solve_at_state(model, r, u, workspace, &guess, nullptr, &solver).vector();
+    const double norm = solved.col(k).norm();
+    if (norm > 0.0) worst = std::max(worst, (solved.col(k) - linear).norm() / norm);
   }
+  workspace.stats = connection_stats;
+  if (solutions != nullptr) *solutions = solved;
   return worst;
 }
 

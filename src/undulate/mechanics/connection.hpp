@@ -49,9 +49,12 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
                                const ConnectionOptions& options, MechanicsWorkspace& workspace);
 
 /// max over sampled unit directions u of |ξ(r, u) − A(r)u| / |ξ(r, u)| (science.md §4); 0 for
-/// linear laws.
+/// linear laws. `solutions`, if given, receives ξ(r, u) for each direction solved (3 × those
+/// directions) and, if it already holds as many (those of a nearby shape), warm-starts the solves
+/// from them instead of from A(r)u. The directions are solved to a residual of 1e-8 of the weight
+/// (or the model's tolerance, if looser).
 double linearity_error(const Model& model, const Eigen::VectorXd& r,
                        const Eigen::Matrix3Xd& connection_at_r, const ConnectionOptions& options,
-                       MechanicsWorkspace& workspace);
+                       MechanicsWorkspace& workspace, Eigen::Matrix3Xd* solutions = nullptr);
 
 }  // namespace undulate::mechanics

@@ -56,14 +56,15 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
   std::exception_ptr stopped;
   std::atomic<bool> stopping = false;
 
-  // One row of r1 per task, each point's solves warm-started from its predecessor's A: the
-  // result does not depend on how rows are shared among threads.
+  // One row of r1 per task, each point's solves warm-started from its predecessor's (A and the
+  // linearity diagnostic's directions): the result does not depend on how rows are shared among
+  // threads.
 #pragma omp parallel
   {
     MechanicsWorkspace workspace;
 #pragma omp for schedule(dynamic, 1)
     for (int row = 0; row < grid.points2; ++row) {
-      Eigen::Matrix3Xd previous;
+      Eigen::Matrix3Xd previous, directions;
       for (int k = row * grid.points1; k < (row + 1) * grid.points1; ++k) {
         if (stopping.load(std::memory_order_relaxed)) break;
         FieldPoint& point = field.points[static_cast<std::size_t>(k)];
@@ -76,7 +77,8 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
           point.tipover = tips_over(model, workspace);
           point.collision = self_collides(workspace.body);
           point.height = height_function(model, point.shape, a, options, workspace);
-          point.linearity_error = linearity_error(model, point.shape, a, options, workspace);
+          point.linearity_error =
+              linearity_error(model, point.shape, a, options, workspace, &directions);
           previous = a;
         } catch (const ComputationError& error) {
           std::lock_guard lock(mutex);
@@ -85,6 +87,7 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
             failure = error.what();
           }
           previous.resize(3, 0);
+          directions.resize(3, 0);
         }
         if (!on_point) continue;
         try {

@@ -60,10 +60,13 @@ SegmentForce GranularLaw::segment_force(const SegmentVelocity& v, double epsilon
   SegmentForce out = SegmentForce::Zero();
   if (jacobian != nullptr) jacobian->setZero();
   const RootMoments m = root_moments(v, 1.0, epsilon, jacobian != nullptr);
-  const RootMoments mk = root_moments(v, 1.0 + gamma0 * gamma0, epsilon, jacobian != nullptr);
+  RootMoments normal = root_moments(v, 1.0 + gamma0 * gamma0, epsilon, jacobian != nullptr);
+  // f_n = −(c_f/√Q + c_S γ₀/√Q_c) z: one set of moments c_f m + c_S γ₀ m_c.
+  normal.value = c_f * m.value + c_s * gamma0 * normal.value;
+  if (jacobian != nullptr)
+    normal.derivative = c_f * m.derivative + c_s * gamma0 * normal.derivative;
   add_moments(out, jacobian, 0, c_f, v, 0, m);
-  add_moments(out, jacobian, 3, c_f, v, 2, m);
-  add_moments(out, jacobian, 3, c_s * gamma0, v, 2, mk);
+  add_moments(out, jacobian, 3, 1.0, v, 2, normal);
   return out;
 }
 

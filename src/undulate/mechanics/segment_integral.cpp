@@ -2,19 +2,17 @@
 
 #include <cmath>
 
-#include <unsupported/Eigen/AutoDiff>
+#include <Eigen/Core>
 
 namespace undulate::mechanics {
 namespace {
 
-using Dual = Eigen::AutoDiffScalar<Eigen::Vector4d>;
-
-double asinh_of(double x) {
-  return std::asinh(x);
-}
-Dual asinh_of(const Dual& x) {
-  return Dual(std::asinh(x.value()), x.derivatives() / std::sqrt(1.0 + x.value() * x.value()));
-}
+// ∫ u^k Q_c^{-1/2} du, k = 0…3 (`root`), and with derivatives ∫ u^k Q_c^{-3/2} du, k = 0…5
+// (`cube`), over [u_a, u_b].
+struct Moments {
+  double root[4] = {0, 0, 0, 0};
+  double cube[6] = {0, 0, 0, 0, 0, 0};
+};
 
 bool needs_closed_form(const SegmentVelocity& v, double c, double eps2) {
   const double middle = 0.5 * (v.ua + v.ub);
@@ -24,96 +22,123 @@ bool needs_closed_form(const SegmentVelocity& v, double c, double eps2) {
   return alpha * alpha + c * z * z + eps2 < reach * reach * (v.a1 * v.a1 + c * v.b1 * v.b1);
 }
 
-// Q_c = q₂((u − μ)² + d²): with w = u − μ, ρ = √(w² + d²) and s = √q₂,
-// ∫ dw/(sρ) = asinh(w/d)/s, ∫ w dw/(sρ) = ρ/s, ∫ w² dw/(sρ) = (wρ − d² asinh(w/d))/(2s),
-// ∫ w³ dw/(sρ) = (w² − 2d²)ρ/(3s). 4q₀q₂ − q₁² = 4[c(a₀b₁ − b₀a₁)² + ε²q₂] has no cancellation.
-template <class S>
-std::array<S, 4> closed_form(const S& a0, const S& a1, const S& b0, const S& b1, double c,
-                             double eps2, double ua, double ub) {
-  using std::sqrt;
-  const S q2 = a1 * a1 + c * b1 * b1;
-  const S mu = -(a0 * a1 + c * b0 * b1) / q2;
-  const S cross = a0 * b1 - b0 * a1;
-  const S d2 = (c * cross * cross + eps2 * q2) / (q2 * q2);
-  const S d = sqrt(d2);
-  const S s = sqrt(q2);
-  const S wa = ua - mu;
-  const S wb = ub - mu;
-  const S ra = sqrt(wa * wa + d2);
-  const S rb = sqrt(wb * wb + d2);
-  const S w0 = (asinh_of(wb / d) - asinh_of(wa / d)) / s;
-  const S w1 = (ub - ua) * (wa + wb) / ((ra + rb) * s);
-  const S w2 = (wb * rb - wa * ra - d2 * s * w0) / (2.0 * s);
-  const S w3 = ((wb * wb - 2.0 * d2) * rb - (wa * wa - 2.0 * d2) * ra) / (3.0 * s);
-  return {w0, w1 + mu * w0, w2 + 2.0 * mu * w1 + mu * mu * w0,
-          w3 + 3.0 * mu * w2 + 3.0 * mu * mu * w1 + mu * mu * mu * w0};
+// Moments in w = u − μ to moments in u: ∫ u^k g = Σ_i C(k, i) μ^{k−i} ∫ w^i g.
+template <int N>
+void shift(const double (&w)[N], double mu, double (&u)[N]) {
+  double binomial[N] = {};
+  for (int k = 0; k < N; ++k) {
+    for (int i = k; i > 0; --i) binomial[i] += binomial[i - 1];
+    binomial[0] = 1.0;
+    double sum = 0.0, power = 1.0;
+    for (int i = k; i >= 0; --i, power *= mu) sum += binomial[i] * power * w[i];
+    u[k] = sum;
+  }
+}
+
+// Q_c = q₂((u − μ)² + d²). With w = u − μ, ρ = √(w² + d²), s = √q₂ and A = [asinh(w/d)]:
+// ∫ dw/(sρ) = A/s, ∫ w/(sρ) = [ρ]/s, ∫ w²/(sρ) = [wρ − d² asinh(w/d)]/(2s),
+// ∫ w³/(sρ) = [(w² − 2d²)ρ]/(3s); and ∫ w^j/(s³ρ³) = [J_j]/s³ with J₀ = w/(d²ρ), J₁ = −1/ρ,
+// J₂ = asinh(w/d) − w/ρ, J₃ = ρ + d²/ρ, J₄ = wρ/2 − 3d² asinh(w/d)/2 + d²w/ρ,
+// J₅ = ρ³/3 − 2d²ρ − d⁴/ρ, each difference written without cancellation where it can be.
+// 4q₀q₂ − q₁² = 4[c(a₀b₁ − b₀a₁)² + ε²q₂] has no cancellation.
+void closed_form(const SegmentVelocity& v, double c, double eps2, bool derivatives, Moments& out) {
+  const double q2 = v.a1 * v.a1 + c * v.b1 * v.b1;
+  const double mu = -(v.a0 * v.a1 + c * v.b0 * v.b1) / q2;
+  const double cross = v.a0 * v.b1 - v.b0 * v.a1;
+  const double d2 = (c * cross * cross + eps2 * q2) / (q2 * q2);
+  const double s = std::sqrt(q2);
+  const double length = v.ub - v.ua;
+  const double wa = v.ua - mu, wb = v.ub - mu;
+  const double ra = std::sqrt(wa * wa + d2), rb = std::sqrt(wb * wb + d2);
+  const double rho_difference = length * (wa + wb) / (ra + rb);
+  // asinh(w/d) = ln((w + ρ)/d), with w + ρ = d²/(ρ − w) for w < 0; its difference as one
+  // log1p of a difference with no cancellation when w_a, w_b share a sign.
+  auto plus = [&](double w, double r) { return w >= 0.0 ? w + r : d2 / (r - w); };
+  const double pa = plus(wa, ra), pb = plus(wb, rb);
+  double asinh_difference = 0.0;
+  if (wa >= 0.0) {
+    asinh_difference = std::log1p((length + rho_difference) / pa);
+  } else if (wb < 0.0) {
+    asinh_difference = std::log1p(d2 * (length - rho_difference) / ((rb - wb) * (ra - wa)) / pa);
+  } else {
+    asinh_difference = std::log(pb / pa);
+  }
+  const double w_rho_difference = wb * rb - wa * ra;
+  const double root[4] = {asinh_difference / s, rho_difference / s,
+                          (w_rho_difference - d2 * asinh_difference) / (2.0 * s),
+                          ((wb * wb - 2.0 * d2) * rb - (wa * wa - 2.0 * d2) * ra) / (3.0 * s)};
+  shift(root, mu, out.root);
+  if (!derivatives) return;
+  const double rr = ra * rb;
+  // [w/ρ]: a difference of two numbers near ±1 when w_a, w_b share a sign.
+  const double w_over_rho =
+      wa * wb > 0.0 ? d2 * length * (wa + wb) / (rr * (wb * ra + wa * rb)) : wb / rb - wa / ra;
+  const double j0 =
+      wa * wb > 0.0 ? length * (wa + wb) / (rr * (wb * ra + wa * rb)) : w_over_rho / d2;
+  const double j1 = rho_difference / rr;
+  const double s3 = q2 * s;
+  const double cube[6] = {
+      j0 / s3,
+      j1 / s3,
+      (asinh_difference - w_over_rho) / s3,
+      rho_difference * (wa * wa * wb * wb + d2 * (wa * wa + wb * wb)) / (rr * (rr + d2)) / s3,
+      (0.5 * w_rho_difference - 1.5 * d2 * asinh_difference + d2 * w_over_rho) / s3,
+      (rho_difference * (rb * rb + rr + ra * ra) / 3.0 - 2.0 * d2 * rho_difference + d2 * d2 * j1) /
+          s3};
+  shift(cube, mu, out.cube);
+}
+
+// Four-point Gauss–Legendre on [u_a, u_b], the four nodes at once.
+void gauss(const SegmentVelocity& v, double c, double eps2, bool derivatives, Moments& out) {
+  const Eigen::Array4d nodes(-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                             0.8611363115940526);
+  const Eigen::Array4d weights(0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                               0.3478548451374538);
+  const double half = 0.5 * (v.ub - v.ua);
+  const Eigen::Array4d u = 0.5 * (v.ua + v.ub) + half * nodes;
+  const Eigen::Array4d alpha = v.a0 + v.a1 * u;
+  const Eigen::Array4d z = v.b0 + v.b1 * u;
+  const Eigen::Array4d inverse = (alpha.square() + c * z.square() + eps2).rsqrt();
+  Eigen::Array4d term = half * weights * inverse;
+  for (int k = 0; k < 4; ++k, term *= u) out.root[k] = term.sum();
+  if (!derivatives) return;
+  term = half * weights * inverse.cube();
+  for (int k = 0; k < 6; ++k, term *= u) out.cube[k] = term.sum();
 }
 
 }  // namespace
 
 RootMoments root_moments(const SegmentVelocity& v, double c, double epsilon, bool derivatives) {
   const double eps2 = epsilon * epsilon;
-  RootMoments out;
+  Moments m;
   if (needs_closed_form(v, c, eps2)) {
-    if (!derivatives) {
-      const auto m = closed_form(v.a0, v.a1, v.b0, v.b1, c, eps2, v.ua, v.ub);
-      for (int k = 0; k < 4; ++k) out.value(k) = m[k];
-      return out;
-    }
-    const auto m = closed_form(Dual(v.a0, 4, 0), Dual(v.a1, 4, 1), Dual(v.b0, 4, 2),
-                               Dual(v.b1, 4, 3), c, eps2, v.ua, v.ub);
-    for (int k = 0; k < 4; ++k) {
-      out.value(k) = m[k].value();
-      out.derivative.row(k) = m[k].derivatives().transpose();
-    }
-    return out;
+    closed_form(v, c, eps2, derivatives, m);
+  } else {
+    gauss(v, c, eps2, derivatives, m);
   }
-  // Four-point Gauss–Legendre on [u_a, u_b].
-  const double length = v.ub - v.ua;
-  const double middle = 0.5 * (v.ua + v.ub);
-  constexpr double kNodes[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                                0.8611363115940526};
-  constexpr double kWeights[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                                  0.3478548451374538};
-  // ∫ u^k α/Q^{3/2} and ∫ u^k z/Q^{3/2}, k = 0…4.
-  double alpha_moment[5] = {0, 0, 0, 0, 0};
-  double normal_moment[5] = {0, 0, 0, 0, 0};
-  for (int i = 0; i < 4; ++i) {
-    const double u = middle + 0.5 * length * kNodes[i];
-    const double weight = 0.5 * length * kWeights[i];
-    const double alpha = v.tangential(u);
-    const double z = v.b0 + v.b1 * u;
-    const double inverse = 1.0 / std::sqrt(alpha * alpha + c * z * z + eps2);
-    double power = weight * inverse;
-    for (int k = 0; k < 4; ++k, power *= u) out.value(k) += power;
-    if (!derivatives) continue;
-    power = weight * inverse * inverse * inverse;
-    for (int k = 0; k < 5; ++k, power *= u) {
-      alpha_moment[k] += power * alpha;
-      normal_moment[k] += power * z;
-    }
-  }
-  if (derivatives) {
-    for (int k = 0; k < 4; ++k) {
-      out.derivative.row(k) << -alpha_moment[k], -alpha_moment[k + 1], -c * normal_moment[k],
-          -c * normal_moment[k + 1];
-    }
+  RootMoments out;
+  for (int k = 0; k < 4; ++k) out.value(k) = m.root[k];
+  if (!derivatives) return out;
+  // ∂/∂a₀ ∫ u^k/√Q_c = −∫ u^k α/Q_c^{3/2} with α = a₀ + a₁u; ∂/∂b₀: −c ∫ u^k z/Q_c^{3/2}.
+  const double* n = m.cube;
+  for (int k = 0; k < 4; ++k) {
+    out.derivative.row(k) << -(v.a0 * n[k] + v.a1 * n[k + 1]), -(v.a0 * n[k + 1] + v.a1 * n[k + 2]),
+        -c * (v.b0 * n[k] + v.b1 * n[k + 1]), -c * (v.b0 * n[k + 1] + v.b1 * n[k + 2]);
   }
   return out;
 }
 
 void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, double coefficient,
                  const SegmentVelocity& v, int parameter, const RootMoments& moments) {
-  const double p0 = parameter == 0 ? v.a0 : v.b0;
-  const double p1 = parameter == 0 ? v.a1 : v.b1;
-  for (int k = 0; k < 3; ++k) {
-    sum(row + k) -= coefficient * (p0 * moments.value(k) + p1 * moments.value(k + 1));
-    if (jacobian == nullptr) continue;
-    jacobian->row(row + k) -=
-        coefficient * (p0 * moments.derivative.row(k) + p1 * moments.derivative.row(k + 1));
-    (*jacobian)(row + k, parameter) -= coefficient * moments.value(k);
-    (*jacobian)(row + k, parameter + 1) -= coefficient * moments.value(k + 1);
-  }
+  const double p0 = coefficient * (parameter == 0 ? v.a0 : v.b0);
+  const double p1 = coefficient * (parameter == 0 ? v.a1 : v.b1);
+  const auto& value = moments.value;
+  sum.segment<3>(row) -= p0 * value.head<3>() + p1 * value.tail<3>();
+  if (jacobian == nullptr) return;
+  const auto& derivative = moments.derivative;
+  jacobian->middleRows<3>(row) -= p0 * derivative.topRows<3>() + p1 * derivative.bottomRows<3>();
+  jacobian->block<3, 1>(row, parameter) -= coefficient * value.head<3>();
+  jacobian->block<3, 1>(row, parameter + 1) -= coefficient * value.tail<3>();
 }
 
 }  // namespace undulate::mechanics

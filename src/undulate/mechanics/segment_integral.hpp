@@ -39,12 +39,13 @@ struct RootMoments {
 };
 
 /// ∫ u^k/√Q_c du over [u_a, u_b], k = 0…3, Q_c = (a₀ + a₁u)² + c (b₀ + b₁u)² + ε², and with
-/// `derivatives` their gradients. Where Q_c's complex zeros lie within 4 interval lengths of the
-/// interval (the speed nearly vanishes near it), the closed forms, whose cancellation costs at
-/// most a factor 4³ in rounding (gradients by dual numbers); elsewhere the four-point Gauss rule,
-/// whose relative error is then about 1e-10 (the zeros lie outside its Bernstein ellipse of
-/// ρ = 16), so that the switch between them leaves no step a Newton solve could stall on, with
-/// ∂m_k/∂a₀ = −∫u^k α/Q^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q^{3/2} and c z for b₀, b₁.
+/// `derivatives` their gradients, ∂m_k/∂a₀ = −∫u^k α/Q_c^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q_c^{3/2}
+/// and c z for b₀, b₁, from the moments ∫u^k/Q_c^{3/2}, k = 0…5. Where Q_c's complex zeros lie
+/// within 4 interval lengths of the interval's centre (the speed nearly vanishes near it), closed
+/// forms, whose cancellation costs at most a factor of about 4⁵ in rounding; elsewhere the
+/// four-point Gauss rule, whose relative error is then about 1e-10 (the zeros lie outside its
+/// Bernstein ellipse of ρ = 16), so that the switch between them leaves no step a Newton solve
+/// could stall on (docs/mechanics.md "Quadrature of the trunk").
 RootMoments root_moments(const SegmentVelocity& v, double c, double epsilon, bool derivatives);
 
 /// Adds −coefficient ∫ u^k (p₀ + p₁u)/√Q_c du (k = 0, 1, 2) to rows `row`…`row + 2` of `sum`,

@@ -176,6 +176,7 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
     summary.reason = reason;
     summary.residual = merit;
     summary.converged = reason == StopReason::converged;
+    summary.jacobian = jacobian;
     return xi;
   };
 

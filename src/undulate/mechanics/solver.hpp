@@ -39,6 +39,9 @@ struct SolverSummary {
   double residual = 0.0;
   StopReason reason = StopReason::converged;
   bool used_fallback = false;
+  /// ∂F/∂ξ at the returned ξ of the solve for the unit shape velocity ṙ/|ṙ| (nonlinear laws,
+  /// from the last Newton or fallback step; zero for linear laws).
+  Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
 };
 
 /// Totals over many solves, reported with every field and gait.
