@@ -38,10 +38,11 @@ check malformed-toml 2 "malformed.toml:4: TOML syntax error" -- "$undulate" fiel
 printf '[body]\nkind = "chain"\nlinks = 3\n[substrate]\nlaw = "viscous"\ndrag_ration = 2\n' >unknown.toml
 check unknown-key 2 "unknown.toml:6: substrate.drag_ration: unknown key" -- "$undulate" field unknown.toml
 check no-such-model 2 "no such model file or preset" -- "$undulate" field nothing-here
-check bad-k 2 "substrate.drag_ratio: must be > 0, got -1" -- "$undulate" field purcell-viscous --set substrate.drag_ratio=-1
+# The library names an override "override KEY=VALUE"; the CLI names its own by the flag.
+check bad-k 2 "^undulate: error: --set substrate.drag_ratio=-1: substrate.drag_ratio: must be > 0, got -1" -- "$undulate" field purcell-viscous --set substrate.drag_ratio=-1
 check one-point-grid 2 "field.points: must be >= 2" -- "$undulate" field purcell-viscous --set field.points=1
 check one-point-grid-flag 2 "grid" -- "$undulate" field purcell-viscous --grid 1
-check bad-set 2 "expected key.path=value" -- "$undulate" field purcell-viscous --set nonsense
+check bad-set 2 "^undulate: error: --set nonsense: expected key.path=value" -- "$undulate" field purcell-viscous --set nonsense
 check bad-gait 2 "--gait circle:r=-1: r: must be > 0" -- "$undulate" gait purcell-viscous --gait circle:r=-1
 check non-convergent 1 "did not converge at shape r = \(" -- \
   "$undulate" -q field serpenoid-granular --grid 5 --set solver.max_iterations=1 --out nc
@@ -60,6 +61,7 @@ expect_file gait-stokes-smooth g/gait.json "\"smooth\": true"
 # in gait.json; switching the law by --set drops the preset's granular coefficients.
 check gait-stokes-warning 0 "^undulate gait: warning: the height function is not smooth" -- "$undulate" -q gait robot-nobelly --gait sinusoid:A=0.8,psi=90 --steps 100 --out gr
 expect_file gait-stokes-flag gr/gait.json "\"smooth\": false"
+check set-law-coefficient 2 "^undulate: error: --set substrate.c_f=0.3: substrate.c_f: is a coefficient of the granular law, not of coulomb \(to switch laws, an override substrate.law=coulomb drops" -- "$undulate" field serpenoid-granular --set substrate.law=coulomb --set substrate.c_f=0.3
 check set-law 0 "\"exact\"" -- "$undulate" -q gait robot-belly --set substrate.law=coulomb --gait sinusoid:A=0.8,psi=90 --steps 100 --out gc
 expect_file set-law-resolved gc/gait.json "\"mu_t\": 2"
 

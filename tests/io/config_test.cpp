@@ -71,8 +71,14 @@ TEST(Config, OverrideErrorsNameTheOverride) {
   doc.set("body.elements=-3");
   const auto body = ConfigTable::root(doc).table("body");
   EXPECT_EQ(error_of([&] { body.integer("elements", 64, 2, 100); }),
-            "--set body.elements=-3: body.elements: must be >= 2 and <= 100, got -3");
-  EXPECT_THAT(error_of([&] { doc.set("noequals"); }), HasSubstr("expected key.path=value"));
+            "override body.elements=-3: body.elements: must be >= 2 and <= 100, got -3");
+  EXPECT_EQ(body.where("elements"), "override body.elements=-3: body.elements");
+  // The library names overrides, never the CLI's --set (the CLI renames its own).
+  EXPECT_EQ(error_of([&] { doc.set("noequals"); }), "override noequals: expected key.path=value");
+  EXPECT_EQ(error_of([&] { doc.set(".x=1"); }), "override .x=1: empty key in the key path");
+  EXPECT_EQ(error_of([&] { doc.set("body.elements="); }), "override body.elements=: missing value");
+  EXPECT_EQ(error_of([&] { doc.set("body.elements.n=1"); }),
+            "override body.elements.n=1: elements is not a table");
 }
 
 TEST(Config, UnknownStringValueListsChoices) {

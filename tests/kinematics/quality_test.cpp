@@ -150,12 +150,12 @@ TEST(Quality, NamesTheConfigKeyForAPartTheDataLack) {
   }
   config.midline.clear();
   config.feet.hind_right = "HR";
-  config.origin["feet.hind_right"] = "--set feet.hind_right=\"HR\"";
+  config.origin["feet.hind_right"] = "override feet.hind_right=\"HR\"";
   try {
     check_track_names(tracks, config);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("--set feet.hind_right=\"HR\": no body part 'HR'"));
+    EXPECT_THAT(e.what(), HasSubstr("override feet.hind_right=\"HR\": no body part 'HR'"));
   }
 }
 

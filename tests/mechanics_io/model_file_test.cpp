@@ -69,7 +69,7 @@ std::string load_error(const std::string& name, const std::vector<std::string>& 
 }
 
 TEST(Model, SwitchingTheLawWithSetDropsTheOldLawsCoefficients) {
-  // The preset's granular c_s, c_f, gamma0 are dropped; Coulomb's defaults (or --set values)
+  // The preset's granular c_s, c_f, gamma0 are dropped; Coulomb's defaults (or overridden values)
   // apply, and the resolved parameters hold the new law's keys only.
   nlohmann::json resolved;
   const Model coulomb = load_model("robot-belly", {"substrate.law=coulomb"}, &resolved);
@@ -84,11 +84,12 @@ TEST(Model, SwitchingTheLawWithSetDropsTheOldLawsCoefficients) {
   // An old-law key set explicitly, or written in a file beside another law, stays an error,
   // and the message says how to switch.
   EXPECT_EQ(load_error("serpenoid-granular", {"substrate.law=coulomb", "substrate.c_f=0.3"}),
-            "--set substrate.c_f=0.3: substrate.c_f: is a coefficient of the granular law, not "
-            "of coulomb (to switch laws, --set substrate.law=coulomb drops the other law's "
+            "override substrate.c_f=0.3: substrate.c_f: is a coefficient of the granular law, not "
+            "of coulomb (to switch laws, an override substrate.law=coulomb drops the other law's "
             "coefficients)");
-  EXPECT_THAT(error_of("[substrate]\nlaw = \"coulomb\"\nc_f = 0.28\n"),
-              HasSubstr("m.toml:3: substrate.c_f: is a coefficient of the granular law"));
+  const std::string in_file = error_of("[substrate]\nlaw = \"coulomb\"\nc_f = 0.28\n");
+  EXPECT_THAT(in_file, HasSubstr("m.toml:3: substrate.c_f: is a coefficient of the granular law"));
+  EXPECT_EQ(in_file.find("--"), std::string::npos) << in_file;
 }
 
 }  // namespace

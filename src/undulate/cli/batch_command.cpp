@@ -147,7 +147,7 @@ Command batch_command() {
                 if (!row.ok) {
                   ++failed;
                   std::cerr << "undulate: trial failed: " << args->manifest << ":" << row.trial.line
-                            << ": " << row.error << '\n';
+                            << ": " << name_set_flags(row.error, args->overrides) << '\n';
                 }
               }
               nlohmann::json summary = io::provenance(run);

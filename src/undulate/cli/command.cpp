@@ -44,6 +44,19 @@ void build_app(CLI::App& app, GlobalOptions& global, std::function<void()>& acti
   }
 }
 
+std::string name_set_flags(std::string message, const std::vector<std::string>& overrides) {
+  for (const auto& assignment : overrides) {
+    // The library's label is always followed by ": " (io::ConfigTable::location).
+    const std::string library = "override " + assignment + ":";
+    const std::string flag = "--set " + assignment + ":";
+    for (auto at = message.find(library); at != std::string::npos;
+         at = message.find(library, at + flag.size())) {
+      message.replace(at, library.size(), flag);
+    }
+  }
+  return message;
+}
+
 int run(int argc, char** argv, const Context& context) {
   GlobalOptions global;
   for (int i = 0; i < argc; ++i) global.command_line += (i ? " " : "") + std::string(argv[i]);
@@ -70,6 +83,13 @@ int run(int argc, char** argv, const Context& context) {
     if (usage) return context.root ? app.exit(e) : e.get_exit_code();
     return fail(2, "undulate: " + std::string(e.what()) + " (see --help)");
   }
+  // The --set values as typed, so that errors name the flag where the library says "override".
+  std::vector<std::string> overrides;
+  for (const CLI::App* sub : app.get_subcommands()) {
+    if (const CLI::Option* set = sub->get_option_no_throw("--set")) {
+      overrides.insert(overrides.end(), set->results().begin(), set->results().end());
+    }
+  }
   io::install_cleanup_handlers();
   try {
     if (action) action();
@@ -82,9 +102,9 @@ int run(int argc, char** argv, const Context& context) {
   } catch (const std::bad_alloc&) {
     return fail(1, "undulate: computation failed: out of memory");
   } catch (const InputError& e) {
-    return fail(2, "undulate: error: " + std::string(e.what()));
+    return fail(2, "undulate: error: " + name_set_flags(e.what(), overrides));
   } catch (const std::exception& e) {
-    return fail(1, "undulate: computation failed: " + std::string(e.what()));
+    return fail(1, "undulate: computation failed: " + name_set_flags(e.what(), overrides));
   }
 }
 

@@ -46,7 +46,14 @@ const std::vector<Command>& commands();
 void build_app(CLI::App& app, GlobalOptions& global, std::function<void()>& action);
 
 /// Runs undulate with argv; returns the exit code (0 ok, 1 computation failed, 2 bad input/usage).
+/// Its one-line error names the command line's own overrides by their flag (name_set_flags).
 int run(int argc, char** argv, const Context& context = {});
+
+/// `message` with each of `overrides` (the --set values as typed) named by its flag: the library
+/// calls an override "override KEY=VALUE" (io::ConfigDocument::set), the command line
+/// "--set KEY=VALUE". Overrides the CLI made itself (--fps, a sweep's model keys) keep the
+/// library's name.
+std::string name_set_flags(std::string message, const std::vector<std::string>& overrides);
 
 /// Options every model-taking subcommand shares: MODEL, --set, --out.
 struct ModelArguments {

@@ -83,7 +83,8 @@ ConfigDocument ConfigDocument::from_file(const std::string& path) {
 }
 
 void ConfigDocument::set(std::string_view assignment) {
-  const std::string label = "--set " + std::string(assignment);
+  // The library's name for it; the CLI renames its own --set values (cli::name_set_flags).
+  const std::string label = "override " + std::string(assignment);
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos) throw InputError(label + ": expected key.path=value");
   const auto parts = split_path(assignment.substr(0, eq));

@@ -14,7 +14,8 @@
 
 namespace undulate::io {
 
-/// A parsed TOML model/config document with `--set key.path=value` overrides applied.
+/// A parsed TOML model/config document with `key.path=value` overrides applied (the CLI's `--set`,
+/// Python's `set=`).
 /// Every value read through a ConfigTable is also recorded, defaults included, in `resolved()`,
 /// which results store as "the full resolved parameters".
 class ConfigDocument {
@@ -25,6 +26,8 @@ class ConfigDocument {
   static ConfigDocument from_file(const std::string& path);
 
   /// Applies one override "key.path=value"; value is a TOML value (3, 0.5, "granular", [1, 2]).
+  /// Messages name it "override key.path=value" (InputError "override garbage: expected
+  /// key.path=value"), never a CLI flag: the CLI renames its own `--set` values (cli::run).
   void set(std::string_view assignment);
 
   const toml::table& root() const { return *root_; }
@@ -36,7 +39,7 @@ class ConfigDocument {
   std::string source_;
   std::shared_ptr<toml::table> root_;
   std::shared_ptr<nlohmann::json> resolved_;
-  /// Key path → "--set key=value", so errors in overridden values name the override.
+  /// Key path → "override key=value", so errors in overridden values name the override.
   std::map<std::string, std::string> overrides_;
   friend class ConfigTable;
 };
@@ -85,10 +88,10 @@ class ConfigTable {
   /// "SOURCE:LINE: path.key: reason" for a key in this table (the table's line when absent).
   [[noreturn]] void fail(std::string_view key, const std::string& reason) const;
   std::string key_path(std::string_view key) const;
-  /// "SOURCE:LINE: path.key" (or "--set path.key=value" where overridden): where a value came
-  /// from, for errors found later (e.g. a body-part name the data file lacks).
+  /// "SOURCE:LINE: path.key" (or "override path.key=value: path.key" where overridden): where a
+  /// value came from, for errors found later (e.g. a body-part name the data file lacks).
   std::string where(std::string_view key) const;
-  /// Whether `key` (in this table) was set by an override (--set path.key=value).
+  /// Whether `key` (in this table) was set by an override (path.key=value).
   bool overridden(std::string_view key) const;
   /// Accepts `key` without reading it: finish() does not reject it and resolved() leaves it out.
   void ignore(std::string_view key) const;

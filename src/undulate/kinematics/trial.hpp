@@ -58,7 +58,7 @@ struct TrialConfig {
   LoopOptions loop;
   CoordinationOptions coordination;
   io::TrackReadOptions reading;
-  /// Where each name-valued setting came from ("trial.toml:3: body.midline", "--set ..."), keyed
+  /// Where each name-valued setting came from ("trial.toml:3: body.midline", "override ..."), keyed
   /// by key path, so a name the data lack is blamed on the setting, not on the data file.
   std::map<std::string, std::string> origin;
 };
@@ -70,7 +70,7 @@ void check_track_names(const io::TrackSet& tracks, const TrialConfig& config);
 /// Upper bound of analysis.xi_max (waves per body length): bounds the ξ search's work.
 constexpr double kMaxXi = 20.0;
 
-/// The trial TOML at `path` (an empty path gives the defaults) with `--set` overrides applied.
+/// The trial TOML at `path` (an empty path gives the defaults) with the overrides applied.
 io::ConfigDocument open_trial_document(const std::string& path,
                                        const std::vector<std::string>& overrides);
 

@@ -27,7 +27,7 @@ BodyFrame read_frame(const ConfigTable& body, bool chain, const Eigen::VectorXd&
       chain ? std::vector<std::string>{"com-mean", "material-point", "link-centre",
                                        "minimum-perturbation"}
             : std::vector<std::string>{"com-mean", "material-point", "minimum-perturbation"});
-  // Both are read whatever the frame, so switching frames with --set needs no other edit.
+  // Both are read whatever the frame, so switching frames by an override needs no other edit.
   const double s = body.number("frame_s", 0.5, Bounds::closed(0.0, 1.0));
   const int link = chain ? body.integer("frame_link", (links + 1) / 2, 1, links) : 0;
   BodyFrame frame;
@@ -111,10 +111,10 @@ const std::array<std::pair<const char*, std::array<const char*, 3>>, 3> kLawKeys
     {"granular", {"c_s", "c_f", "gamma0"}},
 }};
 
-// Coefficients of a law other than `law` in a law's table. When `law` itself came from --set
-// (`--set substrate.law=coulomb` on a granular preset), the file's coefficients of the old law
-// are dropped: the new law reads its own keys, or their defaults. Otherwise (in the file, or
-// set by --set themselves) they are an error that says how to switch laws.
+// Coefficients of a law other than `law` in a law's table. When `law` itself came from an override
+// (`substrate.law=coulomb`, the CLI's --set, on a granular preset), the file's coefficients of the
+// old law are dropped: the new law reads its own keys, or their defaults. Otherwise (in the file,
+// or overridden themselves) they are an error that says how to switch laws.
 void drop_other_laws(const ConfigTable& table, const std::string& law) {
   for (const auto& [other, keys] : kLawKeys) {
     if (law == other) continue;
@@ -125,7 +125,7 @@ void drop_other_laws(const ConfigTable& table, const std::string& law) {
         continue;
       }
       table.fail(key, std::string("is a coefficient of the ") + other + " law, not of " + law +
-                          " (to switch laws, --set " + table.key_path("law") + "=" + law +
+                          " (to switch laws, an override " + table.key_path("law") + "=" + law +
                           " drops the other law's coefficients)");
     }
   }
