@@ -75,6 +75,8 @@ expect_file optimize-loop o/gait_loop.csv "^phi,r1,r2$"
 check optimize-spec-roundtrip 0 "\"exact\"" -- "$undulate" -q gait serpenoid-granular --gait "$(sed -n 's/.*"spec": "\([^"]*\)".*/\1/p' o/optimize.json)" --steps 200 --out og
 check optimize-bad-fix 2 "--fix psi=3: unknown key 'psi'" -- "$undulate" optimize serpenoid-granular --fix psi=3
 check optimize-bad-family 2 "--family spline: expected ellipse or fourier:K" -- "$undulate" optimize serpenoid-granular --family spline
+check optimize-bad-free 2 "^undulate: error: --free psi: unknown key 'psi'" -- "$undulate" optimize serpenoid-granular --free psi
+check optimize-bad-amplitude 2 "^undulate: error: --amplitude 2:1: expected MIN:MAX" -- "$undulate" optimize serpenoid-granular --amplitude 2:1
 check optimize-bad-objective 2 "--objective" -- "$undulate" optimize serpenoid-granular --objective best
 check optimize-non-convergent-solve 1 "did not converge at shape r = \(" -- \
   "$undulate" -q optimize serpenoid-granular --grid 5 --set solver.max_iterations=1 --out onc

@@ -309,19 +309,28 @@ TEST(Optimize, ArgumentsAreCheckedAndNamed) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message([&] { mechanics_io::parse_family("spline", options); }).find("--family spline"),
-            std::string::npos);
-  EXPECT_NE(message([&] { mechanics_io::parse_family("fourier:0", options); }).find("--family"),
-            std::string::npos);
-  EXPECT_NE(
-      message([&] { mechanics_io::apply_fix("psi=3", options); }).find("--fix psi=3: unknown key"),
-      std::string::npos);
-  EXPECT_NE(message([&] { mechanics_io::apply_fix("sigma=2", options); }).find("[0, 1]"),
-            std::string::npos);
-  EXPECT_NE(message([&] { mechanics_io::apply_fix("direction=up", options); }).find("cw or ccw"),
-            std::string::npos);
-  EXPECT_NE(message([&] { mechanics_io::parse_amplitude("2:1", options); }).find("--amplitude"),
-            std::string::npos);
+  // The library names the option and the text, never a CLI flag (the CLI adds "--").
+  std::vector<std::string> messages;
+  auto expect = [&](auto call, const std::string& expected) {
+    messages.push_back(message(call));
+    EXPECT_EQ(messages.back(), expected);
+  };
+  expect([&] { mechanics_io::parse_family("spline", options); },
+         "family spline: expected ellipse or fourier:K with K from 1 to 10");
+  expect([&] { mechanics_io::parse_family("fourier:0", options); },
+         "family fourier:0: expected ellipse or fourier:K with K from 1 to 10");
+  expect([&] { mechanics_io::apply_fix("psi=3", options); },
+         "fix psi=3: unknown key 'psi' (expected one of a, sigma, angle, cx, cy, direction)");
+  expect([&] { mechanics_io::apply_fix("a6", options); },
+         "fix a6: expected KEY=VALUE (KEY: a, sigma, angle, cx, cy, direction)");
+  expect([&] { mechanics_io::apply_fix("sigma=2", options); },
+         "fix sigma=2: sigma must be in [0, 1]");
+  expect([&] { mechanics_io::apply_fix("direction=up", options); },
+         "fix direction=up: direction must be cw or ccw, got 'up'");
+  expect([&] { mechanics_io::apply_free("psi", options); },
+         "free psi: unknown key 'psi' (expected one of a, sigma, angle, cx, cy, direction)");
+  expect([&] { mechanics_io::parse_amplitude("2:1", options); },
+         "amplitude 2:1: expected MIN:MAX with 0 < MIN <= MAX");
   options.objective = OptimizeObjective::stokes;
   mechanics_io::apply_free("direction", options);
   EXPECT_FALSE(options.clockwise.has_value());
@@ -331,6 +340,13 @@ TEST(Optimize, ArgumentsAreCheckedAndNamed) {
   EXPECT_FALSE(options.fixed[3].has_value());
   EXPECT_THROW(optimize_gait(preset("lizard-kadwa", {"limbs.contact=\"schedule\""}), options),
                InputError);
+  messages.push_back(message(
+      [&] { optimize_gait(preset("lizard-kadwa", {"limbs.contact=\"schedule\""}), options); }));
+  EXPECT_NE(messages.back().find("no height function for the Stokes objective; use the exact "
+                                 "objective"),
+            std::string::npos)
+      << messages.back();
+  for (const auto& m : messages) EXPECT_EQ(m.find("--"), std::string::npos) << m;
 }
 
 TEST(Optimize, SpecOfTheOptimumReadsBack) {

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <functional>
 #include <iostream>
 #include <memory>
 
@@ -13,6 +14,19 @@
 #include "undulate/mechanics_io/report.hpp"
 
 namespace undulate::cli {
+namespace {
+
+// The library names the option and the text it could not read ("fix psi=3: ..."); the CLI adds
+// the dashes of its flag ("--fix psi=3: ..."), as parse_gait_flag does for --gait.
+void parse_flag(const std::function<void()>& parse) {
+  try {
+    parse();
+  } catch (const InputError& error) {
+    throw InputError(std::string("--") + error.what());
+  }
+}
+
+}  // namespace
 
 Command optimize_command() {
   return {
@@ -83,10 +97,16 @@ Command optimize_command() {
           const auto model =
               mechanics_io::load_model(args->model.model, args->model.overrides, &run.parameters);
           mechanics::OptimizeOptions options = mechanics::default_optimize_options(model);
-          mechanics_io::parse_family(args->family, options);
-          for (const auto& key : args->free) mechanics_io::apply_free(key, options);
-          for (const auto& text : args->fix) mechanics_io::apply_fix(text, options);
-          if (!args->amplitude.empty()) mechanics_io::parse_amplitude(args->amplitude, options);
+          parse_flag([&] { mechanics_io::parse_family(args->family, options); });
+          for (const auto& key : args->free) {
+            parse_flag([&] { mechanics_io::apply_free(key, options); });
+          }
+          for (const auto& text : args->fix) {
+            parse_flag([&] { mechanics_io::apply_fix(text, options); });
+          }
+          if (!args->amplitude.empty()) {
+            parse_flag([&] { mechanics_io::parse_amplitude(args->amplitude, options); });
+          }
           options.objective = args->objective == "exact" ? mechanics::OptimizeObjective::exact
                                                          : mechanics::OptimizeObjective::stokes;
           options.per_path_length = args->per_path_length;

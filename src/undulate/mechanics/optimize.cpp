@@ -417,7 +417,7 @@ void check_options(const Model& model, const OptimizeOptions& options) {
   if (options.objective == OptimizeObjective::stokes && model.limbs.depends_on_phase()) {
     throw InputError(model.name +
                      ": the contact schedule depends on the gait's phase, so there is no height "
-                     "function for the Stokes objective; use --objective exact");
+                     "function for the Stokes objective; use the exact objective");
   }
   auto require = [](bool ok, const std::string& message) {
     if (!ok) throw InputError("optimize: " + message);

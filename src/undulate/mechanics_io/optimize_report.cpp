@@ -18,11 +18,11 @@ using mechanics::OptimizeSummary;
 
 constexpr const char* kKeys = "a, sigma, angle, cx, cy, direction";
 
-int parameter_index(const std::string& key, const std::string& flag) {
+int parameter_index(const std::string& key, const std::string& option) {
   for (std::size_t i = 0; i < kEllipseParameters.size(); ++i) {
     if (key == kEllipseParameters[i]) return static_cast<int>(i);
   }
-  throw InputError(flag + ": unknown key '" + key + "' (expected one of " + kKeys + ")");
+  throw InputError(option + ": unknown key '" + key + "' (expected one of " + kKeys + ")");
 }
 
 nlohmann::json vector_json(const Eigen::VectorXd& x) {
@@ -53,34 +53,35 @@ void parse_family(const std::string& text, OptimizeOptions& options) {
     options.harmonics = static_cast<int>(harmonics);
     return;
   }
-  throw InputError("--family " + text + ": expected ellipse or fourier:K with K from 1 to 10");
+  throw InputError("family " + text + ": expected ellipse or fourier:K with K from 1 to 10");
 }
 
 void apply_fix(const std::string& text, OptimizeOptions& options) {
-  const std::string flag = "--fix " + text;
+  const std::string option = "fix " + text;
   const auto eq = text.find('=');
-  if (eq == std::string::npos) throw InputError(flag + ": expected KEY=VALUE (KEY: " + kKeys + ")");
+  if (eq == std::string::npos)
+    throw InputError(option + ": expected KEY=VALUE (KEY: " + kKeys + ")");
   const std::string key = text.substr(0, eq);
   const std::string value = text.substr(eq + 1);
   const bool fourier = options.family == GaitFamily::fourier;
   if (fourier && key != "cx" && key != "cy") {
-    throw InputError(flag + ": a Fourier family has no '" + key + "'; it fixes only cx, cy");
+    throw InputError(option + ": a Fourier family has no '" + key + "'; it fixes only cx, cy");
   }
   if (key == "direction") {
     if (value != "cw" && value != "ccw") {
-      throw InputError(flag + ": direction must be cw or ccw, got '" + value + "'");
+      throw InputError(option + ": direction must be cw or ccw, got '" + value + "'");
     }
     options.clockwise = value == "cw";
     return;
   }
-  const int index = parameter_index(key, flag);
+  const int index = parameter_index(key, option);
   double number = 0.0;
   if (!io::parse_double(value, number) || !std::isfinite(number)) {
-    throw InputError(flag + ": expected a finite number, got '" + value + "'");
+    throw InputError(option + ": expected a finite number, got '" + value + "'");
   }
-  if (key == "a" && number <= 0.0) throw InputError(flag + ": a must be > 0");
+  if (key == "a" && number <= 0.0) throw InputError(option + ": a must be > 0");
   if (key == "sigma" && (number < 0.0 || number > 1.0)) {
-    throw InputError(flag + ": sigma must be in [0, 1]");
+    throw InputError(option + ": sigma must be in [0, 1]");
   }
   options.fixed[static_cast<std::size_t>(index)] = number;
 }
@@ -90,7 +91,7 @@ void apply_free(const std::string& key, OptimizeOptions& options) {
     options.clockwise.reset();
     return;
   }
-  options.fixed[static_cast<std::size_t>(parameter_index(key, "--free " + key))].reset();
+  options.fixed[static_cast<std::size_t>(parameter_index(key, "free " + key))].reset();
 }
 
 void parse_amplitude(const std::string& text, OptimizeOptions& options) {
@@ -100,7 +101,7 @@ void parse_amplitude(const std::string& text, OptimizeOptions& options) {
   if (colon == std::string::npos || !io::parse_double(text.substr(0, colon), lo) ||
       !io::parse_double(text.substr(colon + 1), hi) || !(lo > 0.0) || !(hi >= lo) ||
       !std::isfinite(hi)) {
-    throw InputError("--amplitude " + text + ": expected MIN:MAX with 0 < MIN <= MAX");
+    throw InputError("amplitude " + text + ": expected MIN:MAX with 0 < MIN <= MAX");
   }
   options.amplitude = {lo, hi};
 }

@@ -7,21 +7,25 @@
 #include "undulate/mechanics/optimize.hpp"
 
 /// Text and JSON forms of gait optimisation (`undulate optimize`, docs/mechanics.md "Optimal
-/// gaits"): the command line's --family, --fix, --free and --amplitude, and optimize.json.
+/// gaits"): the family, fixed and freed parameters and amplitude bounds as text (the command
+/// line's --family, --fix, --free and --amplitude), and optimize.json. Each parser's InputError
+/// begins with the option's name and the text it could not read ("family spline: ...", "fix
+/// psi=3: ...", "free q: ...", "amplitude 2:1: ..."), never a CLI flag; the CLI adds the dashes.
 namespace undulate::mechanics_io {
 
-/// `ellipse` or `fourier:K` (K ≥ 1) into options.family and options.harmonics; InputError naming
-/// --family.
+/// `ellipse` or `fourier:K` (K from 1 to 10) into options.family and options.harmonics;
+/// InputError "family TEXT: ...".
 void parse_family(const std::string& text, mechanics::OptimizeOptions& options);
 
-/// `--fix KEY=VALUE`: KEY one of a, sigma, angle (degrees), cx, cy, or direction=cw|ccw;
-/// InputError naming the flag and the key.
+/// `KEY=VALUE`: fixes KEY, one of a, sigma, angle (degrees), cx, cy, or direction=cw|ccw;
+/// InputError "fix TEXT: ..." naming the key.
 void apply_fix(const std::string& text, mechanics::OptimizeOptions& options);
 
-/// `--free KEY`: frees a parameter fixed by default (cx, cy, direction) or by an earlier --fix.
+/// `KEY`: frees a parameter fixed by default (cx, cy, direction) or by an earlier apply_fix;
+/// InputError "free KEY: ..." for an unknown key.
 void apply_free(const std::string& key, mechanics::OptimizeOptions& options);
 
-/// `--amplitude MIN:MAX` into options.amplitude; InputError naming the flag.
+/// `MIN:MAX` into options.amplitude; InputError "amplitude TEXT: ...".
 void parse_amplitude(const std::string& text, mechanics::OptimizeOptions& options);
 
 /// The optimum as a gait SPEC that `undulate gait --gait` reads back: `ellipse:a=…,sigma=…,
