@@ -120,7 +120,7 @@ void OutputSet::lock() {
       const std::string pid = got > 0 ? std::string(text, static_cast<std::size_t>(got)) : "?";
       throw InputError(target_.string() + ": another undulate run (pid " +
                        pid.substr(0, pid.find_first_of("\n ")) +
-                       ") is writing to this folder; wait for it or choose another --out");
+                       ") is writing to this folder; wait for it or choose another output folder");
     }
     // The holder before us may have unlinked the file after we opened it: lock the live one.
     struct stat open_stat {
