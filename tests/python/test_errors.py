@@ -31,6 +31,27 @@ def test_input_error_is_value_error_with_the_library_message():
         undulate.Model.preset("purcell-viscous", substrate={"drag_ratio": -1})
 
 
+def test_library_messages_name_parameters_never_cli_flags():
+    # The library speaks of overrides, not of the CLI's --set (the CLI renames its own).
+    cases = [
+        (lambda: undulate.Model.preset("purcell-viscous", set=["garbage"]),
+         "override garbage: expected key.path=value"),
+        (lambda: undulate.Model.preset("purcell-viscous", substrate={"drag_ratio": -1}),
+         "override substrate.drag_ratio=-1: substrate.drag_ratio: must be > 0, got -1"),
+        (lambda: undulate.Model.load("serpenoid-coulomb", substrate={"c_f": 0.3}),
+         "(to switch laws, an override substrate.law=coulomb drops the other law's coefficients)"),
+        (lambda: undulate.Model.from_toml("name = 'm'\n", set={"body.elements": 1}),
+         "override body.elements=1: body.elements: must be >= 2"),
+        (lambda: undulate.analyze(np.zeros((10, 5, 2)), set={"tracks.fps": -1}),
+         "override tracks.fps=-1: tracks.fps: must be >= 0"),
+    ]
+    for call, message in cases:
+        with pytest.raises(ValueError) as caught:
+            call()
+        assert message in str(caught.value)
+        assert "--" not in str(caught.value)
+
+
 def test_computation_error_is_runtime_error():
     model = undulate.Model.preset("serpenoid-granular", solver={"max_iterations": 1})
     with pytest.raises(RuntimeError, match="shape"):
