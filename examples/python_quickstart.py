@@ -42,6 +42,11 @@ field = model.field(21)
 gait = undulate.Gait.parse("ellipse:a=6,sigma=0.5,angle=45,direction=cw")
 print(f"{model.name}: max |H_x| = {np.abs(field.height[:, :, 0]).max():.4f} on a "
       f"{len(field.r1)} x {len(field.r2)} grid")
+# 32 elements keep the example quick; the field's convergence diagnostic (as field.json's, and
+# a UserWarning above its 2 % tolerance) says what that costs.
+d = field.discretisation
+print(f"  H changes by {100 * max(d['height_error'].values()):.1f} % between {d['elements']} and "
+      f"{d['refined_elements']} elements ({'converged' if d['converged'] else 'not converged'})")
 fig, ax = plt.subplots(figsize=(5, 4))
 undulate.plot.height(field, "x", gait=gait, ax=ax)
 fig.savefig(os.path.join(out, "height_x.png"), dpi=100)

@@ -315,6 +315,16 @@ py::dict field_dict(const mechanics::Model& model, const mechanics::Field& field
   return d;
 }
 
+/// A Python Model's document opened afresh (its text, else its preset or file) with its overrides.
+io::ConfigDocument model_document(const std::string& source, const std::optional<std::string>& text,
+                                  bool preset, const std::vector<std::string>& overrides) {
+  io::ConfigDocument document = text     ? io::ConfigDocument::parse(*text, source)
+                                : preset ? mechanics_io::preset_document(source)
+                                         : mechanics_io::open_model_document(source);
+  for (const auto& assignment : overrides) document.set(assignment);
+  return document;
+}
+
 mechanics::GaitOptions gait_options(int steps, bool estimate_error, int stokes_radial,
                                     int stokes_angular) {
   if (steps < 2 || steps % 2 != 0) {
@@ -523,6 +533,25 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("model"), py::arg("r1"), py::arg("r2"), py::arg("points1"), py::arg("points2"),
       py::arg("linearity_directions") = 4);
+  // field.json's "discretisation", as the CLI's field command computes it (run_field).
+  m.def(
+      "field_discretisation",
+      [](const mechanics::Model& model, const std::string& source,
+         const std::optional<std::string>& text, bool preset,
+         const std::vector<std::string>& overrides, std::array<double, 2> r1,
+         std::array<double, 2> r2, int points1, int points2) {
+        const mechanics::FieldGrid grid{r1, r2, points1, points2};
+        std::optional<mechanics::DiscretisationError> error;
+        if (!model.body.modes().empty()) {  // a link chain has nothing to refine (refined_model)
+          const std::optional<mechanics::Model> refined =
+              mechanics_io::refined_model(model_document(source, text, preset, overrides), model);
+          py::gil_scoped_release release;
+          error = mechanics::discretisation_error(model, refined.value(), grid);
+        }
+        return json_to_python(mechanics_io::discretisation_summary(error));
+      },
+      py::arg("model"), py::arg("source"), py::arg("text"), py::arg("preset"), py::arg("overrides"),
+      py::arg("r1"), py::arg("r2"), py::arg("points1"), py::arg("points2"));
 
   // ---- gaits
   py::class_<mechanics::FourierGait>(m, "Gait")

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -63,13 +64,14 @@ class Model:
     Shapes r are 1-D arrays of the model's shape coordinates (unit: `shape_unit`)."""
 
     def __init__(self, core: Any, parameters: dict[str, Any], source: str, text: str | None,
-                 overrides: list[str]):
+                 overrides: list[str], preset: bool = False):
         self._core = core
         self.parameters: dict[str, Any] = parameters
         """The full resolved model parameters, defaults included (as result files record)."""
         self._source = source
         self._text = text
         self._overrides = overrides
+        self._preset = preset
 
     # -- construction
     @classmethod
@@ -87,7 +89,7 @@ class Model:
         """A built-in model (see `presets()`), never a file of that name."""
         overrides = _toml.overrides(set, sections)
         core, parameters = _core.preset_model(name, overrides)
-        return cls(core, parameters, name, None, overrides)
+        return cls(core, parameters, name, None, overrides, preset=True)
 
     @classmethod
     def from_toml(cls, text: str, /, *, set: Mapping[str, Any] | Iterable[str] | None = None,
@@ -153,13 +155,30 @@ class Model:
 
     # -- fields and gaits
     def field(self, grid: int | None = None, *, r1: tuple[float, float] | None = None,
-              r2: tuple[float, float] | None = None, linearity: bool = True) -> "Field":
+              r2: tuple[float, float] | None = None, linearity: bool = True,
+              discretisation: bool = True) -> "Field":
         """A(r) and H(r) on a grid x grid grid (default: the model's window and size), computed
-        in parallel without the GIL; Ctrl-C raises KeyboardInterrupt."""
+        in parallel without the GIL; Ctrl-C raises KeyboardInterrupt.
+
+        With `discretisation` (as `undulate field`), `summary["discretisation"]` holds the
+        convergence diagnostic of field.json: A and H on a 6 x 6 subgrid of the window
+        recomputed with twice the body elements (a link chain, integrated exactly, has none:
+        only its "method"); maps whose H changes by more than its "tolerance" (2 %) warn
+        (UserWarning). It costs about 72 points' solves at up to twice the elements."""
         w1, w2, n = self.field_window
         n = n if grid is None else int(grid)
-        d = _core.compute_field(self._core, list(r1 or w1), list(r2 or w2), n, n,
-                                4 if linearity else 0)
+        window1, window2 = list(r1 or w1), list(r2 or w2)
+        d = _core.compute_field(self._core, window1, window2, n, n, 4 if linearity else 0)
+        if discretisation:
+            error = _core.field_discretisation(self._core, self._source, self._text, self._preset,
+                                               self._overrides, window1, window2, n, n)
+            d["summary"]["discretisation"] = error
+            if not error.get("converged", True):
+                worst = max(error["height_error"].values())
+                warnings.warn(
+                    f"{self.name}: H changes by {100 * worst:.1f} % of its largest value between "
+                    f"{error['elements']} and {error['refined_elements']} body elements: the maps "
+                    "may show discretisation (raise body.elements)", stacklevel=2)
         return Field(model=self, **d)
 
     def gait(self, gait: "Gait | str", *, steps: int = 1000, estimate_error: bool = True) -> "GaitResult":
@@ -191,7 +210,8 @@ class Field:
 
     connection (n1, n2, 3, 2): A with rows x, y, theta and columns r1, r2; height (n1, n2, 3): H;
     exterior_derivative, bracket: its parts; linearity_error (n1, n2); contact (n1, n2, legs);
-    tipover, collision (n1, n2) booleans; summary: field.json's body."""
+    tipover, collision (n1, n2) booleans; summary: field.json's body, with its "discretisation"
+    unless the field was computed with `discretisation=False`."""
 
     model: Model
     r1: np.ndarray
@@ -205,6 +225,12 @@ class Field:
     tipover: np.ndarray
     collision: np.ndarray
     summary: dict[str, Any]
+
+    @property
+    def discretisation(self) -> dict[str, Any] | None:
+        """field.json's convergence diagnostic (`summary["discretisation"]`), or None when not
+        computed (`Model.field(discretisation=False)`)."""
+        return self.summary.get("discretisation")
 
     def to_xarray(self):
         """An xarray Dataset on (r1, r2); needs xarray."""

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "undulate/core/error.hpp"
+#include "undulate/mechanics/connection.hpp"
 #include "undulate/mechanics/field.hpp"
 #include "undulate/mechanics_io/report.hpp"
 
@@ -118,6 +119,24 @@ TEST(ModelFile, RefinedModelsGiveTheFieldsDiscretisationError) {
       coarse, *load_refined_model("serpenoid-granular", coarse_keys, coarse), grid);
   EXPECT_GT(rough.height.maxCoeff(), kDiscretisationTolerance);
   EXPECT_GT(rough.height.maxCoeff(), 4.0 * fine.height.maxCoeff());
+}
+
+// Python's field diagnostic refines a model from its own document (its text, preset or file).
+TEST(ModelFile, RefinedModelFromADocumentIsTheLoadedRefinement) {
+  const std::vector<std::string> keys = {"body.elements=16"};
+  const Model model = load_model("serpenoid-granular", keys);
+  io::ConfigDocument document = preset_document("serpenoid-granular");
+  for (const auto& key : keys) document.set(key);
+  const auto from_document = refined_model(std::move(document), model);
+  const auto loaded = load_refined_model("serpenoid-granular", keys, model);
+  ASSERT_TRUE(from_document.has_value() && loaded.has_value());
+  EXPECT_EQ(from_document->body.segment_count(), 32);
+  const Eigen::Vector2d r(2.0, -1.0);
+  mechanics::MechanicsWorkspace workspace;
+  EXPECT_EQ(mechanics::local_connection(*from_document, r, workspace),
+            mechanics::local_connection(*loaded, r, workspace));
+  EXPECT_FALSE(refined_model(preset_document("robot-belly"), load_model("robot-belly", {})));
+  EXPECT_THROW(preset_document("no-such-preset"), InputError);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 """Mechanics from Python: science.md §8's Purcell values, fields, gaits, sweeps."""
+import json
 import math
+import subprocess
 
 import numpy as np
 import pytest
@@ -70,6 +72,46 @@ def test_field_arrays_on_the_grid():
     np.testing.assert_allclose(field.connection[2, 7], model.connection([field.r1[2], field.r2[7]]),
                                atol=1e-12)
     assert field.summary["grid"]["points"] == [11, 11]
+
+
+def test_field_discretisation_matches_the_cli_field_json(cli, tmp_path):
+    # A backbone: A and H recomputed with twice the elements on the subgrid, as field.json has it.
+    out = tmp_path / "field"
+    done = subprocess.run([cli, "-q", "field", "serpenoid-viscous", "--grid", "5", "--set",
+                           "body.elements=8", "--out", str(out)], check=True,
+                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    assert "warning: H changes by" in done.stderr  # the CLI's warning; Python's is a UserWarning
+    expected = json.loads((out / "field.json").read_text())["discretisation"]
+    with pytest.warns(UserWarning, match=r"H changes by .* % of its largest value between 8 and "
+                                         r"16 body elements.*raise body.elements"):
+        field = undulate.Model.preset("serpenoid-viscous", body={"elements": 8}).field(5)
+    assert field.discretisation == field.summary["discretisation"] == expected
+    assert expected["elements"] == 8 and expected["refined_elements"] == 16
+    assert expected["points"] == 25 and expected["converged"] is False
+    # The same model from its text: the refined model is read from that text, not a file.
+    preset = next(p for p in undulate.presets() if p.name == "serpenoid-viscous")
+    with pytest.warns(UserWarning):
+        from_text = undulate.Model.from_toml(preset.toml, body={"elements": 8}).field(5)
+    assert from_text.discretisation == expected
+
+
+def test_field_discretisation_of_a_link_chain_and_turned_off():
+    model = undulate.Model.preset("purcell-viscous")
+    field = model.field(5)
+    assert set(field.discretisation) == {"method"}
+    assert field.discretisation["method"].startswith("none: the trunk is a chain of straight links")
+    off = model.field(5, discretisation=False)
+    assert off.discretisation is None and "discretisation" not in off.summary
+
+
+def test_field_discretisation_of_a_preset_never_reads_a_file_of_its_name(tmp_path, monkeypatch):
+    # A chain model in a file called like a backbone preset: the preset is refined, not the file.
+    monkeypatch.chdir(tmp_path)
+    purcell = next(p for p in undulate.presets() if p.name == "purcell-viscous")
+    (tmp_path / "serpenoid-viscous").write_text(purcell.toml)
+    with pytest.warns(UserWarning):
+        field = undulate.Model.preset("serpenoid-viscous", body={"elements": 8}).field(5)
+    assert field.discretisation["refined_elements"] == 16
 
 
 def test_small_circle_moves_by_pi_r2_hx():

@@ -353,9 +353,13 @@ std::optional<Model> load_refined_model(const std::string& name_or_path,
                                         const std::vector<std::string>& overrides,
                                         const Model& model) {
   if (model.body.modes().empty()) return std::nullopt;
-  std::vector<std::string> refined = overrides;
-  refined.push_back("body.elements=" + std::to_string(2 * model.body.segment_count()));
-  return load_model(name_or_path, refined);
+  return refined_model(open_model_document(name_or_path, overrides), model);
+}
+
+std::optional<Model> refined_model(io::ConfigDocument document, const Model& model) {
+  if (model.body.modes().empty()) return std::nullopt;
+  document.set("body.elements=" + std::to_string(2 * model.body.segment_count()));
+  return read_model(document);
 }
 
 }  // namespace undulate::mechanics_io

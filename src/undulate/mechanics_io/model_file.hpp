@@ -37,4 +37,9 @@ std::optional<mechanics::Model> load_refined_model(const std::string& name_or_pa
                                                    const std::vector<std::string>& overrides,
                                                    const mechanics::Model& model);
 
+/// load_refined_model for a model read from `document` (freshly opened, its overrides applied:
+/// the model's text, a preset's or a file's): the override body.elements=2N, then read_model.
+std::optional<mechanics::Model> refined_model(io::ConfigDocument document,
+                                              const mechanics::Model& model);
+
 }  // namespace undulate::mechanics_io

@@ -174,19 +174,22 @@ const std::vector<Preset>& model_presets() {
   return presets;
 }
 
-mechanics::Model preset_model(std::string_view name, const std::vector<std::string>& overrides,
-                              nlohmann::json* resolved) {
+io::ConfigDocument preset_document(std::string_view name) {
   for (const auto& preset : model_presets()) {
-    if (preset.name != name) continue;
-    io::ConfigDocument document = io::ConfigDocument::parse(preset.toml, "preset " + preset.name);
-    for (const auto& assignment : overrides) document.set(assignment);
-    mechanics::Model model = read_model(document);
-    if (resolved != nullptr) *resolved = document.resolved();
-    return model;
+    if (preset.name == name) return io::ConfigDocument::parse(preset.toml, "preset " + preset.name);
   }
   std::string names;
   for (const auto& preset : model_presets()) names += (names.empty() ? "" : ", ") + preset.name;
   throw InputError(std::string(name) + ": no such preset (presets: " + names + ")");
+}
+
+mechanics::Model preset_model(std::string_view name, const std::vector<std::string>& overrides,
+                              nlohmann::json* resolved) {
+  io::ConfigDocument document = preset_document(name);
+  for (const auto& assignment : overrides) document.set(assignment);
+  mechanics::Model model = read_model(document);
+  if (resolved != nullptr) *resolved = document.resolved();
+  return model;
 }
 
 namespace presets {

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "undulate/io/config.hpp"
 #include "undulate/mechanics/model.hpp"
 
 namespace undulate::mechanics_io {
@@ -17,6 +18,10 @@ struct Preset {
   std::string toml;
 };
 const std::vector<Preset>& model_presets();
+
+/// A built-in model's document (source "preset NAME"), for overrides and read_model; never reads
+/// a file of that name. InputError listing the presets for an unknown name.
+io::ConfigDocument preset_document(std::string_view name);
 
 /// A built-in model by name, with `key=value` overrides (the model file's keys) applied; the full
 /// resolved parameters in `resolved` when given. Never reads a file of that name. InputError
