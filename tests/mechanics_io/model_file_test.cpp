@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "undulate/core/error.hpp"
+#include "undulate/mechanics/connection.hpp"
 #include "undulate/mechanics/field.hpp"
 #include "undulate/mechanics_io/report.hpp"
 
@@ -69,7 +70,7 @@ std::string load_error(const std::string& name, const std::vector<std::string>& 
 }
 
 TEST(Model, SwitchingTheLawWithSetDropsTheOldLawsCoefficients) {
-  // The preset's granular c_s, c_f, gamma0 are dropped; Coulomb's defaults (or --set values)
+  // The preset's granular c_s, c_f, gamma0 are dropped; Coulomb's defaults (or overridden values)
   // apply, and the resolved parameters hold the new law's keys only.
   nlohmann::json resolved;
   const Model coulomb = load_model("robot-belly", {"substrate.law=coulomb"}, &resolved);
@@ -84,11 +85,12 @@ TEST(Model, SwitchingTheLawWithSetDropsTheOldLawsCoefficients) {
   // An old-law key set explicitly, or written in a file beside another law, stays an error,
   // and the message says how to switch.
   EXPECT_EQ(load_error("serpenoid-granular", {"substrate.law=coulomb", "substrate.c_f=0.3"}),
-            "--set substrate.c_f=0.3: substrate.c_f: is a coefficient of the granular law, not "
-            "of coulomb (to switch laws, --set substrate.law=coulomb drops the other law's "
+            "override substrate.c_f=0.3: substrate.c_f: is a coefficient of the granular law, not "
+            "of coulomb (to switch laws, an override substrate.law=coulomb drops the other law's "
             "coefficients)");
-  EXPECT_THAT(error_of("[substrate]\nlaw = \"coulomb\"\nc_f = 0.28\n"),
-              HasSubstr("m.toml:3: substrate.c_f: is a coefficient of the granular law"));
+  const std::string in_file = error_of("[substrate]\nlaw = \"coulomb\"\nc_f = 0.28\n");
+  EXPECT_THAT(in_file, HasSubstr("m.toml:3: substrate.c_f: is a coefficient of the granular law"));
+  EXPECT_EQ(in_file.find("--"), std::string::npos) << in_file;
 }
 
 }  // namespace
@@ -117,6 +119,24 @@ TEST(ModelFile, RefinedModelsGiveTheFieldsDiscretisationError) {
       coarse, *load_refined_model("serpenoid-granular", coarse_keys, coarse), grid);
   EXPECT_GT(rough.height.maxCoeff(), kDiscretisationTolerance);
   EXPECT_GT(rough.height.maxCoeff(), 4.0 * fine.height.maxCoeff());
+}
+
+// Python's field diagnostic refines a model from its own document (its text, preset or file).
+TEST(ModelFile, RefinedModelFromADocumentIsTheLoadedRefinement) {
+  const std::vector<std::string> keys = {"body.elements=16"};
+  const Model model = load_model("serpenoid-granular", keys);
+  io::ConfigDocument document = preset_document("serpenoid-granular");
+  for (const auto& key : keys) document.set(key);
+  const auto from_document = refined_model(std::move(document), model);
+  const auto loaded = load_refined_model("serpenoid-granular", keys, model);
+  ASSERT_TRUE(from_document.has_value() && loaded.has_value());
+  EXPECT_EQ(from_document->body.segment_count(), 32);
+  const Eigen::Vector2d r(2.0, -1.0);
+  mechanics::MechanicsWorkspace workspace;
+  EXPECT_EQ(mechanics::local_connection(*from_document, r, workspace),
+            mechanics::local_connection(*loaded, r, workspace));
+  EXPECT_FALSE(refined_model(preset_document("robot-belly"), load_model("robot-belly", {})));
+  EXPECT_THROW(preset_document("no-such-preset"), InputError);
 }
 
 }  // namespace
