@@ -42,32 +42,27 @@ SegmentForce CoulombLaw::segment_force(const SegmentVelocity& v, double epsilon,
     const double zero = -v.a0 / v.a1;
     if (zero > v.ua && zero < v.ub) split = zero;
   }
+  SegmentForceJacobian piece_jacobian;
   for (const auto& [from, to] : {std::pair{v.ua, split}, std::pair{split, v.ub}}) {
     if (!(to > from)) continue;
     SegmentVelocity piece = v;
     piece.ua = from;
     piece.ub = to;
-    const RootMoments m = root_moments(piece, 1.0, epsilon, jacobian != nullptr);
     const double mu = v.tangential(0.5 * (from + to)) > 0.0 ? mu_f : mu_b;
-    add_moments(out, jacobian, 0, mu, v, 0, m);
-    add_moments(out, jacobian, 3, mu_t, v, 2, m);
+    const LawTerm terms[2] = {{mu, false, 1.0}, {mu_t, true, 1.0}};
+    out +=
+        integrate_terms(piece, epsilon, terms, 2, jacobian != nullptr ? &piece_jacobian : nullptr);
+    if (jacobian != nullptr) *jacobian += piece_jacobian;
   }
   return out;
 }
 
 SegmentForce GranularLaw::segment_force(const SegmentVelocity& v, double epsilon,
                                         SegmentForceJacobian* jacobian) const {
-  SegmentForce out = SegmentForce::Zero();
-  if (jacobian != nullptr) jacobian->setZero();
-  const RootMoments m = root_moments(v, 1.0, epsilon, jacobian != nullptr);
-  RootMoments normal = root_moments(v, 1.0 + gamma0 * gamma0, epsilon, jacobian != nullptr);
-  // f_n = −(c_f/√Q + c_S γ₀/√Q_c) z: one set of moments c_f m + c_S γ₀ m_c.
-  normal.value = c_f * m.value + c_s * gamma0 * normal.value;
-  if (jacobian != nullptr)
-    normal.derivative = c_f * m.derivative + c_s * gamma0 * normal.derivative;
-  add_moments(out, jacobian, 0, c_f, v, 0, m);
-  add_moments(out, jacobian, 3, 1.0, v, 2, normal);
-  return out;
+  // f_n = −(C_F/√Q + C_S γ₀/√Q_κ) z.
+  const LawTerm terms[3] = {
+      {c_f, false, 1.0}, {c_f, true, 1.0}, {c_s * gamma0, true, 1.0 + gamma0 * gamma0}};
+  return integrate_terms(v, epsilon, terms, 3, jacobian);
 }
 
 }  // namespace undulate::mechanics

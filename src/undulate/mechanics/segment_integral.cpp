@@ -106,7 +106,10 @@ void gauss(const SegmentVelocity& v, double c, double eps2, bool derivatives, Mo
   for (int k = 0; k < 6; ++k, term *= u) out.cube[k] = term.sum();
 }
 
-}  // namespace
+struct RootMoments {
+  Eigen::Vector4d value = Eigen::Vector4d::Zero();
+  Eigen::Matrix4d derivative = Eigen::Matrix4d::Zero();
+};
 
 RootMoments root_moments(const SegmentVelocity& v, double c, double epsilon, bool derivatives) {
   const double eps2 = epsilon * epsilon;
@@ -139,6 +142,82 @@ void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, dou
   jacobian->middleRows<3>(row) -= p0 * derivative.topRows<3>() + p1 * derivative.bottomRows<3>();
   jacobian->block<3, 1>(row, parameter) -= coefficient * value.head<3>();
   jacobian->block<3, 1>(row, parameter + 1) -= coefficient * value.tail<3>();
+}
+
+// The Gauss rule applied to the law itself: at the four nodes each term's value and its
+// derivatives in (α, z), summed into f_t and f_n and their moments.
+void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, int count,
+                 SegmentForce& sum, SegmentForceJacobian* jacobian) {
+  const Eigen::Array4d nodes(-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                             0.8611363115940526);
+  const Eigen::Array4d weights(0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                               0.3478548451374538);
+  const double half = 0.5 * (v.ub - v.ua);
+  const Eigen::Array4d u = 0.5 * (v.ua + v.ub) + half * nodes;
+  const Eigen::Array4d alpha = v.a0 + v.a1 * u;
+  const Eigen::Array4d z = v.b0 + v.b1 * u;
+  const Eigen::Array4d alpha2 = alpha.square(), z2 = z.square();
+  // Per row block (t, n): f, ∂f/∂α, ∂f/∂z at the nodes.
+  Eigen::Array4d f[2] = {Eigen::Array4d::Zero(), Eigen::Array4d::Zero()};
+  Eigen::Array4d df_dalpha[2] = {Eigen::Array4d::Zero(), Eigen::Array4d::Zero()};
+  Eigen::Array4d df_dz[2] = {Eigen::Array4d::Zero(), Eigen::Array4d::Zero()};
+  for (int i = 0; i < count; ++i) {
+    const LawTerm& term = terms[i];
+    const Eigen::Array4d inverse = (alpha2 + term.c * z2 + eps2).rsqrt();
+    const Eigen::Array4d& p = term.normal ? z : alpha;
+    const Eigen::Array4d g = term.coefficient * inverse;
+    const int block = term.normal ? 1 : 0;
+    f[block] -= g * p;
+    if (jacobian == nullptr) continue;
+    // ∂(p/√Q_c)/∂α = δ_{pα}/√Q_c − p α/Q_c^{3/2}, ∂/∂z = δ_{pz}/√Q_c − c p z/Q_c^{3/2}.
+    const Eigen::Array4d g3 = g * inverse.square() * p;
+    df_dalpha[block] += g3 * alpha;
+    df_dz[block] += term.c * g3 * z;
+    (term.normal ? df_dz : df_dalpha)[block] -= g;
+  }
+  Eigen::Array4d power = half * weights;
+  for (int k = 0; k < 4; ++k, power *= u) {
+    for (int block = 0; block < 2; ++block) {
+      const int row = 3 * block + k;
+      if (k < 3) sum(row) += (power * f[block]).sum();
+      if (jacobian == nullptr) continue;
+      const double by_alpha = (power * df_dalpha[block]).sum();
+      const double by_z = (power * df_dz[block]).sum();
+      // Column pairs (a₀, a₁), (b₀, b₁): ∂α/∂a₀ = 1, ∂α/∂a₁ = u.
+      if (k < 3) {
+        (*jacobian)(row, 0) += by_alpha;
+        (*jacobian)(row, 2) += by_z;
+      }
+      if (k > 0) {
+        (*jacobian)(row - 1, 1) += by_alpha;
+        (*jacobian)(row - 1, 3) += by_z;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const LawTerm* terms,
+                             int count, SegmentForceJacobian* jacobian) {
+  SegmentForce out = SegmentForce::Zero();
+  if (jacobian != nullptr) jacobian->setZero();
+  const double eps2 = epsilon * epsilon;
+  bool closed = false;
+  for (int i = 0; i < count; ++i) closed = closed || needs_closed_form(v, terms[i].c, eps2);
+  if (!closed) {
+    gauss_terms(v, eps2, terms, count, out, jacobian);
+    return out;
+  }
+  RootMoments m;
+  for (int i = 0; i < count; ++i) {
+    if (i == 0 || terms[i].c != terms[i - 1].c) {
+      m = root_moments(v, terms[i].c, epsilon, jacobian != nullptr);
+    }
+    add_moments(out, jacobian, terms[i].normal ? 3 : 0, terms[i].coefficient, v,
+                terms[i].normal ? 2 : 0, m);
+  }
+  return out;
 }
 
 }  // namespace undulate::mechanics

@@ -1,7 +1,5 @@
 #pragma once
 
-#include <array>
-
 #include <Eigen/Core>
 
 /// Exact integrals of a rate-independent law along a straight trunk segment (docs/mechanics.md
@@ -32,26 +30,25 @@ struct SegmentVelocity {
 using SegmentForce = Eigen::Matrix<double, 6, 1>;
 using SegmentForceJacobian = Eigen::Matrix<double, 6, 4>;
 
-/// ∫ u^k/√Q_c du for k = 0…3 and their derivatives with respect to (a₀, a₁, b₀, b₁) (row k).
-struct RootMoments {
-  Eigen::Vector4d value = Eigen::Vector4d::Zero();
-  Eigen::Matrix4d derivative = Eigen::Matrix4d::Zero();
+/// One term of a rate-independent law in the element's frame: f_t (or f_n, if `normal`) gains
+/// −coefficient · α/√Q_c (or z/√Q_c), Q_c = α² + c z² + ε².
+struct LawTerm {
+  double coefficient = 0.0;
+  bool normal = false;
+  double c = 1.0;
 };
 
-/// ∫ u^k/√Q_c du over [u_a, u_b], k = 0…3, Q_c = (a₀ + a₁u)² + c (b₀ + b₁u)² + ε², and with
-/// `derivatives` their gradients, ∂m_k/∂a₀ = −∫u^k α/Q_c^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q_c^{3/2}
-/// and c z for b₀, b₁, from the moments ∫u^k/Q_c^{3/2}, k = 0…5. Where Q_c's complex zeros lie
-/// within 4 interval lengths of the interval's centre (the speed nearly vanishes near it), closed
-/// forms, whose cancellation costs at most a factor of about 4⁵ in rounding; elsewhere the
-/// four-point Gauss rule, whose relative error is then about 1e-10 (the zeros lie outside its
-/// Bernstein ellipse of ρ = 16), so that the switch between them leaves no step a Newton solve
-/// could stall on (docs/mechanics.md "Quadrature of the trunk").
-RootMoments root_moments(const SegmentVelocity& v, double c, double epsilon, bool derivatives);
-
-/// Adds −coefficient ∫ u^k (p₀ + p₁u)/√Q_c du (k = 0, 1, 2) to rows `row`…`row + 2` of `sum`,
-/// where (p₀, p₁) are the parameters numbered `parameter`, `parameter + 1` of (a₀, a₁, b₀, b₁);
-/// with a `jacobian`, their derivatives too.
-void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, double coefficient,
-                 const SegmentVelocity& v, int parameter, const RootMoments& moments);
+/// The terms' force integrated over the interval, and with a `jacobian` its derivatives. With
+/// m_k = ∫ u^k/√Q_c du, k = 0…3: a term adds −coefficient (p₀m_k + p₁m_{k+1}) to row k (or 3 + k),
+/// k = 0…2, (p₀, p₁) = (a₀, a₁) or (b₀, b₁). Where Q_c's complex zeros lie within 4 interval
+/// lengths of the interval's centre for some term's c (the speed nearly vanishes near it), the
+/// m_k in closed form, whose cancellation costs at most a factor of about 4⁵ in rounding; with
+/// their derivatives ∂m_k/∂a₀ = −∫u^k α/Q_c^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q_c^{3/2} (c z for b₀,
+/// b₁), from the moments ∫u^k/Q_c^{3/2}, k = 0…5, also in closed form. Elsewhere the four-point
+/// Gauss rule of the law itself, whose relative error is then about 1e-10 (the zeros lie outside
+/// its Bernstein ellipse of ρ = 16), so that the switch between them leaves no step a Newton
+/// solve could stall on (docs/mechanics.md "Quadrature of the trunk").
+SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const LawTerm* terms,
+                             int count, SegmentForceJacobian* jacobian);
 
 }  // namespace undulate::mechanics

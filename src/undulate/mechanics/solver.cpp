@@ -31,66 +31,68 @@ Eigen::Matrix<double, 2, 3> twist_to_point(const Eigen::Vector2d& p) {
 // α(u) = a₀ + a₁u and z(u) = b₀ + b₁u: both are continuous along the body, and the law
 // integrates in closed form (segment_integral.hpp). The force is ∫ (f_t t̃ + f_n ñ) du and its
 // torque ∫ (p_c − u t) × (f_t t̃ + f_n ñ) du, both linear in the law's six moments; the Jacobian
-// chains the law's derivatives in (a₀, a₁, b₀, b₁) with theirs in ξ.
+// chains the law's derivatives in (a₀, a₁, b₀, b₁) with theirs in ξ. All of it but the law is
+// fixed for one shape velocity: segment_terms computes it once per solve.
+SegmentTerms segment_terms(const ContactGroup& group, const GroupMotion& motion, int q) {
+  auto left_normal = [](const Eigen::Vector2d& t) { return Eigen::Vector2d(-t.y(), t.x()); };
+  const Eigen::Vector2d p = group.position.col(q);
+  const Eigen::Vector2d t = group.tangent.col(q);
+  const Eigen::Vector2d n = left_normal(t);
+  const double length = group.segment_length(q);
+  const double half = 0.5 * length;
+  // Head node at u = −L/2, tail node at u = L/2.
+  const Eigen::Vector2d head_t = group.law_tangent.col(3 * q);
+  const Eigen::Vector2d tail_t = group.law_tangent.col(3 * q + 2);
+  const Eigen::Vector2d head_n = left_normal(head_t);
+  const Eigen::Vector2d tail_n = left_normal(tail_t);
+  // (a₀, a₁, b₀, b₁) from the centre's velocity and the spin (v_c, Ω): the nodes move at
+  // v_c ± (L/2) Ω n.
+  Eigen::Matrix<double, 4, 3> from_centre;
+  const auto node_row = [&](const Eigen::Vector2d& axis, double side) {
+    return Eigen::RowVector3d(axis.x(), axis.y(), side * half * axis.dot(n));
+  };
+  const Eigen::RowVector3d head_alpha = node_row(head_t, 1.0), tail_alpha = node_row(tail_t, -1.0);
+  const Eigen::RowVector3d head_z = node_row(head_n, 1.0), tail_z = node_row(tail_n, -1.0);
+  from_centre << 0.5 * (head_alpha + tail_alpha), (tail_alpha - head_alpha) / length,
+      0.5 * (head_z + tail_z), (tail_z - head_z) / length;
+  SegmentTerms terms;
+  // (v_c, Ω) = [G(p_c); e_θᵀ] ξ + (motion's linear, angular).
+  Eigen::Matrix3d centre_from_twist;
+  centre_from_twist << 1.0, 0.0, -p.y(), 0.0, 1.0, p.x(), 0.0, 0.0, 1.0;
+  terms.from_twist = from_centre * centre_from_twist;
+  terms.offset =
+      from_centre * Eigen::Vector3d(motion.linear(0, q), motion.linear(1, q), motion.angular(q));
+  // (F_x, F_y, τ) = density · mix · (∫f_t, ∫u f_t, ∫u² f_t, ∫f_n, ∫u f_n, ∫u² f_n).
+  const Eigen::Vector2d t_m = 0.5 * (head_t + tail_t), dt = (tail_t - head_t) / length;
+  const Eigen::Vector2d n_m = 0.5 * (head_n + tail_n), dn = (tail_n - head_n) / length;
+  const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 2, 6> force_mix, moment_mix;
+  force_mix << t_m, dt, zero, n_m, dn, zero;
+  moment_mix << zero, t_m, dt, zero, n_m, dn;
+  const double density = group.weight(q) / length;
+  terms.to_wrench.topRows<2>() = density * force_mix;
+  terms.to_wrench.row(2) = density * (p.x() * force_mix.row(1) - p.y() * force_mix.row(0) -
+                                      (t.x() * moment_mix.row(1) - t.y() * moment_mix.row(0)));
+  return terms;
+}
+
 template <class Law>
 void accumulate_segments(const Law& law, const ContactGroup& group, const GroupMotion& motion,
                          const Twist& xi, double epsilon, Eigen::Vector3d& residual,
                          Eigen::Matrix3d* jacobian) {
-  auto left_normal = [](const Eigen::Vector2d& t) { return Eigen::Vector2d(-t.y(), t.x()); };
-  const Eigen::RowVector3d spin(0.0, 0.0, 1.0);
   SegmentForceJacobian law_jacobian;
+  const Eigen::Vector3d twist = xi.vector();
   for (int q = 0; q < group.size(); ++q) {
-    const Eigen::Vector2d p = group.position.col(q);
-    const Eigen::Vector2d t = group.tangent.col(q);
-    const Eigen::Vector2d n = left_normal(t);
-    const double length = group.segment_length(q);
-    const double half = 0.5 * length;
-    const Eigen::Vector2d v_c(xi.x - xi.theta * p.y() + motion.linear(0, q),
-                              xi.y + xi.theta * p.x() + motion.linear(1, q));
-    const double omega = xi.theta + motion.angular(q);
-    // Head node at u = −L/2, tail node at u = L/2.
-    const Eigen::Vector2d head_t = group.law_tangent.col(3 * q);
-    const Eigen::Vector2d tail_t = group.law_tangent.col(3 * q + 2);
-    const Eigen::Vector2d head_n = left_normal(head_t);
-    const Eigen::Vector2d tail_n = left_normal(tail_t);
-    const Eigen::Vector2d head_v = v_c + half * omega * n;
-    const Eigen::Vector2d tail_v = v_c - half * omega * n;
-    const double head_alpha = head_v.dot(head_t), tail_alpha = tail_v.dot(tail_t);
-    const double head_z = head_v.dot(head_n), tail_z = tail_v.dot(tail_n);
-    const SegmentVelocity v{0.5 * (head_alpha + tail_alpha),
-                            (tail_alpha - head_alpha) / length,
-                            0.5 * (head_z + tail_z),
-                            (tail_z - head_z) / length,
-                            -half,
-                            half};
+    const SegmentTerms& terms = motion.segments[static_cast<std::size_t>(q)];
+    const Eigen::Vector4d a = terms.from_twist * twist + terms.offset;
+    const double half = 0.5 * group.segment_length(q);
+    const SegmentVelocity v{a(0), a(1), a(2), a(3), -half, half};
     const SegmentForce f =
         law.segment_force(v, epsilon, jacobian != nullptr ? &law_jacobian : nullptr);
-    // (F_x, F_y, τ) = density · mix · (∫f_t, ∫u f_t, ∫u² f_t, ∫f_n, ∫u f_n, ∫u² f_n).
-    const Eigen::Vector2d t_m = 0.5 * (head_t + tail_t), dt = (tail_t - head_t) / length;
-    const Eigen::Vector2d n_m = 0.5 * (head_n + tail_n), dn = (tail_n - head_n) / length;
-    const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
-    Eigen::Matrix<double, 2, 6> force_mix, moment_mix;
-    force_mix << t_m, dt, zero, n_m, dn, zero;
-    moment_mix << zero, t_m, dt, zero, n_m, dn;
-    const double density = group.weight(q) / length;
-    Eigen::Matrix<double, 3, 6> mix;
-    mix.topRows<2>() = density * force_mix;
-    mix.row(2) = density * (p.x() * force_mix.row(1) - p.y() * force_mix.row(0) -
-                            (t.x() * moment_mix.row(1) - t.y() * moment_mix.row(0)));
-    residual.noalias() += mix * f;
-    if (jacobian == nullptr) continue;
-    // ∂(a₀, a₁, b₀, b₁)/∂ξ from the nodes' velocities, v' = G(p_c) ∓ (L/2) n e_θᵀ.
-    const auto g = twist_to_point(p);
-    const Eigen::Matrix<double, 2, 3> head_dv = g + (half * n) * spin;
-    const Eigen::Matrix<double, 2, 3> tail_dv = g - (half * n) * spin;
-    const Eigen::RowVector3d head_dalpha = head_t.transpose() * head_dv;
-    const Eigen::RowVector3d tail_dalpha = tail_t.transpose() * tail_dv;
-    const Eigen::RowVector3d head_dz = head_n.transpose() * head_dv;
-    const Eigen::RowVector3d tail_dz = tail_n.transpose() * tail_dv;
-    Eigen::Matrix<double, 4, 3> parameters;
-    parameters << 0.5 * (head_dalpha + tail_dalpha), (tail_dalpha - head_dalpha) / length,
-        0.5 * (head_dz + tail_dz), (tail_dz - head_dz) / length;
-    jacobian->noalias() += (mix * law_jacobian) * parameters;
+    residual.noalias() += terms.to_wrench * f;
+    if (jacobian != nullptr) {
+      jacobian->noalias() += (terms.to_wrench * law_jacobian) * terms.from_twist;
+    }
   }
 }
 
@@ -302,7 +304,16 @@ void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_vel
   for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
     const ContactGroup& group = contacts.groups[k];
     motion[k].linear = (group.position_jacobian * shape_velocity).reshaped(2, group.size());
-    if (group.is_segments()) motion[k].angular = group.heading_jacobian * shape_velocity;
+    const bool linear_law = std::visit([](const auto& law) { return law.is_linear(); }, *group.law);
+    if (!group.is_segments() || linear_law) {
+      motion[k].segments.clear();
+      continue;
+    }
+    motion[k].angular = group.heading_jacobian * shape_velocity;
+    motion[k].segments.resize(static_cast<std::size_t>(group.size()));
+    for (int q = 0; q < group.size(); ++q) {
+      motion[k].segments[static_cast<std::size_t>(q)] = segment_terms(group, motion[k], q);
+    }
   }
 }
 

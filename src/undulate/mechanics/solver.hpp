@@ -57,11 +57,23 @@ struct SolverStats {
   void merge(const SolverStats& other);
 };
 
+/// One straight segment's force balance terms for one shape velocity (solver.cpp,
+/// accumulate_segments): the velocity the law sees, (a₀, a₁, b₀, b₁) = from_twist ξ + offset, and
+/// the map from the law's six moments to the segment's (F_x, F_y, τ).
+struct SegmentTerms {
+  // Left uninitialised (no zeroing when a ShapeMotion grows): shape_motion fills every member.
+  SegmentTerms() {}  // NOLINT(modernize-use-equals-default)
+  Eigen::Matrix<double, 4, 3> from_twist;
+  Eigen::Vector4d offset;
+  Eigen::Matrix<double, 3, 6> to_wrench;
+};
+
 /// Velocities of a group's points due to the shape change alone, (∂p/∂r) ṙ, and for segments
-/// their angular velocities (∂θ/∂r) ṙ.
+/// their angular velocities (∂θ/∂r) ṙ and each one's SegmentTerms.
 struct GroupMotion {
   Eigen::Matrix2Xd linear;
   Eigen::VectorXd angular;
+  std::vector<SegmentTerms> segments;
 };
 /// One GroupMotion per contact group.
 using ShapeMotion = std::vector<GroupMotion>;
