@@ -88,21 +88,31 @@ void closed_form(const SegmentVelocity& v, double c, double eps2, bool derivativ
   shift(cube, mu, out.cube);
 }
 
-// Four-point Gauss–Legendre on [u_a, u_b], the four nodes at once.
-void gauss(const SegmentVelocity& v, double c, double eps2, bool derivatives, Moments& out) {
+// Four-point Gauss–Legendre on [u_a, u_b]: its nodes u and weights (the interval's half length
+// included).
+struct GaussRule {
+  Eigen::Array4d u;
+  Eigen::Array4d weights;
+};
+GaussRule gauss_rule(const SegmentVelocity& v) {
   const Eigen::Array4d nodes(-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
                              0.8611363115940526);
   const Eigen::Array4d weights(0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
                                0.3478548451374538);
   const double half = 0.5 * (v.ub - v.ua);
-  const Eigen::Array4d u = 0.5 * (v.ua + v.ub) + half * nodes;
+  return {0.5 * (v.ua + v.ub) + half * nodes, half * weights};
+}
+
+// The moments by the Gauss rule, the four nodes at once.
+void gauss(const SegmentVelocity& v, double c, double eps2, bool derivatives, Moments& out) {
+  const auto [u, weights] = gauss_rule(v);
   const Eigen::Array4d alpha = v.a0 + v.a1 * u;
   const Eigen::Array4d z = v.b0 + v.b1 * u;
   const Eigen::Array4d inverse = (alpha.square() + c * z.square() + eps2).rsqrt();
-  Eigen::Array4d term = half * weights * inverse;
+  Eigen::Array4d term = weights * inverse;
   for (int k = 0; k < 4; ++k, term *= u) out.root[k] = term.sum();
   if (!derivatives) return;
-  term = half * weights * inverse.cube();
+  term = weights * inverse.cube();
   for (int k = 0; k < 6; ++k, term *= u) out.cube[k] = term.sum();
 }
 
@@ -148,12 +158,7 @@ void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, dou
 // derivatives in (α, z), summed into f_t and f_n and their moments.
 void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, int count,
                  SegmentForce& sum, SegmentForceJacobian* jacobian) {
-  const Eigen::Array4d nodes(-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                             0.8611363115940526);
-  const Eigen::Array4d weights(0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                               0.3478548451374538);
-  const double half = 0.5 * (v.ub - v.ua);
-  const Eigen::Array4d u = 0.5 * (v.ua + v.ub) + half * nodes;
+  const auto [u, weights] = gauss_rule(v);
   const Eigen::Array4d alpha = v.a0 + v.a1 * u;
   const Eigen::Array4d z = v.b0 + v.b1 * u;
   const Eigen::Array4d alpha2 = alpha.square(), z2 = z.square();
@@ -175,7 +180,7 @@ void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, in
     df_dz[block] += term.c * g3 * z;
     (term.normal ? df_dz : df_dalpha)[block] -= g;
   }
-  Eigen::Array4d power = half * weights;
+  Eigen::Array4d power = weights;
   for (int k = 0; k < 4; ++k, power *= u) {
     for (int block = 0; block < 2; ++block) {
       const int row = 3 * block + k;
