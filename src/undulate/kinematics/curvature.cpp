@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
 
 #include "undulate/core/error.hpp"
 
@@ -28,23 +28,44 @@ SmoothingSpline::SmoothingSpline(const Eigen::VectorXd& s, const Eigen::VectorXd
   const auto n = s.size();
   UNDULATE_ASSERT(n >= 2, "a spline needs two knots");
   if (n < 3) return;
-  // Reinsch: (R + λ QᵀQ) γ = Qᵀy, g = y − λQγ; γ are the interior second derivatives.
+  // Reinsch: (R + λ QᵀQ) γ = Qᵀy, g = y − λQγ; γ are the interior second derivatives. Q (n × n−2)
+  // has three entries per column and R is tridiagonal, so the system is pentadiagonal: its lower
+  // band is assembled directly and factored by a sparse LDLᵀ in the natural (band) order, whose
+  // symbolic analysis each thread keeps for its last size.
+  const auto m = n - 2;
   const Eigen::VectorXd h = s.tail(n - 1) - s.head(n - 1);
-  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(n, n - 2);
-  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(n - 2, n - 2);
-  for (Eigen::Index j = 0; j < n - 2; ++j) {
-    q(j, j) = 1.0 / h(j);
-    q(j + 1, j) = -1.0 / h(j) - 1.0 / h(j + 1);
-    q(j + 2, j) = 1.0 / h(j + 1);
-    r(j, j) = (h(j) + h(j + 1)) / 3.0;
-    if (j + 1 < n - 2) {
-      r(j, j + 1) = h(j + 1) / 6.0;
-      r(j + 1, j) = h(j + 1) / 6.0;
+  const Eigen::VectorXd inverse = h.cwiseInverse();
+  // Q's column j: rows j, j + 1, j + 2.
+  const auto q = [&inverse](Eigen::Index j) {
+    return Eigen::Vector3d(inverse(j), -inverse(j) - inverse(j + 1), inverse(j + 1));
+  };
+  Eigen::SparseMatrix<double> band(m, m);
+  band.reserve(Eigen::VectorXi::Constant(m, 3));
+  Eigen::VectorXd rhs(m);
+  for (Eigen::Index j = 0; j < m; ++j) {
+    const Eigen::Vector3d column = q(j);
+    rhs(j) = column.dot(y.segment<3>(j));
+    band.insert(j, j) = (h(j) + h(j + 1)) / 3.0 + lambda * column.squaredNorm();
+    if (j + 1 < m) {
+      band.insert(j + 1, j) = h(j + 1) / 6.0 + lambda * column.tail<2>().dot(q(j + 1).head<2>());
     }
+    if (j + 2 < m) band.insert(j + 2, j) = lambda * column(2) * q(j + 2)(0);
   }
-  const Eigen::VectorXd gamma = (r + lambda * q.transpose() * q).ldlt().solve(q.transpose() * y);
-  g_ = y - lambda * q * gamma;
-  m_.segment(1, n - 2) = gamma;
+  band.makeCompressed();
+  thread_local Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                                     Eigen::NaturalOrdering<int>>
+      ldlt;
+  thread_local Eigen::Index analysed = -1;
+  if (analysed != m) {
+    ldlt.analyzePattern(band);
+    analysed = m;
+  }
+  ldlt.factorize(band);
+  UNDULATE_ASSERT(ldlt.info() == Eigen::Success,
+                  "the smoothing spline's system is not positive definite");
+  const Eigen::VectorXd gamma = ldlt.solve(rhs);
+  for (Eigen::Index j = 0; j < m; ++j) g_.segment<3>(j) -= lambda * gamma(j) * q(j);
+  m_.segment(1, m) = gamma;
 }
 
 int SmoothingSpline::interval(double s) const {
