@@ -203,78 +203,104 @@ Eigen::Vector2d window_median(const std::vector<Eigen::Vector2d>& fits, std::siz
   return {median(w1), median(w2)};
 }
 
-}  // namespace
+// Damped Gauss–Newton fits of the curvature-basis body to one frame's markers after another,
+// keeping the buffers, and the substep basis while the frames share s and ξ, from fit to fit.
+class PointFitter {
+ public:
+  // Unknowns p₀, θ₀, L, w, from the head point, the head-to-tail direction, the polyline length
+  // and `start`; returns w, and the sum of squared residuals in `residual`.
+  Eigen::Vector2d fit(const Eigen::Matrix2Xd& points, const Eigen::VectorXd& s, double xi,
+                      const Eigen::Vector2d& start, double* residual = nullptr) {
+    use_basis(s, xi);
+    const auto n = points.cols();
+    const Eigen::Vector2d axis = points.col(0) - points.col(n - 1);
+    double length = 0.0;
+    for (Eigen::Index i = 1; i < n; ++i) length += (points.col(i) - points.col(i - 1)).norm();
+    // Heading start: rotate so the model's head-to-tail axis matches the data's.
+    body_points(basis_, start, c_, dc1_, dc2_);
+    const Eigen::Vector2d model_axis = -c_.col(n - 1);
+    Parameters x;
+    x << points.col(0), std::atan2(axis.y(), axis.x()) - std::atan2(model_axis.y(), model_axis.x()),
+        length, start;
+    double cost = evaluate(points, x, r_, jacobian_);
+    double lambda = 1e-3;
+    for (int iteration = 0; iteration < 20; ++iteration) {
+      // 6 × 6 from 2n × 6: coefficient by coefficient (a blocked product costs more at this size).
+      const Eigen::Matrix<double, 6, 6> normal = jacobian_.transpose().lazyProduct(jacobian_);
+      const Parameters gradient = jacobian_.transpose() * r_;
+      bool improved = false;
+      double decrease = 0.0;
+      for (int attempt = 0; attempt < 10; ++attempt) {
+        Eigen::Matrix<double, 6, 6> damped = normal;
+        damped.diagonal() *= 1.0 + lambda;
+        const Parameters candidate = x - damped.ldlt().solve(gradient);
+        const double trial_cost = evaluate(points, candidate, trial_r_, trial_jacobian_);
+        if (trial_cost < cost) {
+          decrease = cost - trial_cost;
+          x = candidate;
+          cost = trial_cost;
+          r_.swap(trial_r_);
+          jacobian_.swap(trial_jacobian_);
+          lambda = std::max(lambda * 0.1, 1e-9);
+          improved = true;
+          break;
+        }
+        lambda *= 10.0;
+      }
+      if (!improved || decrease < 1e-7 * cost) break;
+    }
+    if (residual != nullptr) *residual = cost;
+    return x.tail<2>();
+  }
 
-Eigen::Vector2d fit_shape_to_points(const Eigen::Matrix2Xd& points, const Eigen::VectorXd& s,
-                                    double xi, const Eigen::Vector2d& start, double* residual) {
-  const auto n = points.cols();
-  // Parameters: p₀ (2), θ₀, L, w (2). Start: head point, head-to-tail direction, chord length.
-  const Eigen::Vector2d axis = points.col(0) - points.col(n - 1);
-  double length = 0.0;
-  for (Eigen::Index i = 1; i < n; ++i) length += (points.col(i) - points.col(i - 1)).norm();
-  Eigen::Matrix<double, 6, 1> x;
-  x << points.col(0), std::atan2(axis.y(), axis.x()), length, start;
-  Eigen::Matrix2Xd c, dc1, dc2;
-  const SubstepBasis basis = substep_basis(s, xi);
-  auto evaluate = [&](const Eigen::Matrix<double, 6, 1>& q, Eigen::VectorXd& r,
-                      Eigen::Matrix<double, Eigen::Dynamic, 6>* jacobian) {
-    body_points(basis, q.tail<2>(), c, dc1, dc2);
+ private:
+  // p₀ (2), θ₀, L, w (2).
+  using Parameters = Eigen::Matrix<double, 6, 1>;
+  using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 6>;
+
+  void use_basis(const Eigen::VectorXd& s, double xi) {
+    if (xi == xi_ && s.size() == s_.size() && s == s_) return;
+    basis_ = substep_basis(s, xi);
+    s_ = s;
+    xi_ = xi;
+  }
+
+  double evaluate(const Eigen::Matrix2Xd& points, const Parameters& q, Eigen::VectorXd& r,
+                  Jacobian& jacobian) {
+    body_points(basis_, q.tail<2>(), c_, dc1_, dc2_);
+    const auto n = points.cols();
     const double ct = std::cos(q(2)), st = std::sin(q(2));
     Eigen::Matrix2d rot;
     rot << ct, -st, st, ct;
     Eigen::Matrix2d drot;
     drot << -st, -ct, ct, -st;
     r.resize(2 * n);
-    if (jacobian != nullptr) jacobian->resize(2 * n, 6);
+    jacobian.resize(2 * n, 6);
     for (Eigen::Index i = 0; i < n; ++i) {
-      const Eigen::Vector2d model = q.head<2>() + q(3) * rot * c.col(i);
+      const Eigen::Vector2d model = q.head<2>() + q(3) * rot * c_.col(i);
       r.segment<2>(2 * i) = model - points.col(i);
-      if (jacobian == nullptr) continue;
-      jacobian->block<2, 2>(2 * i, 0).setIdentity();
-      jacobian->block<2, 1>(2 * i, 2) = q(3) * drot * c.col(i);
-      jacobian->block<2, 1>(2 * i, 3) = rot * c.col(i);
-      jacobian->block<2, 1>(2 * i, 4) = q(3) * rot * dc1.col(i);
-      jacobian->block<2, 1>(2 * i, 5) = q(3) * rot * dc2.col(i);
+      jacobian.block<2, 2>(2 * i, 0).setIdentity();
+      jacobian.block<2, 1>(2 * i, 2) = q(3) * drot * c_.col(i);
+      jacobian.block<2, 1>(2 * i, 3) = rot * c_.col(i);
+      jacobian.block<2, 1>(2 * i, 4) = q(3) * rot * dc1_.col(i);
+      jacobian.block<2, 1>(2 * i, 5) = q(3) * rot * dc2_.col(i);
     }
     return r.squaredNorm();
-  };
-  // Heading start: rotate so the model's head-to-tail axis matches the data's.
-  {
-    Eigen::VectorXd r;
-    evaluate(x, r, nullptr);
-    const Eigen::Vector2d model_axis = -c.col(n - 1);
-    x(2) -= std::atan2(model_axis.y(), model_axis.x());
   }
-  Eigen::VectorXd r, trial_r;
-  Eigen::Matrix<double, Eigen::Dynamic, 6> jacobian, trial_jacobian;
-  double cost = evaluate(x, r, &jacobian);
-  double lambda = 1e-3;
-  for (int iteration = 0; iteration < 20; ++iteration) {
-    const Eigen::Matrix<double, 6, 6> normal = jacobian.transpose() * jacobian;
-    const Eigen::Matrix<double, 6, 1> gradient = jacobian.transpose() * r;
-    bool improved = false;
-    double decrease = 0.0;
-    for (int attempt = 0; attempt < 10; ++attempt) {
-      Eigen::Matrix<double, 6, 6> damped = normal;
-      damped.diagonal() *= 1.0 + lambda;
-      const Eigen::Matrix<double, 6, 1> candidate = x - damped.ldlt().solve(gradient);
-      const double trial_cost = evaluate(candidate, trial_r, &trial_jacobian);
-      if (trial_cost < cost) {
-        decrease = cost - trial_cost;
-        x = candidate;
-        cost = trial_cost;
-        r.swap(trial_r);
-        jacobian.swap(trial_jacobian);
-        lambda = std::max(lambda * 0.1, 1e-9);
-        improved = true;
-        break;
-      }
-      lambda *= 10.0;
-    }
-    if (!improved || decrease < 1e-7 * cost) break;
-  }
-  if (residual != nullptr) *residual = cost;
-  return x.tail<2>();
+
+  Eigen::VectorXd s_;
+  double xi_ = std::numeric_limits<double>::quiet_NaN();
+  SubstepBasis basis_;
+  Eigen::Matrix2Xd c_, dc1_, dc2_;
+  Eigen::VectorXd r_, trial_r_;
+  Jacobian jacobian_, trial_jacobian_;
+};
+
+}  // namespace
+
+Eigen::Vector2d fit_shape_to_points(const Eigen::Matrix2Xd& points, const Eigen::VectorXd& s,
+                                    double xi, const Eigen::Vector2d& start, double* residual) {
+  return PointFitter().fit(points, s, xi, start, residual);
 }
 
 Eigen::Vector2d robust_start(const std::vector<FramePoints>& frames, std::size_t t, double xi) {
@@ -284,12 +310,6 @@ Eigen::Vector2d robust_start(const std::vector<FramePoints>& frames, std::size_t
   std::vector<Eigen::Vector2d> fits;
   for (std::size_t k = from; k < to; ++k) fits.push_back(fit_shape_to_chords(frames[k].chords, xi));
   return window_median(fits, from, t);
-}
-
-Eigen::Vector2d fit_frame_shape(const std::vector<FramePoints>& frames, std::size_t t, double xi,
-                                double* residual) {
-  return fit_shape_to_points(frames[t].points, frames[t].s, xi, robust_start(frames, t, xi),
-                             residual);
 }
 
 Eigen::Matrix2Xd fit_frame_shapes(const std::vector<FramePoints>& frames, double xi,
@@ -302,12 +322,16 @@ Eigen::Matrix2Xd fit_frame_shapes(const std::vector<FramePoints>& frames, double
         fit_shape_to_chords(frames[static_cast<std::size_t>(i)].chords, xi);
   }
   Eigen::Matrix2Xd shapes(2, count);
-#pragma omp parallel for schedule(dynamic, 32)
-  for (int i = 0; i < count; ++i) {
-    const auto t = static_cast<std::size_t>(i);
-    shapes.col(i) =
-        fit_shape_to_points(frames[t].points, frames[t].s, xi, window_median(chord_fits, 0, t));
-    if (on_frame) on_frame(1);
+#pragma omp parallel
+  {
+    PointFitter fitter;
+#pragma omp for schedule(dynamic, 32)
+    for (int i = 0; i < count; ++i) {
+      const auto t = static_cast<std::size_t>(i);
+      shapes.col(i) =
+          fitter.fit(frames[t].points, frames[t].s, xi, window_median(chord_fits, 0, t));
+      if (on_frame) on_frame(1);
+    }
   }
   return shapes;
 }
@@ -339,10 +363,16 @@ double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOpt
     const std::size_t count = (frames.size() + stride - 1) / stride;
     std::vector<double> residuals(count * xis.size());
     const auto fits = static_cast<int>(residuals.size());
-#pragma omp parallel for schedule(dynamic, 4)
-    for (int job = 0; job < fits; ++job) {
-      const auto j = static_cast<std::size_t>(job);
-      fit_frame_shape(frames, (j % count) * stride, xis[j / count], &residuals[j]);
+#pragma omp parallel
+    {
+      PointFitter fitter;
+#pragma omp for schedule(dynamic, 4)
+      for (int job = 0; job < fits; ++job) {
+        const auto j = static_cast<std::size_t>(job);
+        const std::size_t t = (j % count) * stride;
+        const double xi = xis[j / count];
+        fitter.fit(frames[t].points, frames[t].s, xi, robust_start(frames, t, xi), &residuals[j]);
+      }
     }
     std::vector<double> totals(xis.size(), 0.0);
     for (std::size_t x = 0; x < xis.size(); ++x) {
