@@ -91,6 +91,9 @@ double minimise_xi(const Grid& coarse, const Cost& fine, const WaveFitOptions& o
   return 0.5 * (lo + hi);
 }
 
+// Products with these 2 × samples bases go coefficient by coefficient (lazyProduct): as blocked
+// products over 10⁴ frames, Eigen would run them on its own threads, which busy-wait for each
+// other on a loaded machine.
 Eigen::Matrix2Xd basis(const Eigen::VectorXd& s, double xi) {
   Eigen::Matrix2Xd b(2, s.size());
   for (Eigen::Index k = 0; k < s.size(); ++k) {
@@ -392,8 +395,8 @@ double fit_xi_to_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& 
   const auto cost = [&](double xi) {
     const Eigen::Matrix2Xd b = basis(s, xi);
     const Eigen::Matrix2d gram = b * b.transpose();
-    const Eigen::MatrixXd projections = b * kappa.transpose();  // 2 × frames
-    return total - (projections.array() * (gram.inverse() * projections).array()).sum();
+    const Eigen::MatrixX2d projections = kappa.lazyProduct(b.transpose());  // frames × 2
+    return total - (projections.array() * (projections * gram.inverse()).array()).sum();
   };
   const auto grid = [&](const std::vector<double>& xis) {
     std::vector<double> costs;
@@ -406,12 +409,12 @@ double fit_xi_to_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& 
 Eigen::Matrix2Xd project_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& s,
                                    double xi) {
   const Eigen::Matrix2Xd b = basis(s, xi);
-  return (b * b.transpose()).inverse() * (b * kappa.transpose());
+  return (b * b.transpose()).inverse() * kappa.lazyProduct(b.transpose()).transpose();
 }
 
 Eigen::MatrixXd reconstruct_curvature(const Eigen::Matrix2Xd& w, const Eigen::VectorXd& s,
                                       double xi) {
-  return w.transpose() * basis(s, xi);
+  return w.transpose().lazyProduct(basis(s, xi));
 }
 
 double r_squared(const Eigen::MatrixXd& kappa, const Eigen::MatrixXd& model,
