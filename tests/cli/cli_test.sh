@@ -225,6 +225,15 @@ expect_file figures-fail-data fig/summary.json "\"quality\""
 "$undulate" -q field serpenoid-coulomb --grid 7 --out d1 && "$undulate" -q field serpenoid-coulomb --grid 7 --out d2
 if cmp -s <(grep -v '^#' d1/field.csv) <(grep -v '^#' d2/field.csv); then passed=$((passed + 1)); else echo "FAIL deterministic"; failed=$((failed + 1)); fi
 
+# analyze writes the same bytes on any number of threads (its frames are shared among them).
+for threads in 1 2 3; do OMP_NUM_THREADS=$threads "$undulate" -q analyze $trial --fps 150 --out t$threads; done
+for threads in 2 3; do
+  for f in summary.json shape.csv curvature.csv curvature_reconstructed.csv; do
+    if cmp -s <(grep -v '^#\|"command_line"' t1/$f) <(grep -v '^#\|"command_line"' t$threads/$f); then
+      passed=$((passed + 1)); else echo "FAIL analyze-threads: t1/$f and t$threads/$f differ"; failed=$((failed + 1)); fi
+  done
+done
+
 # A run killed before it finishes leaves no result file and no temporary.
 for signal in TERM KILL; do
   rm -rf killed && mkdir killed
