@@ -1,8 +1,11 @@
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
+
+#include <omp.h>
 
 #include "undulate/cli/command.hpp"
 #include "undulate/cli/figures.hpp"
@@ -205,6 +208,13 @@ Command analyze_command() {
           fit.advance = [&progress](std::size_t n) {
             if (progress) progress->advance(n);
           };
+          // Unless a thread count is asked for, OpenMP may run fewer threads than cores when the
+          // machine is busy (dyn-var: libgomp takes off the load average): on a shared machine,
+          // threads that wait for a core slow the frames' parallel loops (docs/performance.md).
+          // The output is the same for any thread count.
+          if (std::getenv("OMP_NUM_THREADS") == nullptr && std::getenv("OMP_DYNAMIC") == nullptr) {
+            omp_set_dynamic(1);
+          }
           const kinematics::TrialReport report = kinematics::run_trial(args->tracks, config, fit);
           if (progress) progress->finish();
           const kinematics::TrialAnalysis& analysis = report.wave;
