@@ -158,12 +158,13 @@ void finish_wave(TrialAnalysis& a, const TrialConfig& config) {
   a.loop = analyse_loop(a.shape, a.usable, config.loop);
   a.frequency_hz = a.loop.frequency * a.fps;
   a.wavelength = 1.0 / a.xi;
-  Eigen::MatrixXd usable_kappa = a.curvature;
-  for (Eigen::Index t = 0; t < usable_kappa.rows(); ++t) {
-    if (!a.usable[static_cast<std::size_t>(t)]) usable_kappa.row(t).setZero();
+  // Each frame's projection depends on its own κ only: those of unusable frames (not finite) are
+  // set to zero, without a copy of κ.
+  Eigen::Matrix2Xd projected = project_curvature(a.curvature, a.s_grid, a.xi);
+  for (Eigen::Index t = 0; t < projected.cols(); ++t) {
+    if (!a.usable[static_cast<std::size_t>(t)]) projected.col(t).setZero();
   }
-  a.curvature_projection =
-      reconstruct_curvature(project_curvature(usable_kappa, a.s_grid, a.xi), a.s_grid, a.xi);
+  a.curvature_projection = reconstruct_curvature(projected, a.s_grid, a.xi);
   a.curvature_ellipse = reconstruct_curvature(a.loop.ellipse_trajectory, a.s_grid, a.xi);
   a.r2_projection = r_squared(a.curvature, a.curvature_projection, a.usable);
   a.r2_ellipse = r_squared(a.curvature, a.curvature_ellipse, a.usable);
