@@ -9,7 +9,9 @@
 #                                bench_tracks.py), whole process, against numpy.loadtxt merely
 #                                reading the same file (Debian's /usr/bin/python3), interleaved,
 #                                medians of RUNS (5) each, and their ratios; analyze runs on all
-#                                cores and on one (OMP_NUM_THREADS=1: faster on a loaded machine)
+#                                cores and on one (OMP_NUM_THREADS=1: faster on a loaded machine);
+#                                BASELINE=path adds another build's analyze, interleaved with the
+#                                rest (before/after in one run)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${1:-}" = analyze ]; then
@@ -20,32 +22,40 @@ if [ "${1:-}" = analyze ]; then
   [ -f "$tracks" ] || /usr/bin/python3 scripts/bench_tracks.py "$tracks" 10000 21
   out=$(mktemp -d)
   trap 'rm -rf "$out"' EXIT
-  /usr/bin/python3 - "$exe" "$tracks" "$out" "$runs" <<'PY'
+  [ -z "${BASELINE:-}" ] || [ -x "$BASELINE" ] || { echo "timing: no executable $BASELINE" >&2; exit 2; }
+  /usr/bin/python3 - "$exe" "$tracks" "$out" "$runs" "${BASELINE:-}" <<'PY'
 import os, statistics, subprocess, sys, time
-exe, tracks, out, runs = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
-analyze = [exe, "-q", "analyze", tracks, "--fps", "150", "--out", out + "/analyze"]
-commands = {
-    "undulate analyze": analyze,
-    "  one thread": analyze,
-    "numpy.loadtxt": ["/usr/bin/python3", "-c",
-                      "import sys, numpy; numpy.loadtxt(sys.argv[1], delimiter=',', skiprows=3)",
-                      tracks],
+exe, tracks, out, runs, baseline = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5]
+def analyze(path):
+    return [path, "-q", "analyze", tracks, "--fps", "150", "--out", out + "/analyze"]
+one_thread = {"OMP_NUM_THREADS": "1"}
+commands = {  # name: (command, environment)
+    "undulate analyze": (analyze(exe), {}),
+    "  one thread": (analyze(exe), one_thread),
 }
+if baseline:
+    commands["baseline analyze"] = (analyze(baseline), {})
+    commands["  baseline, one thread"] = (analyze(baseline), one_thread)
+commands["numpy.loadtxt"] = (["/usr/bin/python3", "-c",
+                              "import sys, numpy; numpy.loadtxt(sys.argv[1], delimiter=',', skiprows=3)",
+                              tracks], {})
 times = {name: [] for name in commands}
 for _ in range(runs):
-    for name, command in commands.items():
+    for name, (command, env) in commands.items():
         start = time.perf_counter()
-        env = dict(os.environ, **({"OMP_NUM_THREADS": "1"} if name == "  one thread" else {}))
-        subprocess.run(command, check=True, stdout=subprocess.DEVNULL, env=env)
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, **env))
         times[name].append(time.perf_counter() - start)
 median = {name: statistics.median(t) for name, t in times.items()}
 load = os.getloadavg()[0]
 print(f"10,000 frames x 21 points, whole process, median of {runs} (load average {load:.1f}):")
+if baseline:
+    print(f"  baseline: {baseline}")
 for name, t in times.items():
-    print(f"  {name:17s} {median[name] * 1e3:8.1f} ms   (runs: "
+    print(f"  {name:23s} {median[name] * 1e3:8.1f} ms   (runs: "
           + ", ".join(f"{x * 1e3:.0f}" for x in t) + ")")
-for name in ["undulate analyze", "  one thread"]:
-    print(f"  ratio {name.strip()} / loadtxt: {median[name] / median['numpy.loadtxt']:.2f}")
+for name in commands:
+    if name != "numpy.loadtxt":
+        print(f"  ratio {name.strip()} / loadtxt: {median[name] / median['numpy.loadtxt']:.2f}")
 PY
   exit 0
 fi
