@@ -91,9 +91,9 @@ double minimise_xi(const Grid& coarse, const Cost& fine, const WaveFitOptions& o
   return 0.5 * (lo + hi);
 }
 
-// Products with these 2 × samples bases go coefficient by coefficient (lazyProduct): as blocked
-// products over 10⁴ frames, Eigen would run them on its own threads, which busy-wait for each
-// other on a loaded machine.
+// Products with these 2 × samples bases are matrix–vector products or coefficient-based
+// (lazyProduct): as blocked products over 10⁴ frames, Eigen would run them on its own threads,
+// which busy-wait for each other on a loaded machine.
 Eigen::Matrix2Xd basis(const Eigen::VectorXd& s, double xi) {
   Eigen::Matrix2Xd b(2, s.size());
   for (Eigen::Index k = 0; k < s.size(); ++k) {
@@ -101,6 +101,13 @@ Eigen::Matrix2Xd basis(const Eigen::VectorXd& s, double xi) {
     b(1, k) = std::cos(kTwoPi * xi * s(k));
   }
   return b;
+}
+
+// κ Bᵀ (frames × 2), one column per basis row.
+Eigen::MatrixX2d basis_projections(const Eigen::MatrixXd& kappa, const Eigen::Matrix2Xd& b) {
+  Eigen::MatrixX2d projections(kappa.rows(), 2);
+  for (Eigen::Index j = 0; j < 2; ++j) projections.col(j).noalias() = kappa * b.row(j).transpose();
+  return projections;
 }
 
 }  // namespace
@@ -395,7 +402,7 @@ double fit_xi_to_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& 
   const auto cost = [&](double xi) {
     const Eigen::Matrix2Xd b = basis(s, xi);
     const Eigen::Matrix2d gram = b * b.transpose();
-    const Eigen::MatrixX2d projections = kappa.lazyProduct(b.transpose());  // frames × 2
+    const Eigen::MatrixX2d projections = basis_projections(kappa, b);
     return total - (projections.array() * (projections * gram.inverse()).array()).sum();
   };
   const auto grid = [&](const std::vector<double>& xis) {
@@ -409,7 +416,7 @@ double fit_xi_to_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& 
 Eigen::Matrix2Xd project_curvature(const Eigen::MatrixXd& kappa, const Eigen::VectorXd& s,
                                    double xi) {
   const Eigen::Matrix2Xd b = basis(s, xi);
-  return (b * b.transpose()).inverse() * kappa.lazyProduct(b.transpose()).transpose();
+  return (b * b.transpose()).inverse() * basis_projections(kappa, b).transpose();
 }
 
 Eigen::MatrixXd reconstruct_curvature(const Eigen::Matrix2Xd& w, const Eigen::VectorXd& s,
