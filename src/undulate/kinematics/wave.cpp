@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -25,30 +26,58 @@ Eigen::Vector2d double_integral(double s, double omega) {
           (1.0 - std::cos(omega * s)) / (omega * omega)};
 }
 
-double chord_residual(const ChordAngles& chords, double xi, Eigen::Vector2d* shape) {
-  const double omega = kTwoPi * xi;
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  double total = 0.0;
-  // Chords of a midline share their ends: Φ at one chord's end is Φ at the next one's start.
-  double end_s = 0.0;
-  Eigen::Vector2d end_integral = Eigen::Vector2d::Zero();
-  for (Eigen::Index c = 0; c < chords.angle.size(); ++c) {
-    const double a = chords.s_start(c), b = chords.s_end(c);
-    const Eigen::Vector2d start_integral =
-        c > 0 && a == end_s ? end_integral : double_integral(a, omega);
-    end_s = b;
-    end_integral = double_integral(b, omega);
-    const Eigen::Vector2d mean_basis = (end_integral - start_integral) / std::max(b - a, 1e-12);
-    const Eigen::Vector3d row(1.0, mean_basis.x(), mean_basis.y());
-    normal.noalias() += row * row.transpose();
-    rhs += row * chords.angle(c);
-    total += chords.angle(c) * chords.angle(c);
+// Least-squares fits of θ̄_c = θ₀ + w₁ B̄₁(c) + w₂ B̄₂(c) to one frame's chord angles after
+// another, keeping the rows (1, B̄₁, B̄₂) and their factored normal matrix while the chords' arc
+// intervals and ξ stay the same (analyze's frames share them).
+class ChordFitter {
+ public:
+  // w, and the sum of squared residuals in `residual`.
+  Eigen::Vector2d fit(const ChordAngles& chords, double xi, double* residual = nullptr) {
+    use_intervals(chords, xi);
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    double total = 0.0;
+    for (Eigen::Index c = 0; c < chords.angle.size(); ++c) {
+      rhs += rows_.col(c) * chords.angle(c);
+      total += chords.angle(c) * chords.angle(c);
+    }
+    const Eigen::Vector3d solution = normal_.solve(rhs);
+    if (residual != nullptr) *residual = std::max(total - solution.dot(rhs), 0.0);
+    return solution.tail<2>();
   }
-  const Eigen::Vector3d solution = normal.ldlt().solve(rhs);
-  if (shape != nullptr) *shape = solution.tail<2>();
-  return std::max(total - solution.dot(rhs), 0.0);
-}
+
+ private:
+  void use_intervals(const ChordAngles& chords, double xi) {
+    if (xi == xi_ && chords.s_start.size() == s_start_.size() && chords.s_start == s_start_ &&
+        chords.s_end == s_end_) {
+      return;
+    }
+    const double omega = kTwoPi * xi;
+    rows_.resize(3, chords.angle.size());
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    // Chords of a midline share their ends: Φ at one chord's end is Φ at the next one's start.
+    double end_s = 0.0;
+    Eigen::Vector2d end_integral = Eigen::Vector2d::Zero();
+    for (Eigen::Index c = 0; c < chords.angle.size(); ++c) {
+      const double a = chords.s_start(c), b = chords.s_end(c);
+      const Eigen::Vector2d start_integral =
+          c > 0 && a == end_s ? end_integral : double_integral(a, omega);
+      end_s = b;
+      end_integral = double_integral(b, omega);
+      const Eigen::Vector2d mean_basis = (end_integral - start_integral) / std::max(b - a, 1e-12);
+      rows_.col(c) = Eigen::Vector3d(1.0, mean_basis.x(), mean_basis.y());
+      normal.noalias() += rows_.col(c) * rows_.col(c).transpose();
+    }
+    normal_.compute(normal);
+    s_start_ = chords.s_start;
+    s_end_ = chords.s_end;
+    xi_ = xi;
+  }
+
+  Eigen::VectorXd s_start_, s_end_;
+  double xi_ = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Matrix3Xd rows_;
+  Eigen::LDLT<Eigen::Matrix3d> normal_;
+};
 
 // `coarse` maps the grid's ξ values to their costs (all at once, so that they may be computed
 // together); `fine` is one cost.
@@ -129,10 +158,7 @@ ChordAngles chord_angles(const Midline& midline) {
 }
 
 Eigen::Vector2d fit_shape_to_chords(const ChordAngles& chords, double xi, double* residual) {
-  Eigen::Vector2d w;
-  const double r = chord_residual(chords, xi, &w);
-  if (residual != nullptr) *residual = r;
-  return w;
+  return ChordFitter().fit(chords, xi, residual);
 }
 
 namespace {
@@ -211,6 +237,18 @@ Eigen::Vector2d window_median(const std::vector<Eigen::Vector2d>& fits, std::siz
     return v[count / 2];
   };
   return {median(w1), median(w2)};
+}
+
+// Starting shape for frame t: the componentwise median of the chord fits at ξ over frames
+// t − 3 … t + 3 (robust to the heavy-tailed chord-angle noise of single frames).
+Eigen::Vector2d robust_start(const std::vector<FramePoints>& frames, std::size_t t, double xi,
+                             ChordFitter& chord_fitter) {
+  constexpr std::size_t kHalfWindow = 3;
+  const std::size_t from = t >= kHalfWindow ? t - kHalfWindow : 0;
+  const std::size_t to = std::min(frames.size(), t + kHalfWindow + 1);
+  std::vector<Eigen::Vector2d> fits;
+  for (std::size_t k = from; k < to; ++k) fits.push_back(chord_fitter.fit(frames[k].chords, xi));
+  return window_median(fits, from, t);
 }
 
 // Damped Gauss–Newton fits of the curvature-basis body to one frame's markers after another,
@@ -313,23 +351,18 @@ Eigen::Vector2d fit_shape_to_points(const Eigen::Matrix2Xd& points, const Eigen:
   return PointFitter().fit(points, s, xi, start, residual);
 }
 
-Eigen::Vector2d robust_start(const std::vector<FramePoints>& frames, std::size_t t, double xi) {
-  constexpr std::size_t kHalfWindow = 3;
-  const std::size_t from = t >= kHalfWindow ? t - kHalfWindow : 0;
-  const std::size_t to = std::min(frames.size(), t + kHalfWindow + 1);
-  std::vector<Eigen::Vector2d> fits;
-  for (std::size_t k = from; k < to; ++k) fits.push_back(fit_shape_to_chords(frames[k].chords, xi));
-  return window_median(fits, from, t);
-}
-
 Eigen::Matrix2Xd fit_frame_shapes(const std::vector<FramePoints>& frames, double xi,
                                   const std::function<void(std::size_t)>& on_frame) {
   const auto count = static_cast<int>(frames.size());
   std::vector<Eigen::Vector2d> chord_fits(frames.size());
-#pragma omp parallel for schedule(dynamic, 256)
-  for (int i = 0; i < count; ++i) {
-    chord_fits[static_cast<std::size_t>(i)] =
-        fit_shape_to_chords(frames[static_cast<std::size_t>(i)].chords, xi);
+#pragma omp parallel
+  {
+    ChordFitter chord_fitter;
+#pragma omp for schedule(dynamic, 256)
+    for (int i = 0; i < count; ++i) {
+      chord_fits[static_cast<std::size_t>(i)] =
+          chord_fitter.fit(frames[static_cast<std::size_t>(i)].chords, xi);
+    }
   }
   Eigen::Matrix2Xd shapes(2, count);
 #pragma omp parallel
@@ -376,12 +409,14 @@ double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOpt
 #pragma omp parallel
     {
       PointFitter fitter;
+      ChordFitter chord_fitter;
 #pragma omp for schedule(dynamic, 4)
       for (int job = 0; job < fits; ++job) {
         const auto j = static_cast<std::size_t>(job);
         const std::size_t t = (j % count) * stride;
         const double xi = xis[j / count];
-        fitter.fit(frames[t].points, frames[t].s, xi, robust_start(frames, t, xi), &residuals[j]);
+        fitter.fit(frames[t].points, frames[t].s, xi, robust_start(frames, t, xi, chord_fitter),
+                   &residuals[j]);
       }
     }
     std::vector<double> totals(xis.size(), 0.0);

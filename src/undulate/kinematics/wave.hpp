@@ -48,18 +48,15 @@ struct FramePoints {
   ChordAngles chords;
 };
 
-/// Starting shape for frame t: the componentwise median of the chord fits at ξ over frames
-/// t − 3 … t + 3 (robust to the heavy-tailed chord-angle noise of single frames).
-Eigen::Vector2d robust_start(const std::vector<FramePoints>& frames, std::size_t t, double xi);
-
-/// The position fit of every frame from robust_start (2 × frames), each frame's chord fit done
-/// once rather than once per window holding it; `on_frame`, when given, is told of each fit (from
-/// several threads).
+/// The position fit of every frame (2 × frames), each started from the robust start: the
+/// componentwise median of the chord fits at ξ over frames t − 3 … t + 3 (robust to the
+/// heavy-tailed chord-angle noise of single frames), each frame's chord fit done once rather than
+/// once per window holding it; `on_frame`, when given, is told of each fit (from several threads).
 Eigen::Matrix2Xd fit_frame_shapes(const std::vector<FramePoints>& frames, double xi,
                                   const std::function<void(std::size_t)>& on_frame = {});
 
-/// ξ minimising the total position residual of the fits from robust_start: a grid search on at most
-/// `options.coarse_frames` evenly spread frames, then golden-section refinement on up to 3× as
+/// ξ minimising the total position residual of the fits from the robust start: a grid search on at
+/// most `options.coarse_frames` evenly spread frames, then golden-section refinement on up to 3× as
 /// many. Robust where chord angles are too noisy (≥ 2 % of BL at 21 points).
 /// `on_frames`, when given, is told how many frame fits each cost evaluation did (for progress).
 double fit_xi_to_points(const std::vector<FramePoints>& frames, const WaveFitOptions& options,
