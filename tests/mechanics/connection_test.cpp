@@ -93,8 +93,13 @@ TEST(Connection, ReusedSolverJacobiansAndWarmStartsChangeNothing) {
   const Eigen::Matrix3Xd other = local_connection(model, nearby, ws);
   EXPECT_LT((height_function(model, r, a, {}, ws).total - evaluated.total).norm(),
             1e-9 * evaluated.total.norm());
-  EXPECT_GT((height_function(model, nearby, other, {}, ws).total - evaluated.total).norm(),
-            1e-3 * evaluated.total.norm());
+  // And the Jacobians kept are the nearby shape's own.
+  MechanicsWorkspace fresh_nearby;
+  const HeightFunction nearby_evaluated = height_function(model, nearby, other, {}, fresh_nearby);
+  const Eigen::Matrix3Xd other_again = local_connection(model, nearby, ws);
+  EXPECT_LT(
+      (height_function(model, nearby, other_again, {}, ws).total - nearby_evaluated.total).norm(),
+      1e-9 * nearby_evaluated.total.norm());
 
   const Eigen::Matrix3Xd a_nearby = local_connection(model, nearby, ws);
   Eigen::Matrix3Xd directions;

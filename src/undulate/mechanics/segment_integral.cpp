@@ -214,6 +214,7 @@ SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const Law
     gauss_terms(v, eps2, terms, count, out, jacobian);
     return out;
   }
+  // Consecutive terms with the same c share their moments.
   RootMoments m;
   for (int i = 0; i < count; ++i) {
     if (i == 0 || terms[i].c != terms[i - 1].c) {

@@ -42,9 +42,9 @@ struct LawTerm {
 /// m_k = ∫ u^k/√Q_c du, k = 0…3: a term adds −coefficient (p₀m_k + p₁m_{k+1}) to row k (or 3 + k),
 /// k = 0…2, (p₀, p₁) = (a₀, a₁) or (b₀, b₁). Where Q_c's complex zeros lie within 4 interval
 /// lengths of the interval's centre for some term's c (the speed nearly vanishes near it), the
-/// m_k in closed form, whose cancellation costs at most a factor of about 4⁵ in rounding; with
-/// their derivatives ∂m_k/∂a₀ = −∫u^k α/Q_c^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q_c^{3/2} (c z for b₀,
-/// b₁), from the moments ∫u^k/Q_c^{3/2}, k = 0…5, also in closed form. Elsewhere the four-point
+/// m_k in closed form (their rounding grows with powers of the zeros' distance, at most 4 lengths);
+/// with their derivatives ∂m_k/∂a₀ = −∫u^k α/Q_c^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q_c^{3/2} (c z for
+/// b₀, b₁), from the moments ∫u^k/Q_c^{3/2}, k = 0…5, also in closed form. Elsewhere the four-point
 /// Gauss rule of the law itself, whose relative error is then about 1e-10 (the zeros lie outside
 /// its Bernstein ellipse of ρ = 16), so that the switch between them leaves no step a Newton
 /// solve could stall on (docs/mechanics.md "Quadrature of the trunk").
