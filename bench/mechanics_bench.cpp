@@ -6,6 +6,7 @@
 #include "undulate/mechanics/displacement.hpp"
 #include "undulate/mechanics/field.hpp"
 #include "undulate/mechanics/optimize.hpp"
+#include "undulate/mechanics/solver.hpp"
 #include "undulate/mechanics_io/gait_spec.hpp"
 #include "undulate/mechanics_io/model_file.hpp"
 #include "undulate/mechanics_io/sweep.hpp"
@@ -71,6 +72,32 @@ BENCHMARK_CAPTURE(connection_evaluation, purcell_viscous, "purcell-viscous")
 BENCHMARK_CAPTURE(connection_evaluation, serpenoid_viscous, "serpenoid-viscous")
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(connection_evaluation, serpenoid_granular, "serpenoid-granular")
+    ->Unit(benchmark::kMicrosecond);
+
+// One evaluation of the force balance at the connection's first column, with its Jacobian (the
+// unit a Newton iteration costs) or without; the trunk's split segments for the granular law.
+void force_balance_evaluation(benchmark::State& state, const char* preset, bool with_jacobian) {
+  const Model model =
+      resolve_quadrature(load_model(preset, {}), Model::TrunkQuadrature::split_segments);
+  MechanicsWorkspace ws;
+  const Eigen::Vector2d r(1.0, 0.5);
+  const Eigen::Matrix3Xd a = local_connection(model, r, ws);
+  evaluate_contacts(model, r, std::nullopt, ws);
+  ShapeMotion motion;
+  shape_motion(ws.contacts, Eigen::Vector2d::UnitX(), motion);
+  Eigen::Vector3d residual;
+  Eigen::Matrix3d jacobian;
+  for (auto _ : state) {
+    force_balance(ws.contacts, motion, Twist::from_vector(a.col(0)), model.solver.regulariser,
+                  residual, with_jacobian ? &jacobian : nullptr);
+    benchmark::DoNotOptimize(residual.data());
+    benchmark::DoNotOptimize(jacobian.data());
+  }
+}
+BENCHMARK_CAPTURE(force_balance_evaluation, serpenoid_granular, "serpenoid-granular", true)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(force_balance_evaluation, serpenoid_granular_residual, "serpenoid-granular",
+                  false)
     ->Unit(benchmark::kMicrosecond);
 
 void exact_gait_1000_steps(benchmark::State& state, const char* preset) {
