@@ -69,6 +69,25 @@ TEST(ForceLaw, SegmentIntegralsAreExact) {
   }
 }
 
+// The closed forms (speed's zeros within 1.5 lengths of the centre), the eight-point rule (within
+// 4) and the four-point rule beyond, on either side of each switch.
+TEST(ForceLaw, SegmentIntegralsAgreeAcrossTheRuleSwitches) {
+  const GranularLaw granular{0.51, 0.28, 4.06};
+  const double length = 0.01, eps = 1e-3;
+  for (const double distance : {1.0, 1.45, 1.55, 2.5, 3.95, 4.05, 8.0}) {
+    // α = a₁(u − u₀), z = b₀: Q's zeros at u₀ ± i√(b₀² + ε²)/a₁, nearly on the real axis.
+    const double a1 = 2.0, b0 = 1e-4;
+    const double u0 = distance * length;
+    const SegmentVelocity v{-a1 * u0, a1, b0, 0.0, -0.5 * length, 0.5 * length};
+    const SegmentForce exact = granular.segment_force(v, eps, nullptr);
+    const SegmentForce fine = integrated_pointwise(granular, v, eps);
+    for (int k = 0; k < 6; ++k) {
+      const double size = (std::abs(fine(0)) + std::abs(fine(3))) * std::pow(length, k % 3);
+      EXPECT_NEAR(exact(k), fine(k), 1e-9 * size) << distance << " lengths, row " << k;
+    }
+  }
+}
+
 // The derivatives with respect to (a₀, a₁, b₀, b₁) against central differences.
 TEST(ForceLaw, SegmentIntegralDerivativesMatchFiniteDifferences) {
   std::mt19937 rng(12);

@@ -1,6 +1,8 @@
 #include "undulate/mechanics/segment_integral.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -14,23 +16,33 @@ struct Moments {
   double cube[6] = {0, 0, 0, 0, 0, 0};
 };
 
-bool needs_closed_form(const SegmentVelocity& v, double c, double eps2) {
+// How the moments of 1/√Q_c are integrated over the interval: by the distance from its centre
+// to Q_c's complex zeros μ ± id, Q_c(centre) = q₂ · distance², in interval lengths.
+enum class Rule { closed_form, gauss8, gauss4 };
+Rule rule_for(const SegmentVelocity& v, double c, double eps2) {
   const double middle = 0.5 * (v.ua + v.ub);
   const double alpha = v.tangential(middle);
   const double z = v.b0 + v.b1 * middle;
-  const double reach = 4.0 * (v.ub - v.ua);
-  return alpha * alpha + c * z * z + eps2 < reach * reach * (v.a1 * v.a1 + c * v.b1 * v.b1);
+  const double length = v.ub - v.ua;
+  const double q2 = v.a1 * v.a1 + c * v.b1 * v.b1;
+  const double q_middle = alpha * alpha + c * z * z + eps2;
+  if (q_middle < 2.25 * length * length * q2) return Rule::closed_form;  // within 1.5 lengths
+  if (q_middle < 16.0 * length * length * q2) return Rule::gauss8;       // within 4
+  return Rule::gauss4;
 }
 
 // Moments in w = u − μ to moments in u: ∫ u^k g = Σ_i C(k, i) μ^{k−i} ∫ w^i g.
 template <int N>
 void shift(const double (&w)[N], double mu, double (&u)[N]) {
-  double binomial[N] = {};
+  static_assert(N <= 6);
+  static constexpr double binomial[6][6] = {{1},          {1, 1},          {1, 2, 1},
+                                            {1, 3, 3, 1}, {1, 4, 6, 4, 1}, {1, 5, 10, 10, 5, 1}};
+  double power[N];
+  power[0] = 1.0;
+  for (int k = 1; k < N; ++k) power[k] = power[k - 1] * mu;
   for (int k = 0; k < N; ++k) {
-    for (int i = k; i > 0; --i) binomial[i] += binomial[i - 1];
-    binomial[0] = 1.0;
-    double sum = 0.0, power = 1.0;
-    for (int i = k; i >= 0; --i, power *= mu) sum += binomial[i] * power * w[i];
+    double sum = 0.0;
+    for (int i = k; i >= 0; --i) sum += binomial[k][i] * power[k - i] * w[i];
     u[k] = sum;
   }
 }
@@ -88,32 +100,28 @@ void closed_form(const SegmentVelocity& v, double c, double eps2, bool derivativ
   shift(cube, mu, out.cube);
 }
 
-// Four-point Gauss–Legendre on [u_a, u_b]: its nodes u and weights (the interval's half length
-// included).
+// N-point Gauss–Legendre on [u_a, u_b] (N = 4, 8): its nodes u and weights (the interval's half
+// length included).
+template <int N>
 struct GaussRule {
-  Eigen::Array4d u;
-  Eigen::Array4d weights;
+  Eigen::Array<double, N, 1> u;
+  Eigen::Array<double, N, 1> weights;
 };
-GaussRule gauss_rule(const SegmentVelocity& v) {
-  const Eigen::Array4d nodes(-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                             0.8611363115940526);
-  const Eigen::Array4d weights(0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                               0.3478548451374538);
+template <int N>
+GaussRule<N> gauss_rule(const SegmentVelocity& v) {
+  static_assert(N == 4 || N == 8);
+  Eigen::Array<double, N, 1> nodes, weights;
+  if constexpr (N == 4) {
+    nodes << -0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526;
+    weights << 0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538;
+  } else {
+    nodes << -0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+        0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363;
+    weights << 0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
+        0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763;
+  }
   const double half = 0.5 * (v.ub - v.ua);
   return {0.5 * (v.ua + v.ub) + half * nodes, half * weights};
-}
-
-// The moments by the Gauss rule, the four nodes at once.
-void gauss(const SegmentVelocity& v, double c, double eps2, bool derivatives, Moments& out) {
-  const auto [u, weights] = gauss_rule(v);
-  const Eigen::Array4d alpha = v.a0 + v.a1 * u;
-  const Eigen::Array4d z = v.b0 + v.b1 * u;
-  const Eigen::Array4d inverse = (alpha.square() + c * z.square() + eps2).rsqrt();
-  Eigen::Array4d term = weights * inverse;
-  for (int k = 0; k < 4; ++k, term *= u) out.root[k] = term.sum();
-  if (!derivatives) return;
-  term = weights * inverse.cube();
-  for (int k = 0; k < 6; ++k, term *= u) out.cube[k] = term.sum();
 }
 
 struct RootMoments {
@@ -121,14 +129,10 @@ struct RootMoments {
   Eigen::Matrix4d derivative = Eigen::Matrix4d::Zero();
 };
 
+// The moments in closed form, and their derivatives in (a₀, a₁, b₀, b₁).
 RootMoments root_moments(const SegmentVelocity& v, double c, double epsilon, bool derivatives) {
-  const double eps2 = epsilon * epsilon;
   Moments m;
-  if (needs_closed_form(v, c, eps2)) {
-    closed_form(v, c, eps2, derivatives, m);
-  } else {
-    gauss(v, c, eps2, derivatives, m);
-  }
+  closed_form(v, c, epsilon * epsilon, derivatives, m);
   RootMoments out;
   for (int k = 0; k < 4; ++k) out.value(k) = m.root[k];
   if (!derivatives) return out;
@@ -155,49 +159,49 @@ void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, dou
 }
 
 // The Gauss rule applied to the law itself: at the four nodes each term's value and its
-// derivatives in (α, z), summed into f_t and f_n and their moments.
+// derivatives in (α, z), summed into f_t and f_n, then all their moments in one product.
+template <int N>
 void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, int count,
                  SegmentForce& sum, SegmentForceJacobian* jacobian) {
-  const auto [u, weights] = gauss_rule(v);
-  const Eigen::Array4d alpha = v.a0 + v.a1 * u;
-  const Eigen::Array4d z = v.b0 + v.b1 * u;
-  const Eigen::Array4d alpha2 = alpha.square(), z2 = z.square();
-  // Per row block (t, n): f, ∂f/∂α, ∂f/∂z at the nodes.
-  Eigen::Array4d f[2] = {Eigen::Array4d::Zero(), Eigen::Array4d::Zero()};
-  Eigen::Array4d df_dalpha[2] = {Eigen::Array4d::Zero(), Eigen::Array4d::Zero()};
-  Eigen::Array4d df_dz[2] = {Eigen::Array4d::Zero(), Eigen::Array4d::Zero()};
+  using Nodes = Eigen::Array<double, N, 1>;
+  const auto [u, weights] = gauss_rule<N>(v);
+  const Nodes alpha = v.a0 + v.a1 * u;
+  const Nodes z = v.b0 + v.b1 * u;
+  const Nodes alpha2 = alpha.square(), z2 = z.square();
+  // Columns at the nodes: f_t, ∂f_t/∂α, ∂f_t/∂z, f_n, ∂f_n/∂α, ∂f_n/∂z.
+  Eigen::Matrix<double, N, 6> nodal = Eigen::Matrix<double, N, 6>::Zero();
+  Nodes inverse, inverse2;
   for (int i = 0; i < count; ++i) {
     const LawTerm& term = terms[i];
-    const Eigen::Array4d inverse = (alpha2 + term.c * z2 + eps2).rsqrt();
-    const Eigen::Array4d& p = term.normal ? z : alpha;
-    const Eigen::Array4d g = term.coefficient * inverse;
-    const int block = term.normal ? 1 : 0;
-    f[block] -= g * p;
+    if (i == 0 || term.c != terms[i - 1].c) {  // consecutive terms with one c share 1/√Q_c
+      inverse = (alpha2 + term.c * z2 + eps2).rsqrt();
+      inverse2 = inverse.square();
+    }
+    const Nodes& p = term.normal ? z : alpha;
+    const Nodes g = term.coefficient * inverse;
+    const int column = term.normal ? 3 : 0;
+    nodal.col(column).array() -= g * p;
     if (jacobian == nullptr) continue;
     // ∂(p/√Q_c)/∂α = δ_{pα}/√Q_c − p α/Q_c^{3/2}, ∂/∂z = δ_{pz}/√Q_c − c p z/Q_c^{3/2}.
-    const Eigen::Array4d g3 = g * inverse.square() * p;
-    df_dalpha[block] += g3 * alpha;
-    df_dz[block] += term.c * g3 * z;
-    (term.normal ? df_dz : df_dalpha)[block] -= g;
+    const Nodes g3 = g * inverse2 * p;
+    nodal.col(column + 1).array() += g3 * alpha;
+    nodal.col(column + 2).array() += term.c * g3 * z;
+    nodal.col(column + (term.normal ? 2 : 1)).array() -= g;
   }
-  Eigen::Array4d power = weights;
-  for (int k = 0; k < 4; ++k, power *= u) {
-    for (int block = 0; block < 2; ++block) {
-      const int row = 3 * block + k;
-      if (k < 3) sum(row) += (power * f[block]).sum();
-      if (jacobian == nullptr) continue;
-      const double by_alpha = (power * df_dalpha[block]).sum();
-      const double by_z = (power * df_dz[block]).sum();
-      // Column pairs (a₀, a₁), (b₀, b₁): ∂α/∂a₀ = 1, ∂α/∂a₁ = u.
-      if (k < 3) {
-        (*jacobian)(row, 0) += by_alpha;
-        (*jacobian)(row, 2) += by_z;
-      }
-      if (k > 0) {
-        (*jacobian)(row - 1, 1) += by_alpha;
-        (*jacobian)(row - 1, 3) += by_z;
-      }
-    }
+  // moments(k, ·) = Σ_nodes w u^k (·), k = 0…3.
+  Eigen::Matrix<double, N, 4> powers;
+  powers.col(0) = weights.matrix();
+  for (int k = 1; k < 4; ++k) powers.col(k) = (powers.col(k - 1).array() * u).matrix();
+  const Eigen::Matrix<double, 4, 6> moments = powers.transpose() * nodal;
+  for (int block = 0; block < 2; ++block) {
+    const int row = 3 * block;
+    sum.segment<3>(row) += moments.block<3, 1>(0, row);
+    if (jacobian == nullptr) continue;
+    // Column pairs (a₀, a₁), (b₀, b₁): ∂α/∂a₀ = 1, ∂α/∂a₁ = u.
+    jacobian->block<3, 1>(row, 0) += moments.block<3, 1>(0, row + 1);
+    jacobian->block<3, 1>(row, 1) += moments.block<3, 1>(1, row + 1);
+    jacobian->block<3, 1>(row, 2) += moments.block<3, 1>(0, row + 2);
+    jacobian->block<3, 1>(row, 3) += moments.block<3, 1>(1, row + 2);
   }
 }
 
@@ -205,24 +209,40 @@ void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, in
 
 SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const LawTerm* terms,
                              int count, SegmentForceJacobian* jacobian) {
+  if (count < 0 || count > kMaxLawTerms) {
+    throw std::invalid_argument("integrate_terms takes 0 to " + std::to_string(kMaxLawTerms) +
+                                " law terms, got " + std::to_string(count));
+  }
   SegmentForce out = SegmentForce::Zero();
   if (jacobian != nullptr) jacobian->setZero();
   const double eps2 = epsilon * epsilon;
-  bool closed = false;
-  for (int i = 0; i < count; ++i) closed = closed || needs_closed_form(v, terms[i].c, eps2);
-  if (!closed) {
-    gauss_terms(v, eps2, terms, count, out, jacobian);
-    return out;
-  }
-  // Consecutive terms with the same c share their moments.
-  RootMoments m;
-  for (int i = 0; i < count; ++i) {
-    if (i == 0 || terms[i].c != terms[i - 1].c) {
-      m = root_moments(v, terms[i].c, epsilon, jacobian != nullptr);
+  // Consecutive terms with the same c share their rule (and, in closed form, their moments); the
+  // terms for each Gauss rule are applied together.
+  LawTerm gauss8[kMaxLawTerms], gauss4[kMaxLawTerms];
+  int count8 = 0, count4 = 0;
+  for (int i = 0; i < count;) {
+    int end = i + 1;
+    while (end < count && terms[end].c == terms[i].c) ++end;
+    switch (rule_for(v, terms[i].c, eps2)) {
+      case Rule::closed_form: {
+        const RootMoments m = root_moments(v, terms[i].c, epsilon, jacobian != nullptr);
+        for (int k = i; k < end; ++k) {
+          add_moments(out, jacobian, terms[k].normal ? 3 : 0, terms[k].coefficient, v,
+                      terms[k].normal ? 2 : 0, m);
+        }
+        break;
+      }
+      case Rule::gauss8:
+        for (int k = i; k < end; ++k) gauss8[count8++] = terms[k];
+        break;
+      case Rule::gauss4:
+        for (int k = i; k < end; ++k) gauss4[count4++] = terms[k];
+        break;
     }
-    add_moments(out, jacobian, terms[i].normal ? 3 : 0, terms[i].coefficient, v,
-                terms[i].normal ? 2 : 0, m);
+    i = end;
   }
+  if (count8 > 0) gauss_terms<8>(v, eps2, gauss8, count8, out, jacobian);
+  if (count4 > 0) gauss_terms<4>(v, eps2, gauss4, count4, out, jacobian);
   return out;
 }
 

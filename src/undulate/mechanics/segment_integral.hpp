@@ -38,16 +38,20 @@ struct LawTerm {
   double c = 1.0;
 };
 
-/// The terms' force integrated over the interval, and with a `jacobian` its derivatives. With
-/// m_k = ∫ u^k/√Q_c du, k = 0…3: a term adds −coefficient (p₀m_k + p₁m_{k+1}) to row k (or 3 + k),
-/// k = 0…2, (p₀, p₁) = (a₀, a₁) or (b₀, b₁). Where Q_c's complex zeros lie within 4 interval
-/// lengths of the interval's centre for some term's c (the speed nearly vanishes near it), the
-/// m_k in closed form (their rounding grows with powers of the zeros' distance, at most 4 lengths);
-/// with their derivatives ∂m_k/∂a₀ = −∫u^k α/Q_c^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q_c^{3/2} (c z for
-/// b₀, b₁), from the moments ∫u^k/Q_c^{3/2}, k = 0…5, also in closed form. Elsewhere the four-point
-/// Gauss rule of the law itself, whose relative error is then about 1e-10 (the zeros lie outside
-/// its Bernstein ellipse of ρ = 16), so that the switch between them leaves no step a Newton
-/// solve could stall on (docs/mechanics.md "Quadrature of the trunk").
+/// The most terms integrate_terms takes.
+inline constexpr int kMaxLawTerms = 4;
+
+/// The terms' force integrated over the interval, and with a `jacobian` its derivatives (at most
+/// kMaxLawTerms terms). With m_k = ∫ u^k/√Q_c du, k = 0…3: a term adds −coefficient (p₀m_k +
+/// p₁m_{k+1}) to row k (or 3 + k), k = 0…2, (p₀, p₁) = (a₀, a₁) or (b₀, b₁). By the distance from
+/// the interval's centre to Q_c's complex zeros (where the speed nearly vanishes), for each c:
+/// within 1.5 interval lengths the m_k in closed form (their rounding grows with powers of that
+/// distance), with their derivatives ∂m_k/∂a₀ = −∫u^k α/Q_c^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q_c^{3/2}
+/// (c z for b₀, b₁), from the moments ∫u^k/Q_c^{3/2}, k = 0…5, also in closed form; within 4
+/// lengths the eight-point Gauss rule of the law's terms, beyond that the four-point one. Either
+/// rule's relative error is then below about 1e-10 (the zeros lie outside its Bernstein ellipse of
+/// ρ = 5.8 or 16, ρ^{−2N} ≈ 6e-13 or 2.5e-10), so that the switches leave no step a Newton solve
+/// could stall on (docs/mechanics.md "Quadrature of the trunk").
 SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const LawTerm* terms,
                              int count, SegmentForceJacobian* jacobian);
 
