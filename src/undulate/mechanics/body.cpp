@@ -181,7 +181,7 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
   state.position.resize(2, points);
   state.tangent.resize(2, points);
   state.length.resize(points);
-  state.position_jacobian.resize(2 * points, m);
+  state.position_jacobian.resize(segment_frames ? 0 : 2 * points, m);
   state.nodes.resize(2, n + 1);
   state.material.resize(material_points.size());
   state.segments.resize(segment_frames ? static_cast<std::size_t>(n) : 0);
@@ -224,6 +224,7 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
       state.tangent(0, index) = c;
       state.tangent(1, index) = s;
       state.length(index) = length * weight_[static_cast<std::size_t>(q)];
+      if (segment_frames) continue;
       // ∂p/∂r = ∂(head end)/∂r − u n ∂θ_k/∂r, n = (−sin, cos).
       for (int j = 0; j < m; ++j) {
         const double d = heading_map_(k, j);
@@ -309,6 +310,7 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
     state.position.col(index) = p;
     const Eigen::Vector2d t = state.tangent.col(index);
     state.tangent.col(index) = Eigen::Vector2d(c * t.x() + s * t.y(), -s * t.x() + c * t.y());
+    if (segment_frames) continue;
     for (int j = 0; j < m; ++j) {
       const double a = jacobian(2 * index, j) - frame_jacobian(0, j);
       const double b = jacobian(2 * index + 1, j) - frame_jacobian(1, j);

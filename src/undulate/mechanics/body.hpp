@@ -74,7 +74,8 @@ struct BodyState {
   /// Unit tangent toward the head.
   Eigen::Matrix2Xd tangent;
   Eigen::VectorXd length;
-  /// Rows 2q, 2q+1: ∂p_q/∂r (2 × m per point).
+  /// Rows 2q, 2q+1: ∂p_q/∂r (2 × m per point); no rows (still m columns) when the segments'
+  /// frames are asked for, whose own Jacobians the split-segment integration uses instead.
   Eigen::MatrixXd position_jacobian;
   /// The segments' end points, head first (segment count + 1 columns).
   Eigen::Matrix2Xd nodes;

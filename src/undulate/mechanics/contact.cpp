@@ -191,6 +191,8 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
       trunk.law_tangent.col(3 * k + 2) = k + 1 == n ? node(k - 1, true) : node(k + 1, false);
     }
   } else {
+    UNDULATE_ASSERT(body.position_jacobian.rows() == 2 * body.size(),
+                    "points need the points' Jacobians (a body evaluated without segment frames)");
     trunk.position = body.position;
     trunk.tangent = body.tangent;
     trunk.weight = body.length * load;
