@@ -83,6 +83,34 @@ TEST(Solver, NonlinearSolveBalancesForcesAndIsHomogeneous) {
   }
 }
 
+TEST(Solver, AStepConfirmedByItsResidualAloneLandsOnTheSameSolution) {
+  // Without final_jacobian the last step is confirmed by a residual only where quadratic
+  // convergence predicts it; the result is the same solution to the tolerance, the residual it
+  // reports is the one there, and the Jacobian is marked as not the solution's (zero).
+  for (const char* name : {"serpenoid-coulomb", "serpenoid-granular"}) {
+    const Model model = preset(name);
+    const ContactState state = state_at(model, Eigen::Vector2d(4.0, 1.0));
+    const Eigen::Vector2d r_dot(-0.3, 0.9);
+    SolverOptions options = model.solver;
+    options.tolerance = 1e-8;  // the linearity diagnostic's
+    SolverSummary full, confirmed;
+    const Twist xi = solve_body_velocity(state, r_dot, options, full);
+    options.final_jacobian = false;
+    const Twist same = solve_body_velocity(state, r_dot, options, confirmed);
+    ASSERT_TRUE(confirmed.converged) << describe(confirmed.reason);
+    EXPECT_LE(confirmed.residual, options.tolerance);
+    EXPECT_NEAR((same.vector() - xi.vector()).norm(), 0.0, 1e-14) << name;
+    EXPECT_EQ(confirmed.iterations, full.iterations) << name;
+    EXPECT_TRUE(confirmed.jacobian.isZero()) << name << ": the last step was not confirmed";
+    EXPECT_FALSE(full.jacobian.isZero());
+    const ShapeMotion shape_part = motion_of(state, r_dot / r_dot.norm());
+    Eigen::Vector3d f;
+    force_balance(state, shape_part, same * (1.0 / r_dot.norm()), model.solver.regulariser, f,
+                  nullptr);
+    EXPECT_NEAR(f.cwiseAbs().maxCoeff() / state.total_weight(), confirmed.residual, 1e-15);
+  }
+}
+
 TEST(Solver, ReportsAFailureInsteadOfReturningSilently) {
   const Model model = preset("serpenoid-granular", {"solver.max_iterations=1"});
   const ContactState state = state_at(model, Eigen::Vector2d(6.0, -5.0));

@@ -185,6 +185,7 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
   // Newton with backtracking on ‖F‖₂.
   int iteration = 0;
   bool stalled = false;
+  double previous_merit = 0.0;
   for (; iteration < options.max_iterations; ++iteration) {
     if (!std::isfinite(merit)) return finish(StopReason::non_finite);
     if (merit <= options.tolerance) {
@@ -198,9 +199,25 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
     }
     const Eigen::Vector3d step = -lu.solve(residual);
     const double norm0 = residual.norm();
+    Eigen::Vector3d trial_residual;
+    // Quadratic convergence, merit' ≈ κ merit² with κ ≈ merit/previous², predicting the full
+    // step to converge (with a margin of 10): confirm it by its residual alone.
+    if (!options.final_jacobian && previous_merit > 0.0 &&
+        10.0 * merit * merit * merit <= options.tolerance * previous_merit * previous_merit) {
+      const Twist trial = xi + Twist::from_vector(step);
+      force_balance(contacts, motion, trial, eps, trial_residual, nullptr);
+      const double trial_merit = max_norm(trial_residual) / weight;
+      if (trial_merit <= options.tolerance && trial_residual.norm() <= (1.0 - 1e-4) * norm0) {
+        xi = trial;
+        merit = trial_merit;
+        jacobian.setZero();
+        summary.iterations = iteration + 1;
+        return finish(StopReason::converged);
+      }
+    }
+    previous_merit = merit;
     double alpha = 1.0;
     bool accepted = false;
-    Eigen::Vector3d trial_residual;
     Eigen::Matrix3d trial_jacobian;
     for (int halving = 0; halving < 30; ++halving, alpha *= 0.5) {
       const Twist trial = xi + Twist::from_vector(alpha * step);

@@ -17,6 +17,10 @@ struct SolverOptions {
   int max_iterations = 60;
   /// ε in û = v/√(|v|² + ε²), relative to the body speed: the solve normalises |ṙ| to 1.
   double regulariser = 1e-3;
+  /// Whether SolverSummary::jacobian must be ∂F/∂ξ at the solution. If not, a Newton step that
+  /// the previous steps' quadratic convergence predicts to converge is confirmed by its residual
+  /// alone (the linearity diagnostic's solves, which only need ξ).
+  bool final_jacobian = true;
 };
 
 enum class StopReason {
@@ -40,7 +44,8 @@ struct SolverSummary {
   StopReason reason = StopReason::converged;
   bool used_fallback = false;
   /// ∂F/∂ξ at the returned ξ of the solve for the unit shape velocity ṙ/|ṙ| (nonlinear laws,
-  /// from the last Newton or fallback step; zero for linear laws).
+  /// from the last Newton or fallback step; zero for linear laws, and where the last step was
+  /// confirmed by its residual alone, SolverOptions::final_jacobian).
   Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
 };
 
