@@ -102,13 +102,19 @@ TEST(Connection, ReusedSolverJacobiansAndWarmStartsChangeNothing) {
       1e-9 * nearby_evaluated.total.norm());
 
   const Eigen::Matrix3Xd a_nearby = local_connection(model, nearby, ws);
-  Eigen::Matrix3Xd directions;
-  linearity_error(model, nearby, a_nearby, {}, ws, &directions);
-  ASSERT_EQ(directions.cols(), 2);
+  // The diagnostic warm-started from one nearby shape, then extrapolated from two.
+  const Eigen::Vector2d farther = nearby + (nearby - r);
+  LinearityWarmStart directions;
+  linearity_error(model, farther, local_connection(model, farther, ws), {}, ws, &directions);
+  ASSERT_EQ(directions.last.cols(), 2);
+  ASSERT_EQ(directions.before.cols(), 0);
   const double cold = linearity_error(model, r, a, {}, ws);
-  const double warm = linearity_error(model, r, a, {}, ws, &directions);
+  LinearityWarmStart one = directions;
+  EXPECT_NEAR(linearity_error(model, r, a, {}, ws, &one), cold, 1e-7);
+  linearity_error(model, nearby, a_nearby, {}, ws, &directions);
+  ASSERT_EQ(directions.before.cols(), 2);
   EXPECT_GT(cold, 1e-3);
-  EXPECT_NEAR(warm, cold, 1e-7);
+  EXPECT_NEAR(linearity_error(model, r, a, {}, ws, &directions), cold, 1e-7);
 }
 
 TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {

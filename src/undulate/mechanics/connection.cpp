@@ -200,7 +200,7 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
 
 double linearity_error(const Model& model, const Eigen::VectorXd& r,
                        const Eigen::Matrix3Xd& connection_at_r, const ConnectionOptions& options,
-                       MechanicsWorkspace& workspace, Eigen::Matrix3Xd* solutions) {
+                       MechanicsWorkspace& workspace, LinearityWarmStart* warm_start) {
   if (model.is_linear() || options.linearity_directions <= 0) return 0.0;
   if (r.size() != 2 || connection_at_r.cols() != 2) {
     throw std::invalid_argument(model.name +
@@ -210,29 +210,43 @@ double linearity_error(const Model& model, const Eigen::VectorXd& r,
   }
   evaluate_contacts(model, r, std::nullopt, workspace);
   // The diagnostic reports relative differences of ξ (≳ 1e-4 where it matters); solving the
-  // directions to a residual of 1e-8 of the weight leaves ξ's own error far below them. Its
-  // solves stay out of the solver statistics, which describe the connection's.
+  // directions to a residual of 1e-8 of the weight leaves ξ's own error far below them, and
+  // they need no Jacobian at the solution. Their solves stay out of the solver statistics, which
+  // describe the connection's.
   SolverOptions solver = model.solver;
   solver.tolerance = std::max(solver.tolerance, 1e-8);
+  solver.final_jacobian = false;
   const SolverStats connection_stats = workspace.stats;
   double worst = 0.0;
   // An odd model's error at −u equals its error at u.
   const int n = options.linearity_directions;
   const int distinct = model.is_odd() && n % 2 == 0 ? n / 2 : n;
-  const bool warm = solutions != nullptr && solutions->cols() == distinct;
-  Eigen::Matrix3Xd solved(3, distinct);
+  const bool last = warm_start != nullptr && warm_start->last.cols() == distinct;
+  const bool before = last && warm_start->before.cols() == distinct;
+  Eigen::Matrix3Xd deviations(3, distinct);
   for (int k = 0; k < distinct; ++k) {
     // Directions between the axes, where superposition of the columns is actually tested.
     const double angle = (k + 0.5) * 2.0 * std::numbers::pi / n;
     const Eigen::VectorXd u = Eigen::Vector2d(std::cos(angle), std::sin(angle));
     const Eigen::Vector3d linear = connection_at_r * u;
-    const Twist guess = Twist::from_vector(warm ? Eigen::Vector3d(solutions->col(k)) : linear);
-    solved.col(k) = solve_at_state(model, r, u, workspace, &guess, nullptr, &solver).vector();
-    const double norm = solved.col(k).norm();
-    if (norm > 0.0) worst = std::max(worst, (solved.col(k) - linear).norm() / norm);
+    Eigen::Vector3d guess = linear;
+    if (before) {
+      guess += 2.0 * warm_start->last.col(k) - warm_start->before.col(k);
+    } else if (last) {
+      guess += warm_start->last.col(k);
+    }
+    const Twist start = Twist::from_vector(guess);
+    const Eigen::Vector3d xi =
+        solve_at_state(model, r, u, workspace, &start, nullptr, &solver).vector();
+    deviations.col(k) = xi - linear;
+    const double norm = xi.norm();
+    if (norm > 0.0) worst = std::max(worst, deviations.col(k).norm() / norm);
   }
   workspace.stats = connection_stats;
-  if (solutions != nullptr) *solutions = solved;
+  if (warm_start != nullptr) {
+    warm_start->before = last ? warm_start->last : Eigen::Matrix3Xd(3, 0);
+    warm_start->last = deviations;
+  }
   return worst;
 }
 

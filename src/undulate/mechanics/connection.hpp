@@ -48,13 +48,25 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
                                const Eigen::Matrix3Xd& connection_at_r,
                                const ConnectionOptions& options, MechanicsWorkspace& workspace);
 
+/// The linearity diagnostic's solutions at the last two shapes of a line of equally spaced
+/// shapes (a grid row), kept as each direction's deviation d = ξ(r, u) − A(r)u: the next shape's
+/// solves start from A(r)u + 2d_last − d_before (from A(r)u + d_last after one shape).
+struct LinearityWarmStart {
+  Eigen::Matrix3Xd last;    // 3 × directions solved; empty: none yet
+  Eigen::Matrix3Xd before;  // the shape before last's, or empty
+
+  void clear() {
+    last.resize(3, 0);
+    before.resize(3, 0);
+  }
+};
+
 /// max over sampled unit directions u of |ξ(r, u) − A(r)u| / |ξ(r, u)| (science.md §4); 0 for
-/// linear laws. `solutions`, if given, receives ξ(r, u) for each direction solved (3 × those
-/// directions) and, if it already holds as many (those of a nearby shape), warm-starts the solves
-/// from them instead of from A(r)u. The directions are solved to a residual of 1e-8 of the weight
-/// (or the model's tolerance, if looser).
+/// linear laws. `warm_start`, if given, starts the solves from the previous shapes' deviations
+/// (those it holds for as many directions) and receives this shape's. The directions are solved
+/// to a residual of 1e-8 of the weight (or the model's tolerance, if looser).
 double linearity_error(const Model& model, const Eigen::VectorXd& r,
                        const Eigen::Matrix3Xd& connection_at_r, const ConnectionOptions& options,
-                       MechanicsWorkspace& workspace, Eigen::Matrix3Xd* solutions = nullptr);
+                       MechanicsWorkspace& workspace, LinearityWarmStart* warm_start = nullptr);
 
 }  // namespace undulate::mechanics

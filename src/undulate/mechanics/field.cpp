@@ -10,9 +10,27 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/SVD>
+
 #include "undulate/core/error.hpp"
 
 namespace undulate::mechanics {
+namespace {
+
+// Whether every column's force balance at the last local_connection was well conditioned,
+// κ(∂F/∂ξ) ≤ 1e3: its solution is then locally unique, and where a solve starts cannot change
+// it (robot-nobelly's sliding feet reach κ ≈ 1e4 at its regulariser and 1e10 at 1e-6, where the
+// connection depends on the start, docs/claims.md C4; the serpenoids and lizards stay below ~1e3).
+bool well_conditioned(const MechanicsWorkspace& workspace) {
+  const auto& stiffness = workspace.column_stiffness.stiffness;
+  return !stiffness.empty() &&
+         std::all_of(stiffness.begin(), stiffness.end(), [](const Eigen::Matrix3d& k) {
+           const Eigen::Vector3d sigma = Eigen::JacobiSVD<Eigen::Matrix3d>(k).singularValues();
+           return sigma(2) > 0.0 && sigma(0) <= 1e3 * sigma(2);
+         });
+}
+
+}  // namespace
 
 Eigen::Vector2d FieldGrid::shape(int index) const {
   const int i = index % points1;
@@ -56,22 +74,27 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
   std::exception_ptr stopped;
   std::atomic<bool> stopping = false;
 
-  // One row of r1 per task, each point's solves warm-started from its predecessor's (A and the
-  // linearity diagnostic's directions): the result does not depend on how rows are shared among
-  // threads.
+  // One row of r1 per task, each point's solves warm-started from its predecessors' (A and the
+  // linearity diagnostic's directions extrapolated linearly from the last two points, A only
+  // where the last point's solves were well conditioned, else from the last A): the result does
+  // not depend on how rows are shared among threads.
 #pragma omp parallel
   {
     MechanicsWorkspace workspace;
 #pragma omp for schedule(dynamic, 1)
     for (int row = 0; row < grid.points2; ++row) {
-      Eigen::Matrix3Xd previous, directions;
+      Eigen::Matrix3Xd previous, before, hint;
+      bool extrapolate = false;
+      LinearityWarmStart directions;
       for (int k = row * grid.points1; k < (row + 1) * grid.points1; ++k) {
         if (stopping.load(std::memory_order_relaxed)) break;
         FieldPoint& point = field.points[static_cast<std::size_t>(k)];
         point.shape = grid.shape(k);
         try {
+          if (previous.size() != 0) hint = extrapolate ? 2.0 * previous - before : previous;
           const Eigen::Matrix3Xd a = local_connection(model, point.shape, workspace,
-                                                      previous.size() ? &previous : nullptr);
+                                                      previous.size() != 0 ? &hint : nullptr);
+          extrapolate = previous.size() != 0 && well_conditioned(workspace);
           point.connection = a;
           point.contact = workspace.contact;
           point.tipover = tips_over(model, workspace);
@@ -79,6 +102,7 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
           point.height = height_function(model, point.shape, a, options, workspace);
           point.linearity_error =
               linearity_error(model, point.shape, a, options, workspace, &directions);
+          before = previous;
           previous = a;
         } catch (const ComputationError& error) {
           std::lock_guard lock(mutex);
@@ -87,7 +111,8 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
             failure = error.what();
           }
           previous.resize(3, 0);
-          directions.resize(3, 0);
+          extrapolate = false;
+          directions.clear();
         }
         if (!on_point) continue;
         try {
