@@ -30,6 +30,41 @@ bool well_conditioned(const MechanicsWorkspace& workspace) {
          });
 }
 
+// Where a row's connection solves start: the last point's A, or, after a well-conditioned point,
+// A extrapolated linearly from the last two (solved again from the last A if that start does
+// not converge).
+struct ConnectionStart {
+  Eigen::Matrix3Xd previous, before;
+  bool extrapolate = false;
+
+  void clear() {
+    previous.resize(3, 0);
+    extrapolate = false;
+  }
+};
+
+Eigen::Matrix3Xd row_connection(const Model& model, const Eigen::Vector2d& r,
+                                MechanicsWorkspace& workspace, ConnectionStart& start) {
+  const Eigen::Matrix3Xd* last = start.previous.size() != 0 ? &start.previous : nullptr;
+  Eigen::Matrix3Xd a;
+  bool solved = false;
+  if (start.extrapolate) {
+    const Eigen::Matrix3Xd hint = 2.0 * start.previous - start.before;
+    const SolverStats used = workspace.stats;
+    try {
+      a = local_connection(model, r, workspace, &hint);
+      solved = true;
+    } catch (const ComputationError&) {
+      workspace.stats = used;  // the start that failed is not counted
+    }
+  }
+  if (!solved) a = local_connection(model, r, workspace, last);
+  start.extrapolate = last != nullptr && well_conditioned(workspace);
+  start.before = start.previous;
+  start.previous = a;
+  return a;
+}
+
 }  // namespace
 
 Eigen::Vector2d FieldGrid::shape(int index) const {
@@ -74,27 +109,22 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
   std::exception_ptr stopped;
   std::atomic<bool> stopping = false;
 
-  // One row of r1 per task, each point's solves warm-started from its predecessors' (A and the
-  // linearity diagnostic's directions extrapolated linearly from the last two points, A only
-  // where the last point's solves were well conditioned, else from the last A): the result does
-  // not depend on how rows are shared among threads.
+  // One row of r1 per task, each point's solves warm-started from its predecessors' (A as
+  // row_connection says, the linearity diagnostic's directions extrapolated linearly from the
+  // last two points): the result does not depend on how rows are shared among threads.
 #pragma omp parallel
   {
     MechanicsWorkspace workspace;
 #pragma omp for schedule(dynamic, 1)
     for (int row = 0; row < grid.points2; ++row) {
-      Eigen::Matrix3Xd previous, before, hint;
-      bool extrapolate = false;
+      ConnectionStart start;
       LinearityWarmStart directions;
       for (int k = row * grid.points1; k < (row + 1) * grid.points1; ++k) {
         if (stopping.load(std::memory_order_relaxed)) break;
         FieldPoint& point = field.points[static_cast<std::size_t>(k)];
         point.shape = grid.shape(k);
         try {
-          if (previous.size() != 0) hint = extrapolate ? 2.0 * previous - before : previous;
-          const Eigen::Matrix3Xd a = local_connection(model, point.shape, workspace,
-                                                      previous.size() != 0 ? &hint : nullptr);
-          extrapolate = previous.size() != 0 && well_conditioned(workspace);
+          const Eigen::Matrix3Xd a = row_connection(model, point.shape, workspace, start);
           point.connection = a;
           point.contact = workspace.contact;
           point.tipover = tips_over(model, workspace);
@@ -102,16 +132,13 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
           point.height = height_function(model, point.shape, a, options, workspace);
           point.linearity_error =
               linearity_error(model, point.shape, a, options, workspace, &directions);
-          before = previous;
-          previous = a;
         } catch (const ComputationError& error) {
           std::lock_guard lock(mutex);
           if (k < failed_index) {
             failed_index = k;
             failure = error.what();
           }
-          previous.resize(3, 0);
-          extrapolate = false;
+          start.clear();
           directions.clear();
         }
         if (!on_point) continue;
