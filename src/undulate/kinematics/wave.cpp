@@ -166,18 +166,22 @@ namespace {
 constexpr int kSubsteps = 3;
 
 // What body_points needs that depends on the marker positions and ξ only: each marker
-// interval's substep length and B₁, B₂ at its substep midpoints (once per fit, not per step).
+// interval's substep length, B₁ and B₂ at its substep midpoints (once per fit, not per step), and
+// their steps from the previous midpoint (from 0 at s = 0 for the first).
 struct SubstepBasis {
   Eigen::VectorXd h;
   Eigen::VectorXd b1;
   Eigen::VectorXd b2;
+  Eigen::VectorXd step1;
+  Eigen::VectorXd step2;
 };
 
 SubstepBasis substep_basis(const Eigen::VectorXd& s, double xi) {
   const double omega = kTwoPi * xi;
   const auto n = s.size();
-  SubstepBasis basis{Eigen::VectorXd(n), Eigen::VectorXd(kSubsteps * n),
-                     Eigen::VectorXd(kSubsteps * n)};
+  const auto m = kSubsteps * n;
+  SubstepBasis basis{Eigen::VectorXd(n), Eigen::VectorXd(m), Eigen::VectorXd(m),
+                     Eigen::VectorXd(m), Eigen::VectorXd(m)};
   double previous = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double h = (s(i) - previous) / kSubsteps;
@@ -189,11 +193,37 @@ SubstepBasis substep_basis(const Eigen::VectorXd& s, double xi) {
     }
     previous = s(i);
   }
+  basis.step1(0) = basis.b1(0);
+  basis.step2(0) = basis.b2(0);
+  basis.step1.tail(m - 1) = basis.b1.tail(m - 1) - basis.b1.head(m - 1);
+  basis.step2.tail(m - 1) = basis.b2.tail(m - 1) - basis.b2.head(m - 1);
   return basis;
 }
 
+// Steps of the body angle up to this size are turned by their Taylor polynomials, below.
+constexpr double kSmallStep = 0.25;
+
+// cos x and sin x for |x| ≤ kSmallStep by their Taylor polynomials to x¹² and x¹¹: the first
+// terms left out, x¹⁴/14! and x¹³/13!, are below 1e-17 of the result there.
+Eigen::Vector2d small_angle_cos_sin(double x) {
+  const double x2 = x * x;
+  const double cosine =
+      1.0 +
+      x2 * (-1.0 / 2 +
+            x2 * (1.0 / 24 +
+                  x2 * (-1.0 / 720 +
+                        x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600))))));
+  const double sine =
+      x * (1.0 + x2 * (-1.0 / 6 +
+                       x2 * (1.0 / 120 +
+                             x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800))))));
+  return {cosine, sine};
+}
+
 // Body points c(s_i) and ∂c/∂w_j for unit length and heading, by the midpoint rule with
-// kSubsteps steps per marker interval.
+// kSubsteps steps per marker interval. cos φ and sin φ at each midpoint by angle addition from the
+// previous one, φ turning by w·(B − B_previous) (sincos of φ itself after a step over
+// kSmallStep): the rounding of the rotations adds up to a few 1e-15 over a body.
 void body_points(const SubstepBasis& basis, const Eigen::Vector2d& w, Eigen::Matrix2Xd& c,
                  Eigen::Matrix2Xd& dc1, Eigen::Matrix2Xd& dc2) {
   const auto n = basis.h.size();
@@ -202,13 +232,24 @@ void body_points(const SubstepBasis& basis, const Eigen::Vector2d& w, Eigen::Mat
   dc2.resize(2, n);
   Eigen::Vector2d p = Eigen::Vector2d::Zero(), d1 = Eigen::Vector2d::Zero(),
                   d2 = Eigen::Vector2d::Zero();
+  double cp = 1.0, sp = 0.0;  // φ = 0 at s = 0
   for (Eigen::Index i = 0; i < n; ++i) {
     const double h = basis.h(i);
     for (int k = 0; k < kSubsteps; ++k) {
-      const double b1 = basis.b1(kSubsteps * i + k);
-      const double b2 = basis.b2(kSubsteps * i + k);
-      const double phi = w.x() * b1 + w.y() * b2;
-      const double cp = std::cos(phi), sp = std::sin(phi);
+      const Eigen::Index j = kSubsteps * i + k;
+      const double b1 = basis.b1(j);
+      const double b2 = basis.b2(j);
+      const double step = w.x() * basis.step1(j) + w.y() * basis.step2(j);
+      if (std::abs(step) <= kSmallStep) {
+        const Eigen::Vector2d turn = small_angle_cos_sin(step);
+        const double turned_cp = cp * turn.x() - sp * turn.y();
+        sp = sp * turn.x() + cp * turn.y();
+        cp = turned_cp;
+      } else {
+        const double phi = w.x() * b1 + w.y() * b2;
+        cp = std::cos(phi);
+        sp = std::sin(phi);
+      }
       p -= h * Eigen::Vector2d(cp, sp);
       d1 -= h * b1 * Eigen::Vector2d(-sp, cp);
       d2 -= h * b2 * Eigen::Vector2d(-sp, cp);
