@@ -8,13 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
 #include "undulate/core/error.hpp"
 
 namespace undulate::io {
 namespace {
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("undulate-csv-" + name);
+  const auto path = undulate::tests::test_folder() / ("csv-" + name);
   std::ofstream(path, std::ios::binary) << text;
   return path.string();
 }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/config.hpp"
 #include "undulate/io/tracks.hpp"
@@ -59,7 +60,7 @@ void fuzz(const std::string& seed, Parse parse, int rounds = 1500) {
 }
 
 std::string write(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("undulate-fuzz-" + name);
+  const auto path = undulate::tests::test_folder() / ("fuzz-" + name);
   std::ofstream(path, std::ios::binary) << text;
   return path.string();
 }

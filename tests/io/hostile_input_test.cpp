@@ -14,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/config.hpp"
 #include "undulate/io/csv_reader.hpp"
@@ -29,7 +30,7 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 fs::path temp(const std::string& name) {
-  return fs::temp_directory_path() / ("undulate-hostile-" + name);
+  return undulate::tests::test_folder() / ("hostile-" + name);
 }
 
 std::string write_text(const std::string& name, const std::string& text) {

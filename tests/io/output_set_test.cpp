@@ -12,6 +12,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
 
@@ -22,7 +23,7 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 fs::path fresh_root(const std::string& name) {
-  const fs::path root = fs::temp_directory_path() / ("undulate-outset-" + name);
+  const fs::path root = undulate::tests::test_folder() / ("outset-" + name);
   fs::remove_all(root);
   fs::create_directories(root);
   return root;

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
 
@@ -15,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_folder(const std::string& name) {
-  const fs::path folder = fs::temp_directory_path() / ("undulate-test-" + name);
+  const fs::path folder = undulate::tests::test_folder() / name;
   fs::remove_all(folder);
   fs::create_directories(folder);
   return folder;

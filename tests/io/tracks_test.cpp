@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "test_folder.hpp"
 #include "undulate/core/error.hpp"
 
 namespace undulate::io {
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 const fs::path kReal = UNDULATE_SHARED_DATA;
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto path = fs::temp_directory_path() / ("undulate-tracks-" + name);
+  const auto path = undulate::tests::test_folder() / ("tracks-" + name);
   std::ofstream(path) << text;
   return path.string();
 }

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../io/test_folder.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/tracks.hpp"
 #include "undulate/kinematics/synthetic.hpp"
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path folder() {
-  const fs::path f = fs::temp_directory_path() / "undulate-batch-test";
+  const fs::path f = undulate::tests::test_folder() / "batch";
   fs::create_directories(f);
   return f;
 }
