@@ -1,10 +1,13 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include <omp.h>
 
@@ -124,41 +127,47 @@ void write_phases(const kinematics::TrialAnalysis& a, const kinematics::Coordina
 void write_analysis(const kinematics::TrialReport& report, const std::filesystem::path& out,
                     const io::RunInfo& run) {
   const kinematics::TrialAnalysis& a = report.wave;
-  std::vector<std::vector<double>> shape_rows;
-  for (int t = 0; t < a.frames_total; ++t) {
-    shape_rows.push_back({static_cast<double>(a.frames[static_cast<std::size_t>(t)]), a.time(t),
-                          a.shape(0, t), a.shape(1, t),
-                          a.usable[static_cast<std::size_t>(t)] ? 1.0 : 0.0,
-                          a.loop.ellipse_trajectory(0, t), a.loop.ellipse_trajectory(1, t)});
-  }
-  io::write_csv(out / "shape.csv",
-                {{"frame", "1"},
-                 {"time_s", "s"},
-                 {"w1", "1/BL"},
-                 {"w2", "1/BL"},
-                 {"usable", "1"},
-                 {"w1_ellipse", "1/BL"},
-                 {"w2_ellipse", "1/BL"}},
-                shape_rows, run);
+  const auto frames = static_cast<std::size_t>(a.frames_total);
+  io::write_csv(
+      out / "shape.csv",
+      {{"frame", "1"},
+       {"time_s", "s"},
+       {"w1", "1/BL"},
+       {"w2", "1/BL"},
+       {"usable", "1"},
+       {"w1_ellipse", "1/BL"},
+       {"w2_ellipse", "1/BL"}},
+      frames,
+      [&a](std::size_t t, std::span<double> row) {
+        const auto i = static_cast<Eigen::Index>(t);
+        const double values[] = {static_cast<double>(a.frames[t]),
+                                 a.time(i),
+                                 a.shape(0, i),
+                                 a.shape(1, i),
+                                 a.usable[t] ? 1.0 : 0.0,
+                                 a.loop.ellipse_trajectory(0, i),
+                                 a.loop.ellipse_trajectory(1, i)};
+        std::copy(std::begin(values), std::end(values), row.begin());
+      },
+      run);
   std::vector<io::Column> columns = {{"frame", "1"}, {"time_s", "s"}};
   for (Eigen::Index k = 0; k < a.s_grid.size(); ++k) {
     char label[32];
     std::snprintf(label, sizeof label, "kappa_s%.4f", a.s_grid(k));
     columns.push_back({label, "1/BL"});
   }
-  auto matrix_rows = [&](const Eigen::MatrixXd& m) {
-    std::vector<std::vector<double>> rows;
-    for (int t = 0; t < a.frames_total; ++t) {
-      std::vector<double> row = {static_cast<double>(a.frames[static_cast<std::size_t>(t)]),
-                                 a.time(t)};
-      for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(t, k));
-      rows.push_back(std::move(row));
-    }
-    return rows;
+  // Frame, time, then the matrix's row.
+  const auto matrix_rows = [&a](const Eigen::MatrixXd& m) {
+    return [&a, &m](std::size_t t, std::span<double> row) {
+      const auto i = static_cast<Eigen::Index>(t);
+      row[0] = static_cast<double>(a.frames[t]);
+      row[1] = a.time(i);
+      for (Eigen::Index k = 0; k < m.cols(); ++k) row[static_cast<std::size_t>(k) + 2] = m(i, k);
+    };
   };
-  io::write_csv(out / "curvature.csv", columns, matrix_rows(a.curvature), run);
-  io::write_csv(out / "curvature_reconstructed.csv", columns, matrix_rows(a.curvature_ellipse),
-                run);
+  io::write_csv(out / "curvature.csv", columns, frames, matrix_rows(a.curvature), run);
+  io::write_csv(out / "curvature_reconstructed.csv", columns, frames,
+                matrix_rows(a.curvature_ellipse), run);
   if (report.coordination) {
     write_strides(*report.coordination, out / "strides.csv", run);
     write_phases(a, *report.coordination, out / "phases.csv", run);

@@ -106,31 +106,44 @@ void write_csv_text(const std::filesystem::path& target, const std::vector<Colum
 }
 
 void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
-               const std::vector<std::vector<double>>& rows, const RunInfo& run) {
-  for (const auto& row : rows) {
-    UNDULATE_ASSERT(row.size() == columns.size(), "CSV row width differs from the header");
-  }
+               std::size_t rows, const CsvRowFiller& fill_row, const RunInfo& run) {
   // Numbers never need quotes: rows are formatted straight into one buffer, written a block of
   // rows at a time.
   constexpr std::size_t kBlockRows = 256;
   const std::size_t width = 33 * columns.size() + 1;
+  std::vector<double> values(columns.size());
   std::string block;
   AtomicFile file(target);
   std::ostream& out = file.stream();
   write_csv_header(out, columns, run);
-  for (std::size_t first = 0; first < rows.size(); first += kBlockRows) {
-    block.resize(std::min(kBlockRows, rows.size() - first) * width);
+  for (std::size_t first = 0; first < rows; first += kBlockRows) {
+    const std::size_t last = std::min(rows, first + kBlockRows);
+    block.resize((last - first) * width);
     char* p = block.data();
-    for (std::size_t r = first; r < std::min(rows.size(), first + kBlockRows); ++r) {
-      for (std::size_t j = 0; j < rows[r].size(); ++j) {
+    for (std::size_t r = first; r < last; ++r) {
+      fill_row(r, values);
+      for (std::size_t j = 0; j < values.size(); ++j) {
         if (j > 0) *p++ = ',';
-        p = put_double(p, rows[r][j]);
+        p = put_double(p, values[j]);
       }
       *p++ = '\n';
     }
     out.write(block.data(), p - block.data());
   }
   file.commit();
+}
+
+void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
+               const std::vector<std::vector<double>>& rows, const RunInfo& run) {
+  for (const auto& row : rows) {
+    UNDULATE_ASSERT(row.size() == columns.size(), "CSV row width differs from the header");
+  }
+  write_csv(
+      target, columns, rows.size(),
+      [&rows](std::size_t r, std::span<double> values) {
+        std::copy(rows[r].begin(), rows[r].end(), values.begin());
+      },
+      run);
 }
 
 }  // namespace undulate::io

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,13 @@ void write_json(const std::filesystem::path& target, const nlohmann::json& docum
 /// Numbers are written in shortest round-trip form, so output is deterministic.
 void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
                const std::vector<std::vector<double>>& rows, const RunInfo& run);
+
+/// Fills row `r` of a numeric table: one value per column.
+using CsvRowFiller = std::function<void(std::size_t r, std::span<double> values)>;
+
+/// The same for `rows` rows filled one at a time by `fill_row`, without the table in memory.
+void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
+               std::size_t rows, const CsvRowFiller& fill_row, const RunInfo& run);
 
 /// The same for a table of text cells (quoted where they hold commas or quotes).
 void write_csv_text(const std::filesystem::path& target, const std::vector<Column>& columns,
