@@ -180,8 +180,8 @@ SubstepBasis substep_basis(const Eigen::VectorXd& s, double xi) {
   const double omega = kTwoPi * xi;
   const auto n = s.size();
   const auto m = kSubsteps * n;
-  SubstepBasis basis{Eigen::VectorXd(n), Eigen::VectorXd(m), Eigen::VectorXd(m),
-                     Eigen::VectorXd(m), Eigen::VectorXd(m)};
+  SubstepBasis basis{Eigen::VectorXd(n), Eigen::VectorXd(m), Eigen::VectorXd(m), Eigen::VectorXd(m),
+                     Eigen::VectorXd(m)};
   double previous = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double h = (s(i) - previous) / kSubsteps;
@@ -208,11 +208,10 @@ constexpr double kSmallStep = 0.25;
 Eigen::Vector2d small_angle_cos_sin(double x) {
   const double x2 = x * x;
   const double cosine =
-      1.0 +
-      x2 * (-1.0 / 2 +
-            x2 * (1.0 / 24 +
-                  x2 * (-1.0 / 720 +
-                        x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600))))));
+      1.0 + x2 * (-1.0 / 2 +
+                  x2 * (1.0 / 24 +
+                        x2 * (-1.0 / 720 + x2 * (1.0 / 40320 +
+                                                 x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600))))));
   const double sine =
       x * (1.0 + x2 * (-1.0 / 6 +
                        x2 * (1.0 / 120 +
@@ -314,8 +313,7 @@ class PointFitter {
     double cost = evaluate(points, x, r_, jacobian_);
     double lambda = 1e-3;
     for (int iteration = 0; iteration < 20; ++iteration) {
-      // 6 × 6 from 2n × 6: coefficient by coefficient (a blocked product costs more at this size).
-      const Eigen::Matrix<double, 6, 6> normal = jacobian_.transpose().lazyProduct(jacobian_);
+      const Eigen::Matrix<double, 6, 6> normal = normal_matrix(jacobian_);
       const Parameters gradient = jacobian_.transpose() * r_;
       bool improved = false;
       double decrease = 0.0;
@@ -346,6 +344,23 @@ class PointFitter {
   // p₀ (2), θ₀, L, w (2).
   using Parameters = Eigen::Matrix<double, 6, 1>;
   using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 6>;
+
+  // JᵀJ, from the Jacobian's structure: the columns of p₀ are (1, 0) and (0, 1) at every point,
+  // so their products are n, 0 and the sums of the other columns' x and y rows; the 4 × 4 rest
+  // coefficient by coefficient (a blocked product costs more at this size).
+  static Eigen::Matrix<double, 6, 6> normal_matrix(const Jacobian& jacobian) {
+    const auto n = jacobian.rows() / 2;
+    using Rows = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<2>>;
+    Eigen::Matrix<double, 6, 6> normal;
+    normal.topLeftCorner<2, 2>() = static_cast<double>(n) * Eigen::Matrix2d::Identity();
+    for (int k = 2; k < 6; ++k) {
+      normal(0, k) = normal(k, 0) = Rows(jacobian.col(k).data(), n).sum();
+      normal(1, k) = normal(k, 1) = Rows(jacobian.col(k).data() + 1, n).sum();
+    }
+    normal.bottomRightCorner<4, 4>() =
+        jacobian.rightCols<4>().transpose().lazyProduct(jacobian.rightCols<4>());
+    return normal;
+  }
 
   void use_basis(const Eigen::VectorXd& s, double xi) {
     if (xi == xi_ && s.size() == s_.size() && s == s_) return;
