@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/SparseCholesky>
-
 #include "undulate/core/error.hpp"
 
 namespace undulate::kinematics {
@@ -29,9 +27,9 @@ SmoothingSpline::SmoothingSpline(const Eigen::VectorXd& s, const Eigen::VectorXd
   UNDULATE_ASSERT(n >= 2, "a spline needs two knots");
   if (n < 3) return;
   // Reinsch: (R + λ QᵀQ) γ = Qᵀy, g = y − λQγ; γ are the interior second derivatives. Q (n × n−2)
-  // has three entries per column and R is tridiagonal, so the system is pentadiagonal: its lower
-  // band is assembled directly and factored by a sparse LDLᵀ in the natural (band) order, whose
-  // symbolic analysis each thread keeps for its last size.
+  // has three entries per column and R is tridiagonal, so the system is pentadiagonal: its
+  // diagonal and two lower bands are assembled directly and factored as LDLᵀ, L unit lower
+  // triangular with two bands, in place.
   const auto m = n - 2;
   const Eigen::VectorXd h = s.tail(n - 1) - s.head(n - 1);
   const Eigen::VectorXd inverse = h.cwiseInverse();
@@ -39,31 +37,40 @@ SmoothingSpline::SmoothingSpline(const Eigen::VectorXd& s, const Eigen::VectorXd
   const auto q = [&inverse](Eigen::Index j) {
     return Eigen::Vector3d(inverse(j), -inverse(j) - inverse(j + 1), inverse(j + 1));
   };
-  Eigen::SparseMatrix<double> band(m, m);
-  band.reserve(Eigen::VectorXi::Constant(m, 3));
-  Eigen::VectorXd rhs(m);
+  // Row j: the diagonal (then D), the first and the second lower band (then L's).
+  Eigen::Matrix3Xd band = Eigen::Matrix3Xd::Zero(3, m);
+  Eigen::VectorXd gamma(m);  // the right-hand side Qᵀy, then the solution
   for (Eigen::Index j = 0; j < m; ++j) {
     const Eigen::Vector3d column = q(j);
-    rhs(j) = column.dot(y.segment<3>(j));
-    band.insert(j, j) = (h(j) + h(j + 1)) / 3.0 + lambda * column.squaredNorm();
+    gamma(j) = column.dot(y.segment<3>(j));
+    band(0, j) = (h(j) + h(j + 1)) / 3.0 + lambda * column.squaredNorm();
     if (j + 1 < m) {
-      band.insert(j + 1, j) = h(j + 1) / 6.0 + lambda * column.tail<2>().dot(q(j + 1).head<2>());
+      band(1, j) = h(j + 1) / 6.0 + lambda * column.tail<2>().dot(q(j + 1).head<2>());
     }
-    if (j + 2 < m) band.insert(j + 2, j) = lambda * column(2) * q(j + 2)(0);
+    if (j + 2 < m) band(2, j) = lambda * column(2) * q(j + 2)(0);
   }
-  band.makeCompressed();
-  thread_local Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
-                                     Eigen::NaturalOrdering<int>>
-      ldlt;
-  thread_local Eigen::Index analysed = -1;
-  if (analysed != m) {
-    ldlt.analyzePattern(band);
-    analysed = m;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    double d = band(0, j);
+    double first = band(1, j);  // A(j + 1, j) − L(j + 1, j − 1) L(j, j − 1) D(j − 1)
+    if (j >= 1) {
+      d -= band(1, j - 1) * band(1, j - 1) * band(0, j - 1);
+      first -= band(2, j - 1) * band(1, j - 1) * band(0, j - 1);
+    }
+    if (j >= 2) d -= band(2, j - 2) * band(2, j - 2) * band(0, j - 2);
+    UNDULATE_ASSERT(d > 0.0, "the smoothing spline's system is not positive definite");
+    band(0, j) = d;
+    band(1, j) = first / d;
+    band(2, j) /= d;
   }
-  ldlt.factorize(band);
-  UNDULATE_ASSERT(ldlt.info() == Eigen::Success,
-                  "the smoothing spline's system is not positive definite");
-  const Eigen::VectorXd gamma = ldlt.solve(rhs);
+  for (Eigen::Index j = 0; j < m; ++j) {  // L z = Qᵀy
+    if (j >= 1) gamma(j) -= band(1, j - 1) * gamma(j - 1);
+    if (j >= 2) gamma(j) -= band(2, j - 2) * gamma(j - 2);
+  }
+  for (Eigen::Index j = m - 1; j >= 0; --j) {  // D Lᵀ γ = z
+    gamma(j) /= band(0, j);
+    if (j + 1 < m) gamma(j) -= band(1, j) * gamma(j + 1);
+    if (j + 2 < m) gamma(j) -= band(2, j) * gamma(j + 2);
+  }
   for (Eigen::Index j = 0; j < m; ++j) g_.segment<3>(j) -= lambda * gamma(j) * q(j);
   m_.segment(1, m) = gamma;
 }
