@@ -313,8 +313,9 @@ class PointFitter {
     double cost = evaluate(points, x, r_, jacobian_);
     double lambda = 1e-3;
     for (int iteration = 0; iteration < 20; ++iteration) {
-      const Eigen::Matrix<double, 6, 6> normal = normal_matrix(jacobian_);
-      const Parameters gradient = jacobian_.transpose() * r_;
+      Eigen::Matrix<double, 6, 6> normal;
+      Parameters gradient;
+      normal_equations(jacobian_, r_, normal, gradient);
       bool improved = false;
       double decrease = 0.0;
       for (int attempt = 0; attempt < 10; ++attempt) {
@@ -345,21 +346,28 @@ class PointFitter {
   using Parameters = Eigen::Matrix<double, 6, 1>;
   using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 6>;
 
-  // JᵀJ, from the Jacobian's structure: the columns of p₀ are (1, 0) and (0, 1) at every point,
-  // so their products are n, 0 and the sums of the other columns' x and y rows; the 4 × 4 rest
-  // coefficient by coefficient (a blocked product costs more at this size).
-  static Eigen::Matrix<double, 6, 6> normal_matrix(const Jacobian& jacobian) {
-    const auto n = jacobian.rows() / 2;
-    using Rows = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<2>>;
-    Eigen::Matrix<double, 6, 6> normal;
-    normal.topLeftCorner<2, 2>() = static_cast<double>(n) * Eigen::Matrix2d::Identity();
-    for (int k = 2; k < 6; ++k) {
-      normal(0, k) = normal(k, 0) = Rows(jacobian.col(k).data(), n).sum();
-      normal(1, k) = normal(k, 1) = Rows(jacobian.col(k).data() + 1, n).sum();
+  // JᵀJ and Jᵀr in one pass over the rows, from the Jacobian's structure: the columns of p₀ are
+  // (1, 0) and (0, 1) at every point, so their products are n, 0 and the sums of the other
+  // columns' x and y rows (and of r's).
+  static void normal_equations(const Jacobian& jacobian, const Eigen::VectorXd& r,
+                               Eigen::Matrix<double, 6, 6>& normal, Parameters& gradient) {
+    Eigen::Matrix4d rest = Eigen::Matrix4d::Zero();
+    Eigen::Matrix<double, 4, 2> sums = Eigen::Matrix<double, 4, 2>::Zero();  // x rows, y rows
+    Eigen::Vector4d rest_gradient = Eigen::Vector4d::Zero();
+    Eigen::Vector2d residual_sums = Eigen::Vector2d::Zero();
+    for (Eigen::Index row = 0; row < jacobian.rows(); ++row) {
+      const Eigen::Vector4d v = jacobian.row(row).tail<4>().transpose();
+      rest.noalias() += v * v.transpose();
+      sums.col(row % 2) += v;
+      rest_gradient += r(row) * v;
+      residual_sums(row % 2) += r(row);
     }
-    normal.bottomRightCorner<4, 4>() =
-        jacobian.rightCols<4>().transpose().lazyProduct(jacobian.rightCols<4>());
-    return normal;
+    normal.topLeftCorner<2, 2>() =
+        static_cast<double>(jacobian.rows() / 2) * Eigen::Matrix2d::Identity();
+    normal.topRightCorner<2, 4>() = sums.transpose();
+    normal.bottomLeftCorner<4, 2>() = sums;
+    normal.bottomRightCorner<4, 4>() = rest;
+    gradient << residual_sums, rest_gradient;
   }
 
   void use_basis(const Eigen::VectorXd& s, double xi) {
