@@ -91,7 +91,22 @@ double SmoothingSpline::value(double s) const {
 }
 
 double SmoothingSpline::first(double s) const {
-  const int i = interval(s);
+  return first_in(interval(s), s);
+}
+
+Eigen::VectorXd SmoothingSpline::first(const Eigen::VectorXd& ascending) const {
+  Eigen::VectorXd out(ascending.size());
+  // interval(s) for each s in turn: the last knot at or before s (the first to the last but one).
+  const auto last = static_cast<int>(s_.size()) - 2;
+  int i = 0;
+  for (Eigen::Index k = 0; k < ascending.size(); ++k) {
+    while (i < last && s_(i + 1) <= ascending(k)) ++i;
+    out(k) = first_in(i, ascending(k));
+  }
+  return out;
+}
+
+double SmoothingSpline::first_in(int i, double s) const {
   const double h = s_(i + 1) - s_(i);
   const double a = s_(i + 1) - s;
   const double b = s - s_(i);
@@ -130,14 +145,8 @@ Eigen::VectorXd spline_curvature(const Midline& midline, const Eigen::VectorXd& 
     s(c) = 0.5 * (midline.s(c) + midline.s(c + 1));
   }
   if (length != nullptr) *length = midline.chord_length;
-  Eigen::VectorXd kappa(grid.size());
-  if (chords < 2) {
-    kappa.setZero();
-    return kappa;
-  }
-  const SmoothingSpline spline(s, theta, lambda);
-  for (Eigen::Index k = 0; k < grid.size(); ++k) kappa(k) = spline.first(grid(k));
-  return kappa;
+  if (chords < 2) return Eigen::VectorXd::Zero(grid.size());
+  return SmoothingSpline(s, theta, lambda).first(grid);
 }
 
 // Thickness of points [from, to] measured across the chord from..to.

@@ -24,10 +24,13 @@ class SmoothingSpline {
   SmoothingSpline(const Eigen::VectorXd& s, const Eigen::VectorXd& y, double lambda);
   double value(double s) const;
   double first(double s) const;
+  /// The first derivative at each of `ascending` (sorted, in one pass over the knots).
+  Eigen::VectorXd first(const Eigen::VectorXd& ascending) const;
   double second(double s) const;
 
  private:
   int interval(double s) const;
+  double first_in(int interval, double s) const;
   Eigen::VectorXd s_;
   Eigen::VectorXd g_;  // fitted values at the knots
   Eigen::VectorXd m_;  // second derivatives at the knots (0 at both ends)
