@@ -1,5 +1,7 @@
 #include "undulate/io/results.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -37,6 +39,21 @@ TEST(Results, CsvRecordsProvenanceUnitsAndRoundTripNumbers) {
   EXPECT_NE(text.find("# command: undulate field x\n"), std::string::npos);
   EXPECT_NE(text.find("# units: r1[rad] H_x[BL/rad^2]\n"), std::string::npos);
   EXPECT_NE(text.find("r1,H_x\n0.1,0.3333333333333333\n-2,1e-20\n"), std::string::npos);
+}
+
+TEST(Results, CsvFromARowFillerMatchesTheTable) {
+  const auto folder = fresh_folder("filler");
+  const std::vector<Column> columns = {{"t", "s"}, {"x", "1"}, {"y", "1"}};
+  std::vector<std::vector<double>> table;
+  for (int r = 0; r < 600; ++r) table.push_back({r / 7.0, std::sin(r), r % 3 ? 1e-300 * r : NAN});
+  write_csv(folder / "table.csv", columns, table, {"c", {}});
+  write_csv(folder / "filled.csv", columns, table.size(),
+            [&table](std::size_t r, std::span<double> row) {
+              std::copy(table[r].begin(), table[r].end(), row.begin());
+            },
+            {"c", {}});
+  EXPECT_EQ(slurp(folder / "filled.csv"), slurp(folder / "table.csv"));
+  EXPECT_NE(slurp(folder / "filled.csv").find("\n3,"), std::string::npos);  // rows past a block
 }
 
 TEST(Results, JsonCarriesVersionCommandAndParameters) {

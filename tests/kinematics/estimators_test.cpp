@@ -108,6 +108,17 @@ TEST(Clean, CutOffGapFillingNeverExtrapolatesAndYIsFlipped) {
   EXPECT_TRUE(std::isnan(strict.x(3, 1)));
 }
 
+TEST(SmoothingSpline, FirstDerivativeOnASortedGridIsThePointwiseOne) {
+  const Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(9, 0.05, 0.95);
+  const Eigen::VectorXd y = (s.array() * 5.0).cos().matrix();
+  const SmoothingSpline spline(s, y, 1e-3);
+  // Before the first knot, on knots, between them and past the last.
+  const Eigen::VectorXd grid = Eigen::VectorXd::LinSpaced(41, 0.0, 1.0);
+  const Eigen::VectorXd first = spline.first(grid);
+  for (Eigen::Index k = 0; k < grid.size(); ++k) EXPECT_EQ(first(k), spline.first(grid(k)));
+  EXPECT_EQ(spline.first(s)(4), spline.first(s(4)));
+}
+
 TEST(ChordFit, RecoversTheShapeOfAnExactSerpenoid) {
   const double xi = 0.8;
   const Eigen::Vector2d w(4.0, -2.5);
@@ -126,6 +137,29 @@ TEST(ChordFit, RecoversTheShapeOfAnExactSerpenoid) {
   const Midline m = make_midline(p);
   EXPECT_NEAR((fit_shape_to_chords(chord_angles(m), xi) - w).norm(), 0.0, 0.02);
   EXPECT_NEAR((fit_shape_to_points(p, m.s, xi, Eigen::Vector2d::Zero()) - w).norm(), 0.0, 0.01);
+}
+
+// Few markers on a strongly bent body: the body angle turns by more than 1/4 rad between some
+// substeps, where the position fit takes sincos of the angle instead of its angle addition.
+TEST(PointFit, RecoversAStronglyBentBodyFromFewMarkers) {
+  const double xi = 1.2;
+  const Eigen::Vector2d w(9.0, -7.0);
+  const int markers = 9;
+  Eigen::Matrix2Xd p(2, markers);
+  Eigen::Vector2d q = Eigen::Vector2d::Zero();
+  const int fine = 8000;
+  int next = 0;
+  for (int k = 0; k <= fine; ++k) {
+    const double s = static_cast<double>(k) / fine;
+    if (k == next * fine / (markers - 1)) p.col(next++) = q;
+    const double omega = 2 * std::numbers::pi * xi;
+    const double phi = w.x() * (1 - std::cos(omega * (s + 0.5 / fine))) / omega +
+                       w.y() * std::sin(omega * (s + 0.5 / fine)) / omega;
+    q -= Eigen::Vector2d(std::cos(phi), std::sin(phi)) / fine;
+  }
+  const Midline m = make_midline(p);
+  // The model's midpoint rule, 3 substeps per marker interval, is 0.07 off the exact body here.
+  EXPECT_NEAR((fit_shape_to_points(p, m.s, xi, w * 0.9) - w).norm(), 0.0, 0.1);
 }
 
 }  // namespace
