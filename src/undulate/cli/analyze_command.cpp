@@ -30,12 +30,12 @@
 namespace undulate::cli {
 namespace {
 
-// A trial's arrays (tens of MB for 10⁴ frames: the tracks, κ and its reconstructions, the output
-// rows) come from one heap grown once, by 64 MiB, in transparent huge pages, and are reused when
-// freed: with glibc's defaults each array over 128 KiB is mmap'd, first touched one 4 KiB page at
-// a time (≈ 5 µs a page fault on a VM) and unmapped again when freed (docs/performance.md). The
-// in-process form of GLIBC_TUNABLES=glibc.malloc.hugetlb=1 with a high mmap threshold and top pad;
-// it changes no result. Where the kernel gives no huge pages, madvise is a no-op.
+// A trial's arrays (tens of MB for 10⁴ frames: the tracks, each frame's markers, κ and its
+// reconstructions) come from one heap grown once, by 64 MiB, in transparent huge pages, and are
+// reused when freed. With glibc's defaults each array over 128 KiB is mmap'd, faulted in by
+// pages of 4 KiB (≈ 5 µs a fault on a VM) and unmapped again when freed (docs/performance.md).
+// The in-process form of GLIBC_TUNABLES=glibc.malloc.hugetlb=1 with a high mmap threshold and top
+// pad; it changes no result. Where the kernel gives no huge pages, madvise does nothing.
 void grow_heap_in_huge_pages() {
 #if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
   constexpr int kHeapBytes = 64 << 20;
