@@ -1,11 +1,21 @@
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <optional>
+#include <span>
 
 #include <omp.h>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "undulate/cli/command.hpp"
 #include "undulate/cli/figures.hpp"
@@ -19,6 +29,31 @@
 
 namespace undulate::cli {
 namespace {
+
+// A trial's arrays (tens of MB for 10⁴ frames: the tracks, each frame's markers, κ and its
+// reconstructions) come from one heap grown once, by 64 MiB, in transparent huge pages, and are
+// reused when freed. With glibc's defaults each array over 128 KiB is mmap'd, faulted in by
+// pages of 4 KiB (≈ 5 µs a fault on a VM) and unmapped again when freed (docs/performance.md).
+// The in-process form of GLIBC_TUNABLES=glibc.malloc.hugetlb=1 with a high mmap threshold and top
+// pad; it changes no result. Where the kernel gives no huge pages, madvise does nothing.
+void grow_heap_in_huge_pages() {
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  constexpr int kHeapBytes = 64 << 20;
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
+  mallopt(M_TRIM_THRESHOLD, 2 * kHeapBytes);
+  mallopt(M_TOP_PAD, kHeapBytes);
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto old_end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  // More than the heap's free top: malloc grows the heap by the block and the pad; freed, the
+  // block returns to the top, kept there by the trim threshold (volatile: the compiler may not
+  // drop the pair).
+  void* volatile block = std::malloc(mallinfo2().keepcost + (std::size_t{1} << 20));
+  std::free(block);
+  const auto start = (old_end + page - 1) / page * page;
+  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
+#endif
+}
 
 void write_strides(const kinematics::Coordination& c, const std::filesystem::path& target,
                    const io::RunInfo& run) {
@@ -92,41 +127,47 @@ void write_phases(const kinematics::TrialAnalysis& a, const kinematics::Coordina
 void write_analysis(const kinematics::TrialReport& report, const std::filesystem::path& out,
                     const io::RunInfo& run) {
   const kinematics::TrialAnalysis& a = report.wave;
-  std::vector<std::vector<double>> shape_rows;
-  for (int t = 0; t < a.frames_total; ++t) {
-    shape_rows.push_back({static_cast<double>(a.frames[static_cast<std::size_t>(t)]), a.time(t),
-                          a.shape(0, t), a.shape(1, t),
-                          a.usable[static_cast<std::size_t>(t)] ? 1.0 : 0.0,
-                          a.loop.ellipse_trajectory(0, t), a.loop.ellipse_trajectory(1, t)});
-  }
-  io::write_csv(out / "shape.csv",
-                {{"frame", "1"},
-                 {"time_s", "s"},
-                 {"w1", "1/BL"},
-                 {"w2", "1/BL"},
-                 {"usable", "1"},
-                 {"w1_ellipse", "1/BL"},
-                 {"w2_ellipse", "1/BL"}},
-                shape_rows, run);
+  const auto frames = static_cast<std::size_t>(a.frames_total);
+  io::write_csv(
+      out / "shape.csv",
+      {{"frame", "1"},
+       {"time_s", "s"},
+       {"w1", "1/BL"},
+       {"w2", "1/BL"},
+       {"usable", "1"},
+       {"w1_ellipse", "1/BL"},
+       {"w2_ellipse", "1/BL"}},
+      frames,
+      [&a](std::size_t t, std::span<double> row) {
+        const auto i = static_cast<Eigen::Index>(t);
+        const double values[] = {static_cast<double>(a.frames[t]),
+                                 a.time(i),
+                                 a.shape(0, i),
+                                 a.shape(1, i),
+                                 a.usable[t] ? 1.0 : 0.0,
+                                 a.loop.ellipse_trajectory(0, i),
+                                 a.loop.ellipse_trajectory(1, i)};
+        std::copy(std::begin(values), std::end(values), row.begin());
+      },
+      run);
   std::vector<io::Column> columns = {{"frame", "1"}, {"time_s", "s"}};
   for (Eigen::Index k = 0; k < a.s_grid.size(); ++k) {
     char label[32];
     std::snprintf(label, sizeof label, "kappa_s%.4f", a.s_grid(k));
     columns.push_back({label, "1/BL"});
   }
-  auto matrix_rows = [&](const Eigen::MatrixXd& m) {
-    std::vector<std::vector<double>> rows;
-    for (int t = 0; t < a.frames_total; ++t) {
-      std::vector<double> row = {static_cast<double>(a.frames[static_cast<std::size_t>(t)]),
-                                 a.time(t)};
-      for (Eigen::Index k = 0; k < m.cols(); ++k) row.push_back(m(t, k));
-      rows.push_back(std::move(row));
-    }
-    return rows;
+  // Frame, time, then the matrix's row.
+  const auto matrix_rows = [&a](const Eigen::MatrixXd& m) {
+    return [&a, &m](std::size_t t, std::span<double> row) {
+      const auto i = static_cast<Eigen::Index>(t);
+      row[0] = static_cast<double>(a.frames[t]);
+      row[1] = a.time(i);
+      for (Eigen::Index k = 0; k < m.cols(); ++k) row[static_cast<std::size_t>(k) + 2] = m(i, k);
+    };
   };
-  io::write_csv(out / "curvature.csv", columns, matrix_rows(a.curvature), run);
-  io::write_csv(out / "curvature_reconstructed.csv", columns, matrix_rows(a.curvature_ellipse),
-                run);
+  io::write_csv(out / "curvature.csv", columns, frames, matrix_rows(a.curvature), run);
+  io::write_csv(out / "curvature_reconstructed.csv", columns, frames,
+                matrix_rows(a.curvature_ellipse), run);
   if (report.coordination) {
     write_strides(*report.coordination, out / "strides.csv", run);
     write_phases(a, *report.coordination, out / "phases.csv", run);
@@ -215,6 +256,7 @@ Command analyze_command() {
           if (std::getenv("OMP_NUM_THREADS") == nullptr && std::getenv("OMP_DYNAMIC") == nullptr) {
             omp_set_dynamic(1);
           }
+          grow_heap_in_huge_pages();
           const kinematics::TrialReport report = kinematics::run_trial(args->tracks, config, fit);
           if (progress) progress->finish();
           const kinematics::TrialAnalysis& analysis = report.wave;

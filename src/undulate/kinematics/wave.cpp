@@ -166,18 +166,22 @@ namespace {
 constexpr int kSubsteps = 3;
 
 // What body_points needs that depends on the marker positions and ξ only: each marker
-// interval's substep length and B₁, B₂ at its substep midpoints (once per fit, not per step).
+// interval's substep length, B₁ and B₂ at its substep midpoints (once per fit, not per step), and
+// their steps from the previous midpoint (from 0 at s = 0 for the first).
 struct SubstepBasis {
   Eigen::VectorXd h;
   Eigen::VectorXd b1;
   Eigen::VectorXd b2;
+  Eigen::VectorXd step1;
+  Eigen::VectorXd step2;
 };
 
 SubstepBasis substep_basis(const Eigen::VectorXd& s, double xi) {
   const double omega = kTwoPi * xi;
   const auto n = s.size();
-  SubstepBasis basis{Eigen::VectorXd(n), Eigen::VectorXd(kSubsteps * n),
-                     Eigen::VectorXd(kSubsteps * n)};
+  const auto m = kSubsteps * n;
+  SubstepBasis basis{Eigen::VectorXd(n), Eigen::VectorXd(m), Eigen::VectorXd(m), Eigen::VectorXd(m),
+                     Eigen::VectorXd(m)};
   double previous = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double h = (s(i) - previous) / kSubsteps;
@@ -189,11 +193,36 @@ SubstepBasis substep_basis(const Eigen::VectorXd& s, double xi) {
     }
     previous = s(i);
   }
+  basis.step1(0) = basis.b1(0);
+  basis.step2(0) = basis.b2(0);
+  basis.step1.tail(m - 1) = basis.b1.tail(m - 1) - basis.b1.head(m - 1);
+  basis.step2.tail(m - 1) = basis.b2.tail(m - 1) - basis.b2.head(m - 1);
   return basis;
 }
 
+// Steps of the body angle up to this size are turned by their Taylor polynomials, below.
+constexpr double kSmallStep = 0.25;
+
+// cos x and sin x for |x| ≤ kSmallStep by their Taylor polynomials to x¹² and x¹¹: the first
+// terms left out, x¹⁴/14! and x¹³/13!, are below 1e-17 of the result there.
+Eigen::Vector2d small_angle_cos_sin(double x) {
+  const double x2 = x * x;
+  const double cosine =
+      1.0 + x2 * (-1.0 / 2 +
+                  x2 * (1.0 / 24 +
+                        x2 * (-1.0 / 720 + x2 * (1.0 / 40320 +
+                                                 x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600))))));
+  const double sine =
+      x * (1.0 + x2 * (-1.0 / 6 +
+                       x2 * (1.0 / 120 +
+                             x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800))))));
+  return {cosine, sine};
+}
+
 // Body points c(s_i) and ∂c/∂w_j for unit length and heading, by the midpoint rule with
-// kSubsteps steps per marker interval.
+// kSubsteps steps per marker interval. cos φ and sin φ at each midpoint by angle addition from the
+// previous one, φ turning by w·(B − B_previous) (sincos of φ itself after a step over
+// kSmallStep): the rounding of the rotations adds up to a few 1e-15 over a body.
 void body_points(const SubstepBasis& basis, const Eigen::Vector2d& w, Eigen::Matrix2Xd& c,
                  Eigen::Matrix2Xd& dc1, Eigen::Matrix2Xd& dc2) {
   const auto n = basis.h.size();
@@ -202,13 +231,24 @@ void body_points(const SubstepBasis& basis, const Eigen::Vector2d& w, Eigen::Mat
   dc2.resize(2, n);
   Eigen::Vector2d p = Eigen::Vector2d::Zero(), d1 = Eigen::Vector2d::Zero(),
                   d2 = Eigen::Vector2d::Zero();
+  double cp = 1.0, sp = 0.0;  // φ = 0 at s = 0
   for (Eigen::Index i = 0; i < n; ++i) {
     const double h = basis.h(i);
     for (int k = 0; k < kSubsteps; ++k) {
-      const double b1 = basis.b1(kSubsteps * i + k);
-      const double b2 = basis.b2(kSubsteps * i + k);
-      const double phi = w.x() * b1 + w.y() * b2;
-      const double cp = std::cos(phi), sp = std::sin(phi);
+      const Eigen::Index j = kSubsteps * i + k;
+      const double b1 = basis.b1(j);
+      const double b2 = basis.b2(j);
+      const double step = w.x() * basis.step1(j) + w.y() * basis.step2(j);
+      if (std::abs(step) <= kSmallStep) {
+        const Eigen::Vector2d turn = small_angle_cos_sin(step);
+        const double turned_cp = cp * turn.x() - sp * turn.y();
+        sp = sp * turn.x() + cp * turn.y();
+        cp = turned_cp;
+      } else {
+        const double phi = w.x() * b1 + w.y() * b2;
+        cp = std::cos(phi);
+        sp = std::sin(phi);
+      }
       p -= h * Eigen::Vector2d(cp, sp);
       d1 -= h * b1 * Eigen::Vector2d(-sp, cp);
       d2 -= h * b2 * Eigen::Vector2d(-sp, cp);
@@ -273,9 +313,9 @@ class PointFitter {
     double cost = evaluate(points, x, r_, jacobian_);
     double lambda = 1e-3;
     for (int iteration = 0; iteration < 20; ++iteration) {
-      // 6 × 6 from 2n × 6: coefficient by coefficient (a blocked product costs more at this size).
-      const Eigen::Matrix<double, 6, 6> normal = jacobian_.transpose().lazyProduct(jacobian_);
-      const Parameters gradient = jacobian_.transpose() * r_;
+      Eigen::Matrix<double, 6, 6> normal;
+      Parameters gradient;
+      normal_equations(jacobian_, r_, normal, gradient);
       bool improved = false;
       double decrease = 0.0;
       for (int attempt = 0; attempt < 10; ++attempt) {
@@ -305,6 +345,30 @@ class PointFitter {
   // p₀ (2), θ₀, L, w (2).
   using Parameters = Eigen::Matrix<double, 6, 1>;
   using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, 6>;
+
+  // JᵀJ and Jᵀr in one pass over the rows, from the Jacobian's structure: the columns of p₀ are
+  // (1, 0) and (0, 1) at every point, so their products are n, 0 and the sums of the other
+  // columns' x and y rows (and of r's).
+  static void normal_equations(const Jacobian& jacobian, const Eigen::VectorXd& r,
+                               Eigen::Matrix<double, 6, 6>& normal, Parameters& gradient) {
+    Eigen::Matrix4d rest = Eigen::Matrix4d::Zero();
+    Eigen::Matrix<double, 4, 2> sums = Eigen::Matrix<double, 4, 2>::Zero();  // x rows, y rows
+    Eigen::Vector4d rest_gradient = Eigen::Vector4d::Zero();
+    Eigen::Vector2d residual_sums = Eigen::Vector2d::Zero();
+    for (Eigen::Index row = 0; row < jacobian.rows(); ++row) {
+      const Eigen::Vector4d v = jacobian.row(row).tail<4>().transpose();
+      rest.noalias() += v * v.transpose();
+      sums.col(row % 2) += v;
+      rest_gradient += r(row) * v;
+      residual_sums(row % 2) += r(row);
+    }
+    normal.topLeftCorner<2, 2>() =
+        static_cast<double>(jacobian.rows() / 2) * Eigen::Matrix2d::Identity();
+    normal.topRightCorner<2, 4>() = sums.transpose();
+    normal.bottomLeftCorner<4, 2>() = sums;
+    normal.bottomRightCorner<4, 4>() = rest;
+    gradient << residual_sums, rest_gradient;
+  }
 
   void use_basis(const Eigen::VectorXd& s, double xi) {
     if (xi == xi_ && s.size() == s_.size() && s == s_) return;
