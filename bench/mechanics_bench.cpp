@@ -86,7 +86,7 @@ void force_balance_evaluation(benchmark::State& state, const char* preset, bool 
   ShapeMotion motion;
   shape_motion(ws.contacts, Eigen::Vector2d::UnitX(), motion);
   Eigen::Vector3d residual;
-  Eigen::Matrix3d jacobian;
+  Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
   for (auto _ : state) {
     force_balance(ws.contacts, motion, Twist::from_vector(a.col(0)), model.solver.regulariser,
                   residual, with_jacobian ? &jacobian : nullptr);

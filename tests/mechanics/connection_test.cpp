@@ -117,6 +117,25 @@ TEST(Connection, ReusedSolverJacobiansAndWarmStartsChangeNothing) {
   EXPECT_NEAR(linearity_error(model, r, a, {}, ws, &directions), cold, 1e-7);
 }
 
+TEST(Connection, AFieldsWarmStartsChangeNothing) {
+  // Along a row each point's solves start from A extrapolated from the last two points (where
+  // the last was well conditioned) and the diagnostic's from the last two deviations: every point
+  // equals its own cold solve to the tolerance.
+  for (const char* name : {"serpenoid-granular", "lizard-kadwa"}) {
+    const Model model = preset(name);
+    const Field field = compute_field(model, FieldGrid{{-4.0, 4.0}, {-3.0, 3.0}, 7, 3}, {});
+    const Model resolved = resolve_quadrature(model, Model::TrunkQuadrature::split_segments);
+    for (const FieldPoint& point : field.points) {
+      MechanicsWorkspace cold;
+      const Eigen::Matrix3Xd a = local_connection(resolved, point.shape, cold);
+      EXPECT_LT((point.connection - a).cwiseAbs().maxCoeff(), 1e-9 * a.cwiseAbs().maxCoeff())
+          << name << " at " << point.shape.transpose();
+      EXPECT_NEAR(point.linearity_error, linearity_error(resolved, point.shape, a, {}, cold), 1e-6)
+          << name;
+    }
+  }
+}
+
 TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
   // dA from the connection at r ± h with a different, larger step and a 4-point stencil: solved
   // differences (anisotropic Coulomb) and implicit differentiation (granular, the lizard).

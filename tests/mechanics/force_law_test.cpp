@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -75,15 +76,20 @@ TEST(ForceLaw, SegmentIntegralsAgreeAcrossTheRuleSwitches) {
   const GranularLaw granular{0.51, 0.28, 4.06};
   const double length = 0.01, eps = 1e-3;
   for (const double distance : {1.0, 1.45, 1.55, 2.5, 3.95, 4.05, 8.0}) {
-    // α = a₁(u − u₀), z = b₀: Q's zeros at u₀ ± i√(b₀² + ε²)/a₁, nearly on the real axis.
-    const double a1 = 2.0, b0 = 1e-4;
-    const double u0 = distance * length;
-    const SegmentVelocity v{-a1 * u0, a1, b0, 0.0, -0.5 * length, 0.5 * length};
-    const SegmentForce exact = granular.segment_force(v, eps, nullptr);
-    const SegmentForce fine = integrated_pointwise(granular, v, eps);
-    for (int k = 0; k < 6; ++k) {
-      const double size = (std::abs(fine(0)) + std::abs(fine(3))) * std::pow(length, k % 3);
-      EXPECT_NEAR(exact(k), fine(k), 1e-9 * size) << distance << " lengths, row " << k;
+    // α = a₁(u − u₀) and z = b₀ (Q's zeros at u₀ ± i√(b₀² + ε²)/a₁), or z = b₁(u − u₀) too (the
+    // speed vanishes at u₀; zeros at u₀ ± iε/√(a₁² + c b₁²)), nearly on the real axis.
+    const double a1 = 2.0, u0 = distance * length;
+    for (const auto& [b0, b1] : {std::pair{1e-4, 0.0}, std::pair{-1.5 * u0, 1.5}}) {
+      const SegmentVelocity v{-a1 * u0, a1, b0, b1, -0.5 * length, 0.5 * length};
+      const SegmentForce exact = granular.segment_force(v, eps, nullptr);
+      const SegmentForce fine = integrated_pointwise(granular, v, eps);
+      for (int k = 0; k < 6; ++k) {
+        // Against the segment's force (what a step in the residual is measured against); the
+        // second velocity makes f_n as large as f_t.
+        const double size = (std::abs(fine(0)) + std::abs(fine(3))) * std::pow(length, k % 3);
+        EXPECT_NEAR(exact(k), fine(k), 1e-9 * size)
+            << distance << " lengths, b1 " << b1 << ", row " << k;
+      }
     }
   }
 }

@@ -27,10 +27,10 @@ std::string format_vector(const Eigen::VectorXd& v) {
 Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
                      MechanicsWorkspace& workspace, const Twist* initial_guess,
                      Eigen::Matrix3d* stiffness = nullptr, const SolverOptions* options = nullptr) {
+  SolverOptions solver = options != nullptr ? *options : model.solver;
+  if (stiffness != nullptr) solver.final_jacobian = true;  // the stiffness is the solution's
   SolverSummary summary;
-  const Twist xi =
-      solve_body_velocity(workspace.contacts, r_dot, options != nullptr ? *options : model.solver,
-                          summary, initial_guess);
+  const Twist xi = solve_body_velocity(workspace.contacts, r_dot, solver, summary, initial_guess);
   workspace.stats.add(summary);
   if (!summary.converged) {
     std::ostringstream message;

@@ -18,9 +18,11 @@ namespace undulate::mechanics {
 namespace {
 
 // Whether every column's force balance at the last local_connection was well conditioned,
-// κ(∂F/∂ξ) ≤ 1e3: its solution is then locally unique, and where a solve starts cannot change
-// it (robot-nobelly's sliding feet reach κ ≈ 1e4 at its regulariser and 1e10 at 1e-6, where the
-// connection depends on the start, docs/claims.md C4; the serpenoids and lizards stay below ~1e3).
+// κ(∂F/∂ξ) ≤ 1e3, so that the solution moves smoothly along the row and an extrapolated start
+// for the next point is O(h²) from it (robot-nobelly's sliding feet reach κ ≈ 1e4 at its
+// regulariser and 1e10 at 1e-6, docs/claims.md C4; serpenoid-granular stays below 122,
+// lizard-kadwa mostly below 1e3). Only odd nonlinear models keep their stiffness, so only they
+// extrapolate.
 bool well_conditioned(const MechanicsWorkspace& workspace) {
   const auto& stiffness = workspace.column_stiffness.stiffness;
   return !stiffness.empty() &&
@@ -32,13 +34,16 @@ bool well_conditioned(const MechanicsWorkspace& workspace) {
 
 // Where a row's connection solves start: the last point's A, or, after a well-conditioned point,
 // A extrapolated linearly from the last two (solved again from the last A if that start does
-// not converge).
+// not converge; the failed attempt is not in the solver statistics, which describe A's solves).
+// Where the next point is ill-conditioned its A depends on the start, to about κ times the
+// force tolerance, whichever start it gets (docs/claims.md C4).
 struct ConnectionStart {
   Eigen::Matrix3Xd previous, before;
   bool extrapolate = false;
 
   void clear() {
     previous.resize(3, 0);
+    before.resize(3, 0);
     extrapolate = false;
   }
 };

@@ -130,9 +130,9 @@ struct RootMoments {
 };
 
 // The moments in closed form, and their derivatives in (a₀, a₁, b₀, b₁).
-RootMoments root_moments(const SegmentVelocity& v, double c, double epsilon, bool derivatives) {
+RootMoments root_moments(const SegmentVelocity& v, double c, double eps2, bool derivatives) {
   Moments m;
-  closed_form(v, c, epsilon * epsilon, derivatives, m);
+  closed_form(v, c, eps2, derivatives, m);
   RootMoments out;
   for (int k = 0; k < 4; ++k) out.value(k) = m.root[k];
   if (!derivatives) return out;
@@ -158,7 +158,7 @@ void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, dou
   jacobian->block<3, 1>(row, parameter + 1) -= coefficient * value.tail<3>();
 }
 
-// The Gauss rule applied to the law itself: at the four nodes each term's value and its
+// The Gauss rule applied to the law itself: at its N nodes each term's value and its
 // derivatives in (α, z), summed into f_t and f_n, then all their moments in one product.
 template <int N>
 void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, int count,
@@ -225,7 +225,7 @@ SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const Law
     while (end < count && terms[end].c == terms[i].c) ++end;
     switch (rule_for(v, terms[i].c, eps2)) {
       case Rule::closed_form: {
-        const RootMoments m = root_moments(v, terms[i].c, epsilon, jacobian != nullptr);
+        const RootMoments m = root_moments(v, terms[i].c, eps2, jacobian != nullptr);
         for (int k = i; k < end; ++k) {
           add_moments(out, jacobian, terms[k].normal ? 3 : 0, terms[k].coefficient, v,
                       terms[k].normal ? 2 : 0, m);

@@ -48,10 +48,12 @@ inline constexpr int kMaxLawTerms = 4;
 /// within 1.5 interval lengths the m_k in closed form (their rounding grows with powers of that
 /// distance), with their derivatives ∂m_k/∂a₀ = −∫u^k α/Q_c^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q_c^{3/2}
 /// (c z for b₀, b₁), from the moments ∫u^k/Q_c^{3/2}, k = 0…5, also in closed form; within 4
-/// lengths the eight-point Gauss rule of the law's terms, beyond that the four-point one. Either
-/// rule's relative error is then below about 1e-10 (the zeros lie outside its Bernstein ellipse of
-/// ρ = 5.8 or 16, ρ^{−2N} ≈ 6e-13 or 2.5e-10), so that the switches leave no step a Newton solve
-/// could stall on (docs/mechanics.md "Quadrature of the trunk").
+/// lengths the eight-point Gauss rule of the law's terms, beyond that the four-point one. The zeros
+/// then lie outside the rule's Bernstein ellipse of ρ = 5.8 or 16 (ρ^{−2N} ≈ 6e-13 or 2.5e-10):
+/// at the switches ∫1/√Q_c is within about 1e-12 or 4e-10 of exact, its higher moments (and the
+/// derivatives) less closely relative to their own size (the four-point u² moment 2e-8), which
+/// per segment leaves the residual's steps below the force tolerance a Newton solve converges to
+/// (docs/mechanics.md "Quadrature of the trunk").
 SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const LawTerm* terms,
                              int count, SegmentForceJacobian* jacobian);
 
