@@ -200,7 +200,7 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
     const Eigen::Vector3d step = -lu.solve(residual);
     const double norm0 = residual.norm();
     Eigen::Vector3d trial_residual;
-    // Quadratic convergence, merit' ≈ κ merit² with κ ≈ merit/previous², predicting the full
+    // Quadratic convergence, merit' ≈ C merit² with C ≈ merit/previous², predicting the full
     // step to converge (with a margin of 10): confirm it by its residual alone.
     if (!options.final_jacobian && previous_merit > 0.0 &&
         10.0 * merit * merit * merit <= options.tolerance * previous_merit * previous_merit) {
@@ -321,8 +321,7 @@ void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_vel
   for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
     const ContactGroup& group = contacts.groups[k];
     motion[k].linear = (group.position_jacobian * shape_velocity).reshaped(2, group.size());
-    const bool linear_law = std::visit([](const auto& law) { return law.is_linear(); }, *group.law);
-    if (!group.is_segments() || linear_law) {
+    if (!group.is_segments() || is_linear(*group.law)) {
       motion[k].segments.clear();
       continue;
     }
