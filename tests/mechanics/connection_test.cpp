@@ -161,6 +161,56 @@ TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
   }
 }
 
+TEST(Connection, ALinearModelsExteriorDerivativeIsExact) {
+  // dA of a limbless linear model is implicit differentiation of K A + C = 0 (no stencil): a
+  // six-point stencil of A with step 1e-3 (error ~1e-15) agrees to 1e-10 of |dA|, which the old
+  // central differences with h = 1e-4 (error ~1e-8) would miss. Every body frame: the link
+  // centre, a material point, the centre of mass, the minimum-perturbation frame's offset (its
+  // bicubic pieces are smooth within a cell: the shapes and stencils stay off the grid lines).
+  const std::vector<std::pair<std::string, std::vector<std::string>>> models = {
+      {"purcell-viscous", {}},
+      {"purcell-viscous", {"body.frame=\"material-point\"", "body.frame_s=0.2"}},
+      {"purcell-viscous", {"body.frame=\"com-mean\"", "substrate.drag_ratio=3"}},
+      {"serpenoid-viscous", {}},
+      {"serpenoid-viscous", {"body.elements=16", "body.points_per_element=3"}},
+      {"serpenoid-viscous", {"body.frame=\"minimum-perturbation\""}},
+  };
+  for (const auto& [name, overrides] : models) {
+    const Model model = preset(name, overrides);
+    const double scale = name == "purcell-viscous" ? 0.25 : 1.0;
+    MechanicsWorkspace ws;
+    for (const Eigen::Vector2d& unit :
+         {Eigen::Vector2d(2.1, 2.9), Eigen::Vector2d(-1.15, 0.55), Eigen::Vector2d(0.05, -0.1)}) {
+      const Eigen::Vector2d r = scale * unit;
+      const Eigen::Matrix3Xd a = local_connection(model, r, ws);
+      const HeightFunction h = height_function(model, r, a, {}, ws);
+      const double step = 1e-3;
+      auto column_derivative = [&](int column, int axis) {
+        auto at = [&](double offset) {
+          Eigen::Vector2d p = r;
+          p(axis) += offset * step;
+          MechanicsWorkspace other;
+          return Eigen::Vector3d(local_connection(model, p, other).col(column));
+        };
+        return Eigen::Vector3d(
+            (at(3) - 9 * at(2) + 45 * at(1) - 45 * at(-1) + 9 * at(-2) - at(-3)) / (60 * step));
+      };
+      const Eigen::Vector3d da = column_derivative(1, 0) - column_derivative(0, 1);
+      const std::string where = name + " " + (overrides.empty() ? "" : overrides[0]) + " at r = (" +
+                                std::to_string(r.x()) + ", " + std::to_string(r.y()) + ")";
+      EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 1e-10 * da.norm() + 1e-13)
+          << where << "\n"
+          << h.exterior_derivative.transpose() << "\n"
+          << da.transpose();
+      EXPECT_GT(da.norm(), 1e-3) << where;
+      // Evaluated afresh (the workspace holding another shape) it is the same.
+      MechanicsWorkspace fresh;
+      local_connection(model, r + Eigen::Vector2d(0.1, 0.1), fresh);
+      EXPECT_EQ(height_function(model, r, a, {}, fresh).total, h.total) << where;
+    }
+  }
+}
+
 TEST(Connection, AnOddModelNeedsOnlyTheForwardSolve) {
   // ξ(r, −e) = −ξ(r, e) for odd laws, so A_j = ξ(r, e_j); the asymmetric Coulomb law is not odd.
   const Eigen::Vector2d r(2.0, -3.0);

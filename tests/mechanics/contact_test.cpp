@@ -230,5 +230,48 @@ TEST(Limbs, ScheduleNeedsThePhaseAndHasNoField) {
   EXPECT_LT(loop.contact[300](0), 0.01);
 }
 
+TEST(SelfCollision, BoundingCirclesFindExactlyWhatEveryPairFinds) {
+  // Random chains of 3 to 80 segments, from nearly straight to tightly coiled, against the test
+  // of every non-adjacent pair.
+  auto every_pair = [](const Eigen::Matrix2Xd& nodes) {
+    auto side = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x()) > 0.0;
+    };
+    const auto n = nodes.cols() - 1;
+    for (Eigen::Index i = 0; i + 2 < n; ++i) {
+      for (Eigen::Index j = i + 2; j < n; ++j) {
+        const Eigen::Vector2d a = nodes.col(i), b = nodes.col(i + 1);
+        const Eigen::Vector2d c = nodes.col(j), d = nodes.col(j + 1);
+        if (side(a, b, c) != side(a, b, d) && side(c, d, a) != side(c, d, b)) return true;
+      }
+    }
+    return false;
+  };
+  std::mt19937 random(7);
+  std::uniform_int_distribution<int> segments(3, 80);
+  std::uniform_real_distribution<double> length(0.2, 1.0);
+  int colliding = 0, clear = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int n = segments(random);
+    std::normal_distribution<double> turn(0.0, (trial % 8 + 1) * 0.15);
+    BodyState body;
+    body.nodes.resize(2, n + 1);
+    body.nodes.col(0).setZero();
+    body.heading.resize(n);
+    double heading = 0.0;
+    for (int k = 0; k < n; ++k) {
+      heading += turn(random);
+      body.heading(k) = heading;
+      body.nodes.col(k + 1) =
+          body.nodes.col(k) + length(random) * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    }
+    const bool expected = every_pair(body.nodes);
+    ASSERT_EQ(self_collides(body), expected) << "trial " << trial << ", " << n << " segments";
+    ++(expected ? colliding : clear);
+  }
+  EXPECT_GT(colliding, 500);
+  EXPECT_GT(clear, 500);
+}
+
 }  // namespace
 }  // namespace undulate::mechanics

@@ -182,6 +182,7 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
   state.tangent.resize(2, points);
   state.length.resize(points);
   state.position_jacobian.resize(segment_frames ? 0 : 2 * points, m);
+  state.heading_jacobian.resize(segment_frames ? 0 : points, m);
   state.nodes.resize(2, n + 1);
   state.material.resize(material_points.size());
   state.segments.resize(segment_frames ? static_cast<std::size_t>(n) : 0);
@@ -291,6 +292,7 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
     return Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
   };
   for (int k = 0; k <= n; ++k) state.nodes.col(k) = to_body(state.nodes.col(k));
+  state.heading = heading.array() - frame_heading;
   auto frame_to_body = [&](MaterialFrame& frame) {
     frame.position = to_body(frame.position);
     frame.heading -= frame_heading;
@@ -311,7 +313,9 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
     const Eigen::Vector2d t = state.tangent.col(index);
     state.tangent.col(index) = Eigen::Vector2d(c * t.x() + s * t.y(), -s * t.x() + c * t.y());
     if (segment_frames) continue;
+    const int k = index / q_count;
     for (int j = 0; j < m; ++j) {
+      state.heading_jacobian(index, j) = heading_map_(k, j) - frame_jacobian(2, j);
       const double a = jacobian(2 * index, j) - frame_jacobian(0, j);
       const double b = jacobian(2 * index + 1, j) - frame_jacobian(1, j);
       jacobian(2 * index, j) = c * a + s * b + p.y() * frame_jacobian(2, j);

@@ -77,8 +77,12 @@ struct BodyState {
   /// Rows 2q, 2q+1: ∂p_q/∂r (2 × m per point); no rows (still m columns) when the segments'
   /// frames are asked for, whose own Jacobians the split-segment integration uses instead.
   Eigen::MatrixXd position_jacobian;
+  /// Row q: ∂θ_q/∂r of point q's tangent heading; no rows when the segments' frames are asked for.
+  Eigen::MatrixXd heading_jacobian;
   /// The segments' end points, head first (segment count + 1 columns).
   Eigen::Matrix2Xd nodes;
+  /// Each segment's heading in the body frame (rad), continuous along the body (not wrapped).
+  Eigen::VectorXd heading;
   /// The requested material points, in the order asked for.
   std::vector<MaterialFrame> material;
   /// Each segment's centre and heading, when asked for (split-segment contact integration).

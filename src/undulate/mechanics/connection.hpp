@@ -11,8 +11,9 @@ namespace undulate::mechanics {
 
 /// Options for the connection, its derivatives and the linearity diagnostic.
 struct ConnectionOptions {
-  /// Step h of the central differences used for dA (shape units): of A(r ± h e_i) for linear
-  /// laws, of the force balance's residual at fixed ξ for the others (implicit differentiation).
+  /// Step h of the central differences used for dA (shape units): of the force balance's
+  /// residual at fixed ξ for nonlinear odd smooth models (implicit differentiation), of
+  /// A(r ± h e_i) for the others; unused by limbless linear models, whose dA is exact.
   double derivative_step = 1e-4;
   /// Directions sampled by the linearity diagnostic (0 turns it off).
   int linearity_directions = 4;
@@ -34,9 +35,10 @@ Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
                                   std::optional<double> phase = std::nullopt);
 
 /// Height function (constraint curvature) at a 2-D shape, science.md §1:
-/// H = dA + [A₁, A₂], dA = ∂A₂/∂r₁ − ∂A₁/∂r₂, differentiated at r (not across a grid): central
-/// differences of A for linear laws; for the others dξ = −(∂F/∂ξ)⁻¹ ∂F/∂r at each solution,
-/// ∂F/∂r by central differences of the force balance at fixed ξ (docs/mechanics.md).
+/// H = dA + [A₁, A₂], dA = ∂A₂/∂r₁ − ∂A₁/∂r₂, differentiated at r (not across a grid): exact
+/// for a limbless linear model (linear_exterior_derivative); for a nonlinear odd smooth one
+/// dξ = −(∂F/∂ξ)⁻¹ ∂F/∂r at each solution, ∂F/∂r by central differences of the force balance at
+/// fixed ξ; central differences of A otherwise (docs/mechanics.md).
 struct HeightFunction {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   Eigen::Vector3d exterior_derivative = Eigen::Vector3d::Zero();

@@ -197,6 +197,7 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
     trunk.tangent = body.tangent;
     trunk.weight = body.length * load;
     trunk.position_jacobian = body.position_jacobian;
+    trunk.heading_jacobian = body.heading_jacobian;
     trunk.segment_length.resize(0);
   }
   if (count == 1) return;
@@ -209,6 +210,7 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
   feet.position.resize(2, legs);
   feet.tangent.resize(2, legs);
   feet.position_jacobian.resize(2 * legs, m);
+  feet.heading_jacobian.resize(legs, m);
   feet.weight = share.feet;
   for (int i = 0; i < legs; ++i) {
     const Leg& leg = limbs.legs[static_cast<std::size_t>(i)];
@@ -221,23 +223,90 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
     // ∂n/∂θ = −t: bending the girdle sweeps the foot.
     feet.position_jacobian.middleRows(2 * i, 2) =
         girdle.position_jacobian - reach * t * girdle.heading_jacobian;
+    feet.heading_jacobian.row(i) = girdle.heading_jacobian;
   }
 }
 
-bool self_collides(const BodyState& body) {
-  const auto n = body.nodes.cols() - 1;
-  auto crosses = [&](Eigen::Index i, Eigen::Index j) {
-    const Eigen::Vector2d a = body.nodes.col(i), b = body.nodes.col(i + 1);
-    const Eigen::Vector2d c = body.nodes.col(j), d = body.nodes.col(j + 1);
-    const double d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
-    return ((d1 > 0.0) != (d2 > 0.0)) && ((d3 > 0.0) != (d4 > 0.0));
-  };
-  for (Eigen::Index i = 0; i + 2 < n; ++i) {
-    for (Eigen::Index j = i + 2; j < n; ++j) {
-      if (crosses(i, j)) return true;
+namespace {
+
+// Segments [first, last) of the chain.
+struct ChainPiece {
+  Eigen::Index first, last;
+};
+
+class CollisionSearch {
+ public:
+  explicit CollisionSearch(const BodyState& body)
+      : nodes_(body.nodes), heading_(body.heading), arc_(body.nodes.cols()) {
+    arc_(0) = 0.0;
+    for (Eigen::Index k = 1; k < nodes_.cols(); ++k) {
+      arc_(k) = arc_(k - 1) + (nodes_.col(k) - nodes_.col(k - 1)).norm();
     }
   }
-  return false;
+
+  // Whether two non-adjacent segments within `piece` cross.
+  bool within(const ChainPiece& piece) const {
+    if (piece.last - piece.first <= 2 || monotone(piece)) return false;
+    const Eigen::Index middle = (piece.first + piece.last) / 2;
+    const ChainPiece head{piece.first, middle}, tail{middle, piece.last};
+    return within(head) || within(tail) || between(head, tail);
+  }
+
+ private:
+  // Whether a segment of `a` crosses a non-adjacent one of `b`, which follows it along the chain.
+  bool between(const ChainPiece& a, const ChainPiece& b) const {
+    if (monotone({a.first, b.last})) return false;
+    Eigen::Vector2d centre_a, centre_b;
+    const double reach = bound(a, centre_a) + bound(b, centre_b);
+    // Disjoint circles (with a margin for rounding) hold no crossing.
+    if ((centre_a - centre_b).squaredNorm() > reach * reach * (1.0 + 1e-9)) return false;
+    const Eigen::Index size_a = a.last - a.first, size_b = b.last - b.first;
+    if (size_a == 1 && size_b == 1) return b.first > a.first + 1 && crosses(a.first, b.first);
+    if (size_a >= size_b) {
+      const Eigen::Index middle = (a.first + a.last) / 2;
+      return between({a.first, middle}, b) || between({middle, a.last}, b);
+    }
+    const Eigen::Index middle = (b.first + b.last) / 2;
+    return between(a, {b.first, middle}) || between(a, {middle, b.last});
+  }
+
+  // Headings within less than π of each other: every tangent has a positive component along
+  // their mean direction, along which the piece then advances strictly, so it cannot cross itself.
+  bool monotone(const ChainPiece& piece) const {
+    const auto headings = heading_.segment(piece.first, piece.last - piece.first);
+    return headings.maxCoeff() - headings.minCoeff() < std::numbers::pi * (1.0 - 1e-9);
+  }
+
+  // A circle holding the piece: its centre the middle node (the middle segment's midpoint for an
+  // odd count), its radius the arc from there to the farther end (the chain moves no farther
+  // than its arc length).
+  double bound(const ChainPiece& piece, Eigen::Vector2d& centre) const {
+    const Eigen::Index low = (piece.first + piece.last) / 2;
+    const Eigen::Index high = (piece.first + piece.last + 1) / 2;
+    centre = 0.5 * (nodes_.col(low) + nodes_.col(high));
+    return std::max(arc_(low) - arc_(piece.first), arc_(piece.last) - arc_(high)) +
+           0.5 * (arc_(high) - arc_(low));
+  }
+
+  bool crosses(Eigen::Index i, Eigen::Index j) const {
+    const Eigen::Vector2d a = nodes_.col(i), b = nodes_.col(i + 1);
+    const Eigen::Vector2d c = nodes_.col(j), d = nodes_.col(j + 1);
+    const double d1 = cross(a, b, c), d2 = cross(a, b, d), d3 = cross(c, d, a), d4 = cross(c, d, b);
+    return ((d1 > 0.0) != (d2 > 0.0)) && ((d3 > 0.0) != (d4 > 0.0));
+  }
+
+  const Eigen::Matrix2Xd& nodes_;
+  const Eigen::VectorXd& heading_;
+  Eigen::VectorXd arc_;
+};
+
+}  // namespace
+
+bool self_collides(const BodyState& body) {
+  UNDULATE_ASSERT(body.heading.size() + 1 == body.nodes.cols(), "one heading per segment");
+  // A hierarchy along the chain: pieces that turn by less than π, or lie far apart in the plane,
+  // are never split further (against n² pairs of segments).
+  return CollisionSearch(body).within({0, body.nodes.cols() - 1});
 }
 
 bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd& feet,

@@ -101,9 +101,10 @@ struct ContactGroup {
   Eigen::VectorXd weight;
   /// Rows 2q, 2q+1: ∂p_q/∂r.
   Eigen::MatrixXd position_jacobian;
-  /// Segments only: each one's length (BL) and, row q, ∂θ_q/∂r of its heading in the body frame.
-  Eigen::VectorXd segment_length;
+  /// Row q: ∂θ_q/∂r of point q's tangent heading (a segment's, a foot's girdle's).
   Eigen::MatrixXd heading_jacobian;
+  /// Segments only: each one's length (BL).
+  Eigen::VectorXd segment_length;
   /// Segments only: the tangent the law sees at each segment's head node, centre and tail node
   /// (columns 3q, 3q + 1, 3q + 2). On a continuous backbone a node's tangent is the bisector of
   /// its two segments' (the end nodes extrapolate), so the frame is continuous along the body;

@@ -355,6 +355,46 @@ Eigen::Matrix3Xd linear_connection(const ContactState& contacts) {
   return -stiffness.partialPivLu().solve(coupling);
 }
 
+Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
+                                           const Eigen::Matrix3Xd& connection) {
+  UNDULATE_ASSERT(contacts.is_linear() && connection.cols() == 2,
+                  "the exact exterior derivative needs linear laws and a 2-D shape");
+  const Eigen::Vector3d a1 = connection.col(0), a2 = connection.col(1);
+  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  };
+  Eigen::Matrix2d quarter_turn;
+  quarter_turn << 0.0, -1.0, 1.0, 0.0;
+  Eigen::Matrix3d stiffness = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d curl = Eigen::Vector3d::Zero();  // Σ ε_ij ∂_i(K A + C)_j at fixed A
+  for (const ContactGroup& group : contacts.groups) {
+    UNDULATE_ASSERT(group.heading_jacobian.rows() == group.size() && !group.is_segments(),
+                    "the points' heading Jacobians");
+    std::visit(
+        [&](const auto& law) {
+          for (int q = 0; q < group.size(); ++q) {
+            const auto g = twist_to_point(group.position.col(q));
+            const Eigen::Matrix2d drag = group.weight(q) * law.linear_drag(group.tangent.col(q));
+            const Eigen::Matrix2d dp = group.position_jacobian.middleRows(2 * q, 2);
+            const Eigen::Vector2d v1 = g * a1 + dp.col(0), v2 = g * a2 + dp.col(1);
+            const Eigen::Vector2d f1 = drag * v1, f2 = drag * v2;
+            stiffness.noalias() += g.transpose() * drag * g;
+            // ∂_i W = ∂_iθ (J W − W J) (the law turns with the tangent); ∂_i(G A_j) = A_θj J ∂_ip;
+            // ∂_i Gᵀ f = (0, 0, ∂_ip × f).
+            const Eigen::Vector2d turn =
+                group.heading_jacobian(q, 0) * v2 - group.heading_jacobian(q, 1) * v1;
+            const Eigen::Vector2d force =
+                (quarter_turn * drag - drag * quarter_turn) * turn +
+                drag * (quarter_turn * (a2.z() * dp.col(0) - a1.z() * dp.col(1)));
+            curl.noalias() += g.transpose() * force;
+            curl.z() += cross(dp.col(0), f2) - cross(dp.col(1), f1);
+          }
+        },
+        *group.law);
+  }
+  return -stiffness.partialPivLu().solve(curl);
+}
+
 Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& shape_velocity,
                           const SolverOptions& options, SolverSummary& summary,
                           const Twist* initial_guess) {

@@ -101,4 +101,13 @@ Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& s
 /// Exact local connection of a linear model, A = −K⁻¹C with K = ∂F/∂ξ, C = ∂F/∂ṙ.
 Eigen::Matrix3Xd linear_connection(const ContactState& contacts);
 
+/// dA = ∂A₂/∂r₁ − ∂A₁/∂r₂ of a linear model's connection A (3 × 2, A = −K⁻¹C at this state) at a
+/// 2-D shape, exact: differentiating K A + C = 0 gives dA = −K⁻¹ Σ_q [∂₁(Gᵀ W V₂) − ∂₂(Gᵀ W V₁)]
+/// at fixed A, with V_j = G A_j + ∂p/∂r_j a point's velocity and W its drag; the positions'
+/// second derivatives cancel, leaving ∂p/∂r and the tangents' ∂θ/∂r (docs/mechanics.md
+/// "Connection, height function, linearity"). The points' weights must not depend on the shape
+/// (a limbless model).
+Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
+                                           const Eigen::Matrix3Xd& connection);
+
 }  // namespace undulate::mechanics
