@@ -115,6 +115,59 @@ TEST(Hodge, NaturalDecompositionRecoversAnalyticParts) {
 }
 
 // V = ∇φ₀ + r, r divergence-free and tangent to the boundary: the Neumann potential is φ₀.
+TEST(Hodge, TheConvolutionByFftEqualsTheSumOverEveryNode) {
+  // The decomposition's sums Σ_k' ∇G(r_k − r_k') w_k' s_k' (trapezoid weights w, s the grid
+  // divergence or curl; the own cell in closed form) written out node by node, on a grid of
+  // unequal, odd and even sizes and spacings.
+  FieldGrid grid;
+  grid.r1 = {-1.0, 2.0};
+  grid.r2 = {-0.5, 0.5};
+  grid.points1 = 13;
+  grid.points2 = 8;
+  const GridVectorField field = sample(grid, [](const Eigen::Vector2d& r) {
+    return Eigen::Vector2d(std::sin(2.0 * r.x() + r.y()), r.x() * r.y() * r.y() - std::cos(r.y()));
+  });
+  const Eigen::VectorXd divergence = grid_divergence(grid, field);
+  const Eigen::VectorXd curl = grid_curl(grid, field);
+  const double h1 = 3.0 / 12, h2 = 1.0 / 7;
+  auto corner = [](double a, double b) {  // ∫₀ᵃ∫₀ᵇ x / (x² + y²) dy dx
+    return a <= 0.0 || b <= 0.0 ? 0.0 : a * std::atan(b / a) + 0.5 * b * std::log1p(a * a / (b * b));
+  };
+  const HodgeDecomposition parts = natural_hodge_decomposition(grid, field);
+  double worst = 0.0, scale = 0.0;
+  for (int k = 0; k < grid.size(); ++k) {
+    const int i = k % grid.points1, j = k / grid.points1;
+    Eigen::Vector2d d = Eigen::Vector2d::Zero(), q = Eigen::Vector2d::Zero();
+    for (int source = 0; source < grid.size(); ++source) {
+      const int ii = source % grid.points1, jj = source / grid.points1;
+      const double w = (ii == 0 || ii == grid.points1 - 1 ? 0.5 : 1.0) * h1 *
+                       (jj == 0 || jj == grid.points2 - 1 ? 0.5 : 1.0) * h2;
+      const Eigen::Vector2d delta((i - ii) * h1, (j - jj) * h2);
+      if (source == k) continue;
+      const Eigen::Vector2d kernel = delta / (2.0 * std::numbers::pi * delta.squaredNorm());
+      d += kernel * w * divergence(source);
+      q += kernel * w * curl(source);
+    }
+    const double left = i > 0 ? 0.5 * h1 : 0.0, right = i < grid.points1 - 1 ? 0.5 * h1 : 0.0;
+    const double down = j > 0 ? 0.5 * h2 : 0.0, up = j < grid.points2 - 1 ? 0.5 * h2 : 0.0;
+    const Eigen::Vector2d own =
+        -Eigen::Vector2d(corner(right, up) + corner(right, down) - corner(left, up) -
+                             corner(left, down),
+                         corner(up, right) + corner(up, left) - corner(down, right) -
+                             corner(down, left)) /
+        (2.0 * std::numbers::pi);
+    d += own * divergence(k);
+    q += own * curl(k);
+    worst = std::max({worst, std::abs(parts.curl_free.u(k) - d.x()),
+                      std::abs(parts.curl_free.v(k) - d.y()),
+                      std::abs(parts.divergence_free.u(k) + q.y()),
+                      std::abs(parts.divergence_free.v(k) - q.x())});
+    scale = std::max({scale, d.norm(), q.norm()});
+  }
+  EXPECT_GT(scale, 0.1);
+  EXPECT_LT(worst, 1e-13 * scale);
+}
+
 TEST(Hodge, NeumannPotentialRecoversTheGradientPart) {
   const auto phi0 = [](const Eigen::Vector2d& r) {
     return std::sin(1.3 * r.x()) * std::cos(0.7 * r.y()) + 0.4 * r.x() * r.y() * r.y();

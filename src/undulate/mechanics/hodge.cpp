@@ -1,12 +1,14 @@
 #include "undulate/mechanics/hodge.hpp"
 
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <unsupported/Eigen/FFT>
 
 #include "undulate/core/error.hpp"
 #include "undulate/mechanics/grid_interpolation.hpp"
@@ -62,6 +64,49 @@ double corner_integral(double a, double b) {
   return a * std::atan(b / a) + 0.5 * b * std::log1p(a * a / (b * b));
 }
 
+// The smallest 2^a 3^b 5^c at or above `minimum` (sizes the FFT factors into its fast radices).
+int transform_size(int minimum) {
+  for (int n = minimum;; ++n) {
+    int rest = n;
+    for (int p : {2, 3, 5}) {
+      while (rest % p == 0) rest /= p;
+    }
+    if (rest == 1) return n;
+  }
+}
+
+// A periodic p1 × p2 array (row-major: p2 rows of p1) and its 2-D discrete Fourier transform, by
+// Eigen's FFT along each axis in turn, rows and columns in parallel; the inverse unscaled.
+struct PeriodicGrid {
+  int p1, p2;
+  std::vector<std::complex<double>> values;
+
+  void transform(bool inverse) {
+#pragma omp parallel
+    {
+      Eigen::FFT<double> fft;
+      fft.SetFlag(Eigen::FFT<double>::Unscaled);
+      std::vector<std::complex<double>> line, out;
+      auto along = [&](int count, int stride, int start) {
+        line.resize(static_cast<std::size_t>(count));
+        for (int k = 0; k < count; ++k) line[static_cast<std::size_t>(k)] = at(start + k * stride);
+        if (inverse) {
+          fft.inv(out, line);
+        } else {
+          fft.fwd(out, line);
+        }
+        for (int k = 0; k < count; ++k) at(start + k * stride) = out[static_cast<std::size_t>(k)];
+      };
+#pragma omp for schedule(static)
+      for (int j = 0; j < p2; ++j) along(p1, 1, j * p1);
+#pragma omp for schedule(static)
+      for (int i = 0; i < p1; ++i) along(p2, p1, i);
+    }
+  }
+
+  std::complex<double>& at(int k) { return values[static_cast<std::size_t>(k)]; }
+};
+
 }  // namespace
 
 Eigen::VectorXd grid_divergence(const FieldGrid& grid, const GridVectorField& field) {
@@ -109,57 +154,57 @@ HodgeDecomposition natural_hodge_decomposition(const FieldGrid& grid,
   const int n2 = grid.points2;
   const double h1 = spacing(grid.r1, n1);
   const double h2 = spacing(grid.r2, n2);
-  // ∇G(Δ) = Δ / (2π|Δ|²) tabulated on the node offsets Δ = (di·h1, dj·h2).
-  const int w1 = 2 * n1 - 1;
-  const int w2 = 2 * n2 - 1;
-  std::vector<double> kernel_1(static_cast<std::size_t>(w1) * w2, 0.0);
-  std::vector<double> kernel_2(kernel_1.size(), 0.0);
+  // Σ_{k'} ∇G(r_k − r_k') w_k' s_k' for every node k and both sources s (divergence, curl): a
+  // linear convolution over the window, done as a periodic one whose period (≥ 2n − 1 per axis)
+  // holds every node offset Δ = (di·h1, dj·h2) once, by FFT: O(N log N) instead of N² terms.
+  // One complex transform carries both sources, z = w·div + i w·curl; the kernels ∇G(Δ) =
+  // Δ / (2π|Δ|²) are real, so Re and Im of each product's inverse are the two sums.
+  const int p1 = transform_size(2 * n1 - 1);
+  const int p2 = transform_size(2 * n2 - 1);
+  const auto periodic = [&](int i, int j) { return ((j + p2) % p2) * p1 + (i + p1) % p1; };
+  PeriodicGrid kernel_1{p1, p2, std::vector<std::complex<double>>(std::size_t(p1) * p2)};
+  PeriodicGrid kernel_2 = kernel_1;
+  PeriodicGrid sources = kernel_1;
   for (int dj = -(n2 - 1); dj < n2; ++dj) {
     for (int di = -(n1 - 1); di < n1; ++di) {
       if (di == 0 && dj == 0) continue;
       const double x = di * h1;
       const double y = dj * h2;
       const double scale = 1.0 / (2.0 * std::numbers::pi * (x * x + y * y));
-      const auto index = static_cast<std::size_t>((dj + n2 - 1) * w1 + di + n1 - 1);
-      kernel_1[index] = x * scale;
-      kernel_2[index] = y * scale;
+      kernel_1.at(periodic(di, dj)) = x * scale;
+      kernel_2.at(periodic(di, dj)) = y * scale;
     }
   }
   // Sources weighted by their trapezoid cells.
-  Eigen::VectorXd weight(grid.size());
   for (int k = 0; k < grid.size(); ++k) {
-    weight(k) = trapezoid(k % n1, n1, h1) * trapezoid(k / n1, n2, h2);
+    const double weight = trapezoid(k % n1, n1, h1) * trapezoid(k / n1, n2, h2);
+    sources.at(periodic(k % n1, k / n1)) = weight * std::complex<double>(divergence(k), curl(k));
   }
-  const Eigen::VectorXd weighted_divergence = weight.cwiseProduct(divergence);
-  const Eigen::VectorXd weighted_curl = weight.cwiseProduct(curl);
+  kernel_1.transform(false);
+  kernel_2.transform(false);
+  sources.transform(false);
+  const double normalisation = 1.0 / (static_cast<double>(p1) * p2);
+  for (std::size_t k = 0; k < sources.values.size(); ++k) {
+    kernel_1.values[k] *= sources.values[k] * normalisation;
+    kernel_2.values[k] *= sources.values[k] * normalisation;
+  }
+  kernel_1.transform(true);
+  kernel_2.transform(true);
 
   HodgeDecomposition out;
   for (GridVectorField* part : {&out.curl_free, &out.divergence_free, &out.harmonic}) {
     part->u.setZero(grid.size());
     part->v.setZero(grid.size());
   }
-#pragma omp parallel for schedule(static)
   for (int k = 0; k < grid.size(); ++k) {
     const int i = k % n1;
     const int j = k / n1;
-    double d1 = 0.0;
-    double d2 = 0.0;
-    double q1 = 0.0;
-    double q2 = 0.0;
-    for (int jj = 0; jj < n2; ++jj) {
-      const std::size_t row = static_cast<std::size_t>((j - jj + n2 - 1) * w1 + i + n1 - 1);
-      const int base = jj * n1;
-      for (int ii = 0; ii < n1; ++ii) {
-        const double k1 = kernel_1[row - static_cast<std::size_t>(ii)];
-        const double k2 = kernel_2[row - static_cast<std::size_t>(ii)];
-        const double sd = weighted_divergence(base + ii);
-        const double sc = weighted_curl(base + ii);
-        d1 += k1 * sd;
-        d2 += k2 * sd;
-        q1 += k1 * sc;
-        q2 += k2 * sc;
-      }
-    }
+    const std::complex<double> sum_1 = kernel_1.at(periodic(i, j));
+    const std::complex<double> sum_2 = kernel_2.at(periodic(i, j));
+    double d1 = sum_1.real();
+    double d2 = sum_2.real();
+    double q1 = sum_1.imag();
+    double q2 = sum_2.imag();
     // The node's own cell, [−left, right] × [−down, up] about it: ∫ ∇G(−s) ds in closed form.
     const double left = i > 0 ? 0.5 * h1 : 0.0;
     const double right = i < n1 - 1 ? 0.5 * h1 : 0.0;

@@ -47,8 +47,8 @@ struct HodgeDecomposition {
 
 /// The natural decomposition on the grid: ∇·V and ∇×V by grid_divergence / grid_curl, the
 /// convolutions with ∇G summed over the nodes with trapezoid weights (the singular own cell
-/// integrated in closed form). O(N²) in the node count N, in parallel. InputError as
-/// grid_divergence.
+/// integrated in closed form), the sums over the nodes as one periodic convolution by FFT
+/// (Eigen's; O(N log N) in the node count N). InputError as grid_divergence.
 HodgeDecomposition natural_hodge_decomposition(const FieldGrid& grid, const GridVectorField& field);
 
 /// The potential φ minimising ∬ |V − ∇φ|² over the window (bilinear finite elements, exact 2 × 2
