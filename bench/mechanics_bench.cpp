@@ -5,6 +5,7 @@
 #include "undulate/mechanics/connection.hpp"
 #include "undulate/mechanics/displacement.hpp"
 #include "undulate/mechanics/field.hpp"
+#include "undulate/mechanics/hodge.hpp"
 #include "undulate/mechanics/optimize.hpp"
 #include "undulate/mechanics/solver.hpp"
 #include "undulate/mechanics_io/gait_spec.hpp"
@@ -37,6 +38,16 @@ BENCHMARK_CAPTURE(field_101, serpenoid_granular, "serpenoid-granular")
 BENCHMARK_CAPTURE(field_101, lizard_kadwa, "lizard-kadwa")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// The natural Helmholtz-Hodge decomposition of the three connection rows on 101 x 101, which
+// `undulate field` reports in field.json (docs/mechanics.md "Connection vector fields").
+void connection_shares_101(benchmark::State& state) {
+  const Model model = load_model("serpenoid-viscous", {});
+  const Field field = compute_field(model, FieldGrid{model.field.r1, model.field.r2, 101, 101},
+                                    ConnectionOptions{});
+  for (auto _ : state) benchmark::DoNotOptimize(connection_shares(field));
+}
+BENCHMARK(connection_shares_101)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 mechanics::GaitOptions sweep_options() {
   mechanics::GaitOptions options;

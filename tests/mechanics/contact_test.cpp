@@ -263,7 +263,8 @@ TEST(SelfCollision, BoundingCirclesFindExactlyWhatEveryPairFinds) {
       heading += turn(random);
       body.heading(k) = heading;
       body.nodes.col(k + 1) =
-          body.nodes.col(k) + length(random) * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+          body.nodes.col(k) +
+          length(random) * Eigen::Vector2d(std::cos(heading), std::sin(heading));
     }
     const bool expected = every_pair(body.nodes);
     ASSERT_EQ(self_collides(body), expected) << "trial " << trial << ", " << n << " segments";

@@ -131,7 +131,8 @@ TEST(Hodge, TheConvolutionByFftEqualsTheSumOverEveryNode) {
   const Eigen::VectorXd curl = grid_curl(grid, field);
   const double h1 = 3.0 / 12, h2 = 1.0 / 7;
   auto corner = [](double a, double b) {  // ∫₀ᵃ∫₀ᵇ x / (x² + y²) dy dx
-    return a <= 0.0 || b <= 0.0 ? 0.0 : a * std::atan(b / a) + 0.5 * b * std::log1p(a * a / (b * b));
+    return a <= 0.0 || b <= 0.0 ? 0.0
+                                : a * std::atan(b / a) + 0.5 * b * std::log1p(a * a / (b * b));
   };
   const HodgeDecomposition parts = natural_hodge_decomposition(grid, field);
   double worst = 0.0, scale = 0.0;
@@ -151,10 +152,9 @@ TEST(Hodge, TheConvolutionByFftEqualsTheSumOverEveryNode) {
     const double left = i > 0 ? 0.5 * h1 : 0.0, right = i < grid.points1 - 1 ? 0.5 * h1 : 0.0;
     const double down = j > 0 ? 0.5 * h2 : 0.0, up = j < grid.points2 - 1 ? 0.5 * h2 : 0.0;
     const Eigen::Vector2d own =
-        -Eigen::Vector2d(corner(right, up) + corner(right, down) - corner(left, up) -
-                             corner(left, down),
-                         corner(up, right) + corner(up, left) - corner(down, right) -
-                             corner(down, left)) /
+        -Eigen::Vector2d(
+            corner(right, up) + corner(right, down) - corner(left, up) - corner(left, down),
+            corner(up, right) + corner(up, left) - corner(down, right) - corner(down, left)) /
         (2.0 * std::numbers::pi);
     d += own * divergence(k);
     q += own * curl(k);

@@ -11,12 +11,6 @@
 
 #include <omp.h>
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#include <sys/mman.h>
-#include <unistd.h>
-#endif
-
 #include "undulate/cli/command.hpp"
 #include "undulate/cli/figures.hpp"
 #include "undulate/core/error.hpp"
@@ -29,31 +23,6 @@
 
 namespace undulate::cli {
 namespace {
-
-// A trial's arrays (tens of MB for 10⁴ frames: the tracks, each frame's markers, κ and its
-// reconstructions) come from one heap grown once, by 64 MiB, in transparent huge pages, and are
-// reused when freed. With glibc's defaults each array over 128 KiB is mmap'd, faulted in by
-// pages of 4 KiB (≈ 5 µs a fault on a VM) and unmapped again when freed (docs/performance.md).
-// The in-process form of GLIBC_TUNABLES=glibc.malloc.hugetlb=1 with a high mmap threshold and top
-// pad; it changes no result. Where the kernel gives no huge pages, madvise does nothing.
-void grow_heap_in_huge_pages() {
-#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
-  constexpr int kHeapBytes = 64 << 20;
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
-  mallopt(M_TRIM_THRESHOLD, 2 * kHeapBytes);
-  mallopt(M_TOP_PAD, kHeapBytes);
-  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
-  const auto old_end = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  // More than the heap's free top: malloc grows the heap by the block and the pad; freed, the
-  // block returns to the top, kept there by the trim threshold (volatile: the compiler may not
-  // drop the pair).
-  void* volatile block = std::malloc(mallinfo2().keepcost + (std::size_t{1} << 20));
-  std::free(block);
-  const auto start = (old_end + page - 1) / page * page;
-  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
-#endif
-}
 
 void write_strides(const kinematics::Coordination& c, const std::filesystem::path& target,
                    const io::RunInfo& run) {

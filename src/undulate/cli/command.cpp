@@ -1,7 +1,15 @@
 #include "undulate/cli/command.hpp"
 
+#include <cstdint>
+#include <cstdlib>
 #include <iostream>
 #include <new>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "undulate/core/error.hpp"
 #include "undulate/core/version.hpp"
@@ -42,6 +50,25 @@ void build_app(CLI::App& app, GlobalOptions& global, std::function<void()>& acti
       if (global.root || distributed) action = run_action;
     });
   }
+}
+
+void grow_heap_in_huge_pages() {
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  constexpr int kHeapBytes = 64 << 20;
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
+  mallopt(M_TRIM_THRESHOLD, 2 * kHeapBytes);
+  mallopt(M_TOP_PAD, kHeapBytes);
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto old_end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  // More than the heap's free top: malloc grows the heap by the block and the pad; freed, the
+  // block returns to the top, kept there by the trim threshold (volatile: the compiler may not
+  // drop the pair).
+  void* volatile block = std::malloc(mallinfo2().keepcost + (std::size_t{1} << 20));
+  std::free(block);
+  const auto start = (old_end + page - 1) / page * page;
+  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
+#endif
 }
 
 std::string name_set_flags(std::string message, const std::vector<std::string>& overrides) {

@@ -55,6 +55,14 @@ int run(int argc, char** argv, const Context& context = {});
 /// library's name.
 std::string name_set_flags(std::string message, const std::vector<std::string>& overrides);
 
+/// Makes the process's large arrays (a trial's tracks and fits, a field's points and its FFT
+/// grids: tens of MB) come from one heap grown once, by 64 MiB, in transparent huge pages, and be
+/// reused when freed. With glibc's defaults each array over 128 KiB is mmap'd, faulted in by
+/// pages of 4 KiB (≈ 5 µs a fault on a VM) and unmapped again when freed (docs/performance.md).
+/// The in-process form of GLIBC_TUNABLES=glibc.malloc.hugetlb=1 with a high mmap threshold and
+/// top pad; it changes no result. Where the kernel gives no huge pages, madvise does nothing.
+void grow_heap_in_huge_pages();
+
 /// Options every model-taking subcommand shares: MODEL, --set, --out.
 struct ModelArguments {
   std::string model;

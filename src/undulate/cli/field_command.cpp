@@ -26,6 +26,7 @@ Command field_command() {
             app.add_flag("--figures", args->figures,
                          "draw the vector field and height function (PNG, matplotlib)");
             return [args, &global] {
+              grow_heap_in_huge_pages();
               io::RunInfo run{global.command_line, {}};
               const auto model = mechanics_io::load_model(args->model.model, args->model.overrides,
                                                           &run.parameters);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <exception>
 #include <sstream>
 
 #include "undulate/core/error.hpp"
@@ -107,28 +108,44 @@ void write_csv_text(const std::filesystem::path& target, const std::vector<Colum
 
 void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
                std::size_t rows, const CsvRowFiller& fill_row, const RunInfo& run) {
-  // Numbers never need quotes: rows are formatted straight into one buffer, written a block of
-  // rows at a time.
+  // Numbers never need quotes: blocks of rows are formatted straight into buffers, a group of
+  // blocks in parallel, and written in order.
   constexpr std::size_t kBlockRows = 256;
+  constexpr std::size_t kGroupBlocks = 16;
   const std::size_t width = 33 * columns.size() + 1;
-  std::vector<double> values(columns.size());
-  std::string block;
+  std::vector<std::string> blocks(kGroupBlocks);
   AtomicFile file(target);
   std::ostream& out = file.stream();
   write_csv_header(out, columns, run);
-  for (std::size_t first = 0; first < rows; first += kBlockRows) {
-    const std::size_t last = std::min(rows, first + kBlockRows);
-    block.resize((last - first) * width);
-    char* p = block.data();
-    for (std::size_t r = first; r < last; ++r) {
-      fill_row(r, values);
-      for (std::size_t j = 0; j < values.size(); ++j) {
-        if (j > 0) *p++ = ',';
-        p = put_double(p, values[j]);
+  std::exception_ptr failure;
+  for (std::size_t group = 0; group < rows; group += kGroupBlocks * kBlockRows) {
+    const auto count =
+        static_cast<int>(std::min(kGroupBlocks, (rows - group + kBlockRows - 1) / kBlockRows));
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < count; ++b) {
+      const std::size_t first = group + static_cast<std::size_t>(b) * kBlockRows;
+      const std::size_t last = std::min(rows, first + kBlockRows);
+      std::string& block = blocks[static_cast<std::size_t>(b)];
+      try {
+        std::vector<double> values(columns.size());
+        block.resize((last - first) * width);
+        char* p = block.data();
+        for (std::size_t r = first; r < last; ++r) {
+          fill_row(r, values);
+          for (std::size_t j = 0; j < values.size(); ++j) {
+            if (j > 0) *p++ = ',';
+            p = put_double(p, values[j]);
+          }
+          *p++ = '\n';
+        }
+        block.resize(static_cast<std::size_t>(p - block.data()));
+      } catch (...) {
+#pragma omp critical(undulate_write_csv)
+        if (!failure) failure = std::current_exception();
       }
-      *p++ = '\n';
     }
-    out.write(block.data(), p - block.data());
+    if (failure) std::rethrow_exception(failure);
+    for (int b = 0; b < count; ++b) out << blocks[static_cast<std::size_t>(b)];
   }
   file.commit();
 }

@@ -35,7 +35,8 @@ void write_json(const std::filesystem::path& target, const nlohmann::json& docum
 void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
                const std::vector<std::vector<double>>& rows, const RunInfo& run);
 
-/// Fills row `r` of a numeric table: one value per column.
+/// Fills row `r` of a numeric table: one value per column. Called from several threads at once
+/// (blocks of rows are formatted in parallel): it must only read shared state.
 using CsvRowFiller = std::function<void(std::size_t r, std::span<double> values)>;
 
 /// The same for `rows` rows filled one at a time by `fill_row`, without the table in memory.

@@ -75,37 +75,41 @@ int transform_size(int minimum) {
   }
 }
 
-// A periodic p1 × p2 array (row-major: p2 rows of p1) and its 2-D discrete Fourier transform, by
-// Eigen's FFT along each axis in turn, rows and columns in parallel; the inverse unscaled.
-struct PeriodicGrid {
-  int p1, p2;
-  std::vector<std::complex<double>> values;
-
-  void transform(bool inverse) {
+// 2-D discrete Fourier transform of a periodic p1 × p2 array (row-major: p2 rows of p1), by
+// Eigen's FFT along each axis in turn, lines in parallel; the inverse unscaled. Only the first
+// `rows` rows are nonzero (forward) or wanted (inverse): the others' row transforms are skipped.
+void transform(std::vector<std::complex<double>>& values, int p1, int p2, int rows, bool inverse) {
 #pragma omp parallel
-    {
-      Eigen::FFT<double> fft;
-      fft.SetFlag(Eigen::FFT<double>::Unscaled);
-      std::vector<std::complex<double>> line, out;
-      auto along = [&](int count, int stride, int start) {
-        line.resize(static_cast<std::size_t>(count));
-        for (int k = 0; k < count; ++k) line[static_cast<std::size_t>(k)] = at(start + k * stride);
-        if (inverse) {
-          fft.inv(out, line);
-        } else {
-          fft.fwd(out, line);
-        }
-        for (int k = 0; k < count; ++k) at(start + k * stride) = out[static_cast<std::size_t>(k)];
-      };
+  {
+    Eigen::FFT<double> fft;
+    fft.SetFlag(Eigen::FFT<double>::Unscaled);
+    std::vector<std::complex<double>> line, out;
+    auto along = [&](int count, int stride, int start) {
+      line.resize(static_cast<std::size_t>(count));
+      for (int k = 0; k < count; ++k) {
+        line[static_cast<std::size_t>(k)] = values[static_cast<std::size_t>(start + k * stride)];
+      }
+      if (inverse) {
+        fft.inv(out, line);
+      } else {
+        fft.fwd(out, line);
+      }
+      for (int k = 0; k < count; ++k) {
+        values[static_cast<std::size_t>(start + k * stride)] = out[static_cast<std::size_t>(k)];
+      }
+    };
+    if (!inverse) {
 #pragma omp for schedule(static)
-      for (int j = 0; j < p2; ++j) along(p1, 1, j * p1);
+      for (int j = 0; j < rows; ++j) along(p1, 1, j * p1);
+    }
 #pragma omp for schedule(static)
-      for (int i = 0; i < p1; ++i) along(p2, p1, i);
+    for (int i = 0; i < p1; ++i) along(p2, p1, i);
+    if (inverse) {
+#pragma omp for schedule(static)
+      for (int j = 0; j < rows; ++j) along(p1, 1, j * p1);
     }
   }
-
-  std::complex<double>& at(int k) { return values[static_cast<std::size_t>(k)]; }
-};
+}
 
 }  // namespace
 
@@ -146,50 +150,68 @@ double grid_l2_norm(const FieldGrid& grid, const GridVectorField& field) {
   return std::sqrt(sum);
 }
 
-HodgeDecomposition natural_hodge_decomposition(const FieldGrid& grid,
-                                               const GridVectorField& field) {
-  const Eigen::VectorXd divergence = grid_divergence(grid, field);
-  const Eigen::VectorXd curl = grid_curl(grid, field);
+NaturalHodge::NaturalHodge(const FieldGrid& grid) : grid_(grid) {
+  check(grid, nullptr, nullptr);
   const int n1 = grid.points1;
   const int n2 = grid.points2;
   const double h1 = spacing(grid.r1, n1);
   const double h2 = spacing(grid.r2, n2);
-  // Σ_{k'} ∇G(r_k − r_k') w_k' s_k' for every node k and both sources s (divergence, curl): a
-  // linear convolution over the window, done as a periodic one whose period (≥ 2n − 1 per axis)
-  // holds every node offset Δ = (di·h1, dj·h2) once, by FFT: O(N log N) instead of N² terms.
-  // One complex transform carries both sources, z = w·div + i w·curl; the kernels ∇G(Δ) =
-  // Δ / (2π|Δ|²) are real, so Re and Im of each product's inverse are the two sums.
-  const int p1 = transform_size(2 * n1 - 1);
-  const int p2 = transform_size(2 * n2 - 1);
-  const auto periodic = [&](int i, int j) { return ((j + p2) % p2) * p1 + (i + p1) % p1; };
-  PeriodicGrid kernel_1{p1, p2, std::vector<std::complex<double>>(std::size_t(p1) * p2)};
-  PeriodicGrid kernel_2 = kernel_1;
-  PeriodicGrid sources = kernel_1;
+  // The sums over the window, Σ_k' ∇G(r_k − r_k') w_k' s_k', are a linear convolution; as a
+  // periodic one, with a period ≥ 2n − 1 per axis that holds every node offset Δ = (di·h1, dj·h2)
+  // once, they cost three FFTs per field: O(N log N) instead of N² terms. The kernels ∇G(Δ) =
+  // Δ / (2π|Δ|²) are transformed here, once per grid.
+  p1_ = transform_size(2 * n1 - 1);
+  p2_ = transform_size(2 * n2 - 1);
+  kernel_1_.assign(static_cast<std::size_t>(p1_) * p2_, 0.0);
+  kernel_2_ = kernel_1_;
   for (int dj = -(n2 - 1); dj < n2; ++dj) {
     for (int di = -(n1 - 1); di < n1; ++di) {
       if (di == 0 && dj == 0) continue;
       const double x = di * h1;
       const double y = dj * h2;
       const double scale = 1.0 / (2.0 * std::numbers::pi * (x * x + y * y));
-      kernel_1.at(periodic(di, dj)) = x * scale;
-      kernel_2.at(periodic(di, dj)) = y * scale;
+      kernel_1_[periodic(di, dj)] = x * scale;
+      kernel_2_[periodic(di, dj)] = y * scale;
     }
   }
-  // Sources weighted by their trapezoid cells.
+  transform(kernel_1_, p1_, p2_, p2_, false);
+  transform(kernel_2_, p1_, p2_, p2_, false);
+}
+
+std::size_t NaturalHodge::periodic(int i, int j) const {
+  return static_cast<std::size_t>(((j + p2_) % p2_) * p1_ + (i + p1_) % p1_);
+}
+
+HodgeDecomposition natural_hodge_decomposition(const FieldGrid& grid,
+                                               const GridVectorField& field) {
+  return NaturalHodge(grid).decompose(field);
+}
+
+HodgeDecomposition NaturalHodge::decompose(const GridVectorField& field) const {
+  const FieldGrid& grid = grid_;
+  const Eigen::VectorXd divergence = grid_divergence(grid, field);
+  const Eigen::VectorXd curl = grid_curl(grid, field);
+  const int n1 = grid.points1;
+  const int n2 = grid.points2;
+  const double h1 = spacing(grid.r1, n1);
+  const double h2 = spacing(grid.r2, n2);
+  // One complex transform carries both sources, weighted by their trapezoid cells:
+  // z = w·div + i w·curl. The kernels are real, so Re and Im of each product's inverse are the
+  // two sums.
+  std::vector<std::complex<double>> sources(kernel_1_.size(), 0.0);
   for (int k = 0; k < grid.size(); ++k) {
     const double weight = trapezoid(k % n1, n1, h1) * trapezoid(k / n1, n2, h2);
-    sources.at(periodic(k % n1, k / n1)) = weight * std::complex<double>(divergence(k), curl(k));
+    sources[periodic(k % n1, k / n1)] = weight * std::complex<double>(divergence(k), curl(k));
   }
-  kernel_1.transform(false);
-  kernel_2.transform(false);
-  sources.transform(false);
-  const double normalisation = 1.0 / (static_cast<double>(p1) * p2);
-  for (std::size_t k = 0; k < sources.values.size(); ++k) {
-    kernel_1.values[k] *= sources.values[k] * normalisation;
-    kernel_2.values[k] *= sources.values[k] * normalisation;
+  transform(sources, p1_, p2_, n2, false);
+  const double normalisation = 1.0 / (static_cast<double>(p1_) * p2_);
+  std::vector<std::complex<double>> sums_1(sources.size()), sums_2(sources.size());
+  for (std::size_t k = 0; k < sources.size(); ++k) {
+    sums_1[k] = kernel_1_[k] * sources[k] * normalisation;
+    sums_2[k] = kernel_2_[k] * sources[k] * normalisation;
   }
-  kernel_1.transform(true);
-  kernel_2.transform(true);
+  transform(sums_1, p1_, p2_, n2, true);
+  transform(sums_2, p1_, p2_, n2, true);
 
   HodgeDecomposition out;
   for (GridVectorField* part : {&out.curl_free, &out.divergence_free, &out.harmonic}) {
@@ -199,8 +221,8 @@ HodgeDecomposition natural_hodge_decomposition(const FieldGrid& grid,
   for (int k = 0; k < grid.size(); ++k) {
     const int i = k % n1;
     const int j = k / n1;
-    const std::complex<double> sum_1 = kernel_1.at(periodic(i, j));
-    const std::complex<double> sum_2 = kernel_2.at(periodic(i, j));
+    const std::complex<double> sum_1 = sums_1[periodic(i, j)];
+    const std::complex<double> sum_2 = sums_2[periodic(i, j)];
     double d1 = sum_1.real();
     double d2 = sum_2.real();
     double q1 = sum_1.imag();
@@ -310,12 +332,13 @@ ConnectionRows connection_rows(const Field& field) {
 
 std::array<DecompositionShares, 3> connection_shares(const Field& field) {
   const ConnectionRows rows = connection_rows(field);
+  const NaturalHodge decomposition(field.grid);
   std::array<DecompositionShares, 3> shares;
   for (std::size_t c = 0; c < 3; ++c) {
     const double norm = grid_l2_norm(field.grid, rows[c]);
     shares[c].norm = norm;
     if (!(norm > 0.0)) continue;
-    const HodgeDecomposition parts = natural_hodge_decomposition(field.grid, rows[c]);
+    const HodgeDecomposition parts = decomposition.decompose(rows[c]);
     shares[c].curl_free = grid_l2_norm(field.grid, parts.curl_free) / norm;
     shares[c].divergence_free = grid_l2_norm(field.grid, parts.divergence_free) / norm;
     shares[c].harmonic = grid_l2_norm(field.grid, parts.harmonic) / norm;

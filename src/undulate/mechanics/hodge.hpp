@@ -1,6 +1,8 @@
 #pragma once
 
 #include <array>
+#include <complex>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -50,6 +52,22 @@ struct HodgeDecomposition {
 /// integrated in closed form), the sums over the nodes as one periodic convolution by FFT
 /// (Eigen's; O(N log N) in the node count N). InputError as grid_divergence.
 HodgeDecomposition natural_hodge_decomposition(const FieldGrid& grid, const GridVectorField& field);
+
+/// natural_hodge_decomposition for several fields on one grid: the convolution kernels'
+/// transforms are computed once, at construction (InputError for a grid under 3 points per axis).
+class NaturalHodge {
+ public:
+  explicit NaturalHodge(const FieldGrid& grid);
+  /// InputError for a field of the wrong size.
+  HodgeDecomposition decompose(const GridVectorField& field) const;
+
+ private:
+  std::size_t periodic(int i, int j) const;
+
+  FieldGrid grid_;
+  int p1_ = 0, p2_ = 0;
+  std::vector<std::complex<double>> kernel_1_, kernel_2_;
+};
 
 /// The potential φ minimising ∬ |V − ∇φ|² over the window (bilinear finite elements, exact 2 × 2
 /// Gauss quadrature): the weak form of ∇²φ = ∇·V with the natural (Neumann) condition
