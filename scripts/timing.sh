@@ -12,8 +12,56 @@
 #                                cores and on one (OMP_NUM_THREADS=1: faster on a loaded machine);
 #                                BASELINE=path adds another build's analyze, interleaved with the
 #                                rest (before/after in one run)
+#   scripts/timing.sh field [RUNS]
+#                                `undulate field PRESET --grid 101` for serpenoid-viscous,
+#                                serpenoid-granular and lizard-kadwa, whole process, interleaved,
+#                                medians of RUNS (5), against scripts/numpy_connection.py's time
+#                                per point of the serpenoid-viscous connection (numpy, vectorised
+#                                over the elements); BASELINE=path adds another build's runs
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = field ]; then
+  exe=${UNDULATE:-build/release/undulate}
+  [ -x "$exe" ] || { echo "timing: build the release preset first (scripts/setup)" >&2; exit 2; }
+  [ -z "${BASELINE:-}" ] || [ -x "$BASELINE" ] || { echo "timing: no executable $BASELINE" >&2; exit 2; }
+  out=$(mktemp -d)
+  trap 'rm -rf "$out"' EXIT
+  /usr/bin/python3 - "$exe" "$out" "${2:-5}" "${BASELINE:-}" <<'PY'
+import os, re, statistics, subprocess, sys, time
+exe, out, runs, baseline = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
+presets = ["serpenoid-viscous", "serpenoid-granular", "lizard-kadwa"]
+builds = {"undulate": exe, **({"baseline": baseline} if baseline else {})}
+times = {(b, p): [] for p in presets for b in builds}
+numpy = []
+for _ in range(runs):
+    for preset in presets:
+        for build, path in builds.items():
+            start = time.perf_counter()
+            subprocess.run([path, "-q", "field", preset, "--grid", "101", "--out", out + "/f"],
+                           check=True, stdout=subprocess.DEVNULL)
+            times[(build, preset)].append(time.perf_counter() - start)
+    text = subprocess.run(["/usr/bin/python3", "scripts/numpy_connection.py", "101"], check=True,
+                          capture_output=True, text=True).stdout
+    numpy.append(float(re.search(r"([0-9.]+) us per point", text).group(1)) * 1e-6)
+load = os.getloadavg()[0]
+points = 101 * 101
+print(f"undulate field PRESET --grid 101, whole process, median of {runs} (load average {load:.1f}):")
+for (build, preset), t in times.items():
+    median = statistics.median(t)
+    print(f"  {build:9s} {preset:19s} {median * 1e3:8.1f} ms  {median / points * 1e6:6.2f} us/point"
+          "   (runs: " + ", ".join(f"{x * 1e3:.0f}" for x in t) + ")")
+per_point = statistics.median(numpy)
+print(f"  numpy serpenoid-viscous connection: {per_point * 1e6:.1f} us per point")
+for build in builds:
+    median = statistics.median(times[(build, "serpenoid-viscous")])
+    print(f"  ratio {build} serpenoid-viscous per point / numpy: {median / points / per_point:.4f}")
+if baseline:
+    for preset in presets:
+        ratio = statistics.median(times[("undulate", preset)]) / statistics.median(times[("baseline", preset)])
+        print(f"  ratio undulate / baseline, {preset}: {ratio:.3f}")
+PY
+  exit 0
+fi
 if [ "${1:-}" = analyze ]; then
   exe=${UNDULATE:-build/release/undulate}  # UNDULATE=path times another build
   [ -x "$exe" ] || { echo "timing: build the release preset first (scripts/setup)" >&2; exit 2; }

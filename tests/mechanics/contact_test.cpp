@@ -230,6 +230,69 @@ TEST(Limbs, ScheduleNeedsThePhaseAndHasNoField) {
   EXPECT_LT(loop.contact[300](0), 0.01);
 }
 
+TEST(Limbs, TipOverAgreesWithTheHullOfEveryPairOfLoadPoints) {
+  // science.md §2.4 without hulls: the centre of mass c is supported iff it lies in the convex
+  // hull of every γ·(stance foot) + (1 − γ)·(corner of a segment's footprint), and c lies
+  // outside a hull iff some point p of it has every other on one side of the line c–p.
+  const Model model = preset("lizard-kadwa");
+  MechanicsWorkspace ws;
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> shape(-8.0, 8.0), share(0.05, 0.95);
+  int tipped = 0, standing = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const Eigen::Vector2d r(shape(random), shape(random));
+    evaluate_contacts(model, r, std::nullopt, ws);
+    const Eigen::Matrix2Xd& feet = ws.contacts.groups[1].position;
+    Eigen::Vector4d contact;
+    for (int i = 0; i < 4; ++i) contact(i) = (trial >> i) & 1 ? 1.0 : 0.0;
+    Limbs limbs = model.limbs;
+    limbs.weight_share = share(random);
+    const BodyState& body = ws.body;
+    const int segments = static_cast<int>(body.nodes.cols()) - 1;
+    std::vector<Eigen::Vector2d> footprint;
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double length = 0.0;
+    for (int k = 0; k < segments; ++k) {
+      const Eigen::Vector2d a = body.nodes.col(k), b = body.nodes.col(k + 1);
+      const Eigen::Vector2d t = (a - b).normalized();
+      const Eigen::Vector2d n = 0.5 * limbs.belly_width * Eigen::Vector2d(-t.y(), t.x());
+      for (const Eigen::Vector2d& end : {a, b}) {
+        footprint.push_back(end + n);
+        footprint.push_back(end - n);
+      }
+      centre += 0.5 * (a - b).norm() * (a + b);
+      length += (a - b).norm();
+    }
+    centre /= length;
+    std::vector<Eigen::Vector2d> loads;
+    const double gamma = contact.sum() > 0.0 ? limbs.weight_share : 0.0;
+    for (int i = 0; i < 4; ++i) {
+      if (contact(i) < 0.5) continue;
+      for (const auto& f : footprint) loads.push_back(gamma * feet.col(i) + (1.0 - gamma) * f);
+    }
+    if (loads.empty()) loads = footprint;
+    bool outside = false;
+    for (const auto& p : loads) {
+      bool left = true, right = true;
+      for (const auto& q : loads) {
+        const double side =
+            (p - centre).x() * (q - centre).y() - (p - centre).y() * (q - centre).x();
+        left = left && side >= 0.0;
+        right = right && side <= 0.0;
+      }
+      if (left || right) {
+        outside = true;
+        break;
+      }
+    }
+    ASSERT_EQ(tips_over(limbs, body, feet, contact), outside)
+        << "trial " << trial << " at r = " << r.transpose() << ", gamma " << limbs.weight_share;
+    ++(outside ? tipped : standing);
+  }
+  EXPECT_GT(tipped, 10);
+  EXPECT_GT(standing, 10);
+}
+
 TEST(SelfCollision, BoundingCirclesFindExactlyWhatEveryPairFinds) {
   // Random chains of 3 to 80 segments, from nearly straight to tightly coiled, against the test
   // of every non-adjacent pair.
