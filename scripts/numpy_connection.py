@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The serpenoid-viscous local connection A(r) in numpy, vectorised over the body's elements: the
 baseline of issue 12's "fields at the floor" (scripts/timing.sh field) and an independent check of
-undulate's A (tests/cli/numpy_connection_test.sh).
+undulate's A and dA (the CTest numpy_connection_test, tests/CMakeLists.txt).
 
 The model is the preset's (docs/mechanics.md): kappa(s) = w1 sin(2 pi xi s) + w2 cos(2 pi xi s),
 xi = 1, 64 straight elements of 1/64 BL whose headings are theta_k = w . integral of b up to the

@@ -39,12 +39,14 @@ add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
 # undulate's serpenoid-viscous A and dA against an independent numpy implementation
-# (scripts/numpy_connection.py, Debian's numpy), on an 11 x 11 field.
+# (scripts/numpy_connection.py, Debian's numpy), on an 11 x 11 field; skipped without numpy.
 add_test(NAME numpy_connection_test
-         COMMAND bash -c "\"$1\" -q field serpenoid-viscous --grid 11 --out \"$2\" && \
+         COMMAND bash -c "/usr/bin/python3 -c 'import numpy' 2>/dev/null || exit 77; \
+                          \"$1\" -q field serpenoid-viscous --grid 11 --out \"$2\" && \
                           /usr/bin/python3 \"$3\" 11 \"$2/field.csv\"" numpy_connection_test
                  $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/numpy_connection_work
                  ${PROJECT_SOURCE_DIR}/scripts/numpy_connection.py)
+set_tests_properties(numpy_connection_test PROPERTIES SKIP_RETURN_CODE 77)
 # sweep and batch under `mpirun --oversubscribe -np 2|3` against serial runs (docs/parallel.md).
 # Not under the sanitizers: OpenMPI's own allocations that it never frees make LeakSanitizer fail
 # every rank at exit, from unloaded components that no suppression can name (docs/parallel.md).

@@ -114,7 +114,6 @@ TEST(Hodge, NaturalDecompositionRecoversAnalyticParts) {
   EXPECT_GT(order(coarse.divergence_free, fine.divergence_free), 1.5);
 }
 
-// V = ∇φ₀ + r, r divergence-free and tangent to the boundary: the Neumann potential is φ₀.
 TEST(Hodge, TheConvolutionByFftEqualsTheSumOverEveryNode) {
   // The decomposition's sums Σ_k' ∇G(r_k − r_k') w_k' s_k' (trapezoid weights w, s the grid
   // divergence or curl; the own cell in closed form) written out node by node, on a grid of
@@ -168,6 +167,7 @@ TEST(Hodge, TheConvolutionByFftEqualsTheSumOverEveryNode) {
   EXPECT_LT(worst, 1e-13 * scale);
 }
 
+// V = ∇φ₀ + r, r divergence-free and tangent to the boundary: the Neumann potential is φ₀.
 TEST(Hodge, NeumannPotentialRecoversTheGradientPart) {
   const auto phi0 = [](const Eigen::Vector2d& r) {
     return std::sin(1.3 * r.x()) * std::cos(0.7 * r.y()) + 0.4 * r.x() * r.y() * r.y();

@@ -114,10 +114,11 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
   constexpr std::size_t kGroupBlocks = 16;
   const std::size_t width = 33 * columns.size() + 1;
   std::vector<std::string> blocks(kGroupBlocks);
+  // Each block's failure, so that the first row's is the one rethrown, as when written serially.
+  std::vector<std::exception_ptr> failures(kGroupBlocks);
   AtomicFile file(target);
   std::ostream& out = file.stream();
   write_csv_header(out, columns, run);
-  std::exception_ptr failure;
   for (std::size_t group = 0; group < rows; group += kGroupBlocks * kBlockRows) {
     const auto count =
         static_cast<int>(std::min(kGroupBlocks, (rows - group + kBlockRows - 1) / kBlockRows));
@@ -140,11 +141,12 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
         }
         block.resize(static_cast<std::size_t>(p - block.data()));
       } catch (...) {
-#pragma omp critical(undulate_write_csv)
-        if (!failure) failure = std::current_exception();
+        failures[static_cast<std::size_t>(b)] = std::current_exception();
       }
     }
-    if (failure) std::rethrow_exception(failure);
+    for (auto& failure : failures) {
+      if (failure) std::rethrow_exception(failure);
+    }
     for (int b = 0; b < count; ++b) out << blocks[static_cast<std::size_t>(b)];
   }
   file.commit();

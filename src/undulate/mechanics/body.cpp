@@ -313,13 +313,17 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
     const Eigen::Vector2d t = state.tangent.col(index);
     state.tangent.col(index) = Eigen::Vector2d(c * t.x() + s * t.y(), -s * t.x() + c * t.y());
     if (segment_frames) continue;
-    const int k = index / q_count;
     for (int j = 0; j < m; ++j) {
-      state.heading_jacobian(index, j) = heading_map_(k, j) - frame_jacobian(2, j);
       const double a = jacobian(2 * index, j) - frame_jacobian(0, j);
       const double b = jacobian(2 * index + 1, j) - frame_jacobian(1, j);
       jacobian(2 * index, j) = c * a + s * b + p.y() * frame_jacobian(2, j);
       jacobian(2 * index + 1, j) = -s * a + c * b - p.x() * frame_jacobian(2, j);
+    }
+  }
+  if (segment_frames) return;
+  for (int k = 0; k < n; ++k) {
+    for (int q = 0; q < q_count; ++q) {
+      state.heading_jacobian.row(k * q_count + q) = heading_map_.row(k) - frame_jacobian.row(2);
     }
   }
 }

@@ -175,16 +175,14 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
                                 " shape coordinates and the connection " +
                                 std::to_string(connection_at_r.cols()) + " columns");
   }
+  if (model.is_linear() && model.limbs.empty()) {
+    evaluate_contacts(model, r, std::nullopt, workspace);
+    return linear_height_function(workspace.contacts, connection_at_r);
+  }
   HeightFunction out;
   out.bracket = bracket(Twist::from_vector(connection_at_r.col(0)),
                         Twist::from_vector(connection_at_r.col(1)))
                     .vector();
-  if (model.is_linear() && model.limbs.empty()) {
-    if (!holds_shape(workspace, r)) evaluate_contacts(model, r, std::nullopt, workspace);
-    out.exterior_derivative = linear_exterior_derivative(workspace.contacts, connection_at_r);
-    out.total = out.exterior_derivative + out.bracket;
-    return out;
-  }
   const double h = options.derivative_step;
   // ∂A_column/∂r_axis: implicit differentiation where the force balance is smooth and odd,
   // central differences of solved columns otherwise (linear laws with legs: exact linear solves).
@@ -200,6 +198,17 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
     return solved_column_derivative(model, r, column, axis, at_r, h, workspace);
   };
   out.exterior_derivative = derivative(1, 0) - derivative(0, 1);
+  out.total = out.exterior_derivative + out.bracket;
+  return out;
+}
+
+HeightFunction linear_height_function(const ContactState& contacts,
+                                      const Eigen::Matrix3Xd& connection_at_r) {
+  HeightFunction out;
+  out.exterior_derivative = linear_exterior_derivative(contacts, connection_at_r);
+  out.bracket = bracket(Twist::from_vector(connection_at_r.col(0)),
+                        Twist::from_vector(connection_at_r.col(1)))
+                    .vector();
   out.total = out.exterior_derivative + out.bracket;
   return out;
 }

@@ -50,6 +50,11 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
                                const Eigen::Matrix3Xd& connection_at_r,
                                const ConnectionOptions& options, MechanicsWorkspace& workspace);
 
+/// H of a limbless linear model from its contact state at r (as local_connection leaves it in the
+/// workspace) and A(r), without evaluating the body again: dA by linear_exterior_derivative.
+HeightFunction linear_height_function(const ContactState& contacts,
+                                      const Eigen::Matrix3Xd& connection_at_r);
+
 /// The linearity diagnostic's solutions at the last two shapes of a line of equally spaced
 /// shapes (a grid row), kept as each direction's deviation d = ξ(r, u) − A(r)u: the next shape's
 /// solves start from A(r)u + 2d_last − d_before (from A(r)u + d_last after one shape).

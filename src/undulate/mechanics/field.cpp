@@ -103,6 +103,7 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
         std::isfinite(grid.r2[1]) && grid.r1[0] < grid.r1[1] && grid.r2[0] < grid.r2[1])) {
     throw std::invalid_argument("a field grid needs finite ranges with lower < upper");
   }
+  const bool exact_height = model.is_linear() && model.limbs.empty();
   Field field;
   field.grid = grid;
   field.points.resize(static_cast<std::size_t>(grid.size()));
@@ -134,7 +135,9 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
           point.contact = workspace.contact;
           point.tipover = tips_over(model, workspace);
           point.collision = self_collides(workspace.body);
-          point.height = height_function(model, point.shape, a, options, workspace);
+          // A limbless linear model's H needs only the contact state local_connection left.
+          point.height = exact_height ? linear_height_function(workspace.contacts, a)
+                                      : height_function(model, point.shape, a, options, workspace);
           point.linearity_error =
               linearity_error(model, point.shape, a, options, workspace, &directions);
         } catch (const ComputationError& error) {

@@ -28,18 +28,11 @@ Model resolve_quadrature(const Model& model, Model::TrunkQuadrature choice) {
 
 void evaluate_contacts(const Model& model, const Eigen::VectorXd& r, std::optional<double> phase,
                        MechanicsWorkspace& workspace) {
-  workspace.shape.resize(0);
   model.body.evaluate(r, workspace.body, model.limbs.girdles, model.splits_segments());
   contact_values(model.limbs, r, phase, workspace.contact);
   assemble_contacts(model.law, model.limbs, workspace.body,
                     load_share(model.limbs, workspace.contact), model.splits_segments(),
                     workspace.contacts);
-  workspace.shape = r;
-  workspace.phase = phase;
-}
-
-bool holds_shape(const MechanicsWorkspace& workspace, const Eigen::VectorXd& r) {
-  return !workspace.phase && workspace.shape.size() == r.size() && workspace.shape == r;
 }
 
 bool tips_over(const Model& model, const MechanicsWorkspace& workspace) {

@@ -60,10 +60,6 @@ Model resolve_quadrature(const Model& model, Model::TrunkQuadrature choice);
 
 /// Scratch space reused across evaluations on one thread (Pinocchio-style model/data split).
 struct MechanicsWorkspace {
-  /// The shape and gait phase last evaluated into `body`, `contact` and `contacts` (empty while
-  /// none or after a failed evaluation).
-  Eigen::VectorXd shape;
-  std::optional<double> phase;
   BodyState body;
   /// c_i per leg at the last evaluated shape.
   Eigen::VectorXd contact;
@@ -83,9 +79,6 @@ struct MechanicsWorkspace {
 /// phase fraction `phase` ∈ [0, 1), which contact schedules need) into `workspace`.
 void evaluate_contacts(const Model& model, const Eigen::VectorXd& r, std::optional<double> phase,
                        MechanicsWorkspace& workspace);
-
-/// Whether `workspace` holds the phase-free state at shape r.
-bool holds_shape(const MechanicsWorkspace& workspace, const Eigen::VectorXd& r);
 
 /// Whether the model tips over at the shape last evaluated into `workspace` (science.md §2.4);
 /// false for a limbless model.

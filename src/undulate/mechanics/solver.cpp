@@ -357,8 +357,9 @@ Eigen::Matrix3Xd linear_connection(const ContactState& contacts) {
 
 Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
                                            const Eigen::Matrix3Xd& connection) {
-  UNDULATE_ASSERT(contacts.is_linear() && connection.cols() == 2,
-                  "the exact exterior derivative needs linear laws and a 2-D shape");
+  UNDULATE_ASSERT(contacts.is_linear() && connection.cols() == 2 && contacts.groups.size() == 1,
+                  "the exact exterior derivative needs a limbless body under a linear law and a "
+                  "2-D shape");
   const Eigen::Vector3d a1 = connection.col(0), a2 = connection.col(1);
   auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() * b.y() - a.y() * b.x();

@@ -105,8 +105,8 @@ Eigen::Matrix3Xd linear_connection(const ContactState& contacts);
 /// 2-D shape, exact: differentiating K A + C = 0 gives dA = −K⁻¹ Σ_q [∂₁(Gᵀ W V₂) − ∂₂(Gᵀ W V₁)]
 /// at fixed A, with V_j = G A_j + ∂p/∂r_j a point's velocity and W its drag; the positions'
 /// second derivatives cancel, leaving ∂p/∂r and the tangents' ∂θ/∂r (docs/mechanics.md
-/// "Connection, height function, linearity"). The points' weights must not depend on the shape
-/// (a limbless model).
+/// "Connection, height function, linearity"). One contact group, whose weights do not depend on the
+/// shape (a limbless model); `connection` is used as given, so it must be this state's A.
 Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
                                            const Eigen::Matrix3Xd& connection);
 
