@@ -1,7 +1,6 @@
 #include "undulate/mechanics/contact.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -16,34 +15,8 @@ double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// Drops the points strictly inside the polygon of the extreme points in x, y, x + y and x − y
-// (Akl & Toussaint's filter: none of them is a hull vertex), which leaves the sort below few.
-void drop_interior_points(std::vector<Eigen::Vector2d>& points) {
-  const std::array<Eigen::Vector2d, 8> directions = {
-      Eigen::Vector2d(-1.0, 0.0), Eigen::Vector2d(-1.0, -1.0), Eigen::Vector2d(0.0, -1.0),
-      Eigen::Vector2d(1.0, -1.0), Eigen::Vector2d(1.0, 0.0),   Eigen::Vector2d(1.0, 1.0),
-      Eigen::Vector2d(0.0, 1.0),  Eigen::Vector2d(-1.0, 1.0)};
-  // The extreme point in each direction, counter-clockwise from the leftmost.
-  std::vector<Eigen::Vector2d> polygon;
-  for (const Eigen::Vector2d& direction : directions) {
-    const auto extreme = std::max_element(
-        points.begin(), points.end(),
-        [&](const auto& a, const auto& b) { return a.dot(direction) < b.dot(direction); });
-    if (polygon.empty() || *extreme != polygon.back()) polygon.push_back(*extreme);
-  }
-  while (polygon.size() > 1 && polygon.back() == polygon.front()) polygon.pop_back();
-  if (polygon.size() < 3) return;
-  std::erase_if(points, [&](const Eigen::Vector2d& p) {
-    for (std::size_t i = 0; i < polygon.size(); ++i) {
-      if (cross(polygon[i], polygon[(i + 1) % polygon.size()], p) <= 0.0) return false;
-    }
-    return true;
-  });
-}
-
 // Convex hull, counter-clockwise, without collinear points (Andrew's monotone chain).
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points) {
-  if (points.size() > 16) drop_interior_points(points);
   std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
