@@ -22,6 +22,22 @@ Eigen::Matrix<double, 2, 3> twist_to_point(const Eigen::Vector2d& p) {
   return g;
 }
 
+// K += Gᵀ W G at point p, written out: G = [I | J p], so Gᵀ W G = [[W, W J p], [(J p)ᵀ W,
+// (J p)ᵀ W J p]] with J p = (−p_y, p_x).
+void add_point_stiffness(const Eigen::Matrix2d& w, const Eigen::Vector2d& p, Eigen::Matrix3d& k) {
+  const Eigen::Vector2d jp(-p.y(), p.x());
+  const Eigen::Vector2d turn = w * jp;
+  k.topLeftCorner<2, 2>() += w;
+  k.topRightCorner<2, 1>() += turn;
+  k.block<1, 2>(2, 0) += jp.transpose() * w;
+  k(2, 2) += jp.dot(turn);
+}
+
+// Gᵀ f = (f, (J p) · f): the wrench of force f at point p.
+Eigen::Vector3d point_wrench(const Eigen::Vector2d& f, const Eigen::Vector2d& p) {
+  return {f.x(), f.y(), p.x() * f.y() - p.y() * f.x()};
+}
+
 // The law integrated exactly along the trunk's straight segments. On segment q (length L,
 // centre p_c, tangent t, normal n) the point u behind the centre (u ∈ [−L/2, L/2]) sits at
 // p_c − u t and moves at v(u) = v_c − u Ω n, the chain's velocity, continuous from segment to
@@ -113,17 +129,8 @@ void accumulate(const Law& law, const ContactGroup& group, const GroupMotion& gr
     const Eigen::Vector2d v(xi.x - xi.theta * p.y() + motion(0, q),
                             xi.y + xi.theta * p.x() + motion(1, q));
     const ElementForce f = law.evaluate(v, group.tangent.col(q), group.weight(q), epsilon);
-    residual +=
-        Eigen::Vector3d(f.force.x(), f.force.y(), p.x() * f.force.y() - p.y() * f.force.x());
-    if (jacobian != nullptr) {
-      // Gᵀ J G with G = [[1, 0, −p_y], [0, 1, p_x]], written out.
-      const Eigen::Matrix2d& j = f.jacobian;
-      const Eigen::Vector2d turn = j.col(1) * p.x() - j.col(0) * p.y();  // J G e_θ
-      jacobian->topLeftCorner<2, 2>() += j;
-      jacobian->topRightCorner<2, 1>() += turn;
-      jacobian->block<1, 2>(2, 0) += p.x() * j.row(1) - p.y() * j.row(0);
-      (*jacobian)(2, 2) += p.x() * turn.y() - p.y() * turn.x();
-    }
+    residual += point_wrench(f.force, p);
+    if (jacobian != nullptr) add_point_stiffness(f.jacobian, p, *jacobian);
   }
 }
 
@@ -139,14 +146,19 @@ void linear_balance(const ContactState& contacts, const ShapeMotion* motion,
     std::visit(
         [&](const auto& law) {
           for (int q = 0; q < group.size(); ++q) {
-            const auto g = twist_to_point(group.position.col(q));
-            const Eigen::Matrix<double, 3, 2> gd =
-                g.transpose() * (group.weight(q) * law.linear_drag(group.tangent.col(q)));
-            stiffness.noalias() += gd * g;
+            const Eigen::Vector2d p = group.position.col(q);
+            const Eigen::Matrix2d w = group.weight(q) * law.linear_drag(group.tangent.col(q));
+            add_point_stiffness(w, p, stiffness);
+            // C += Gᵀ W ∂p/∂r (or Gᵀ W ∂p/∂r ṙ), Gᵀ W = [W; (J p)ᵀ W].
+            const Eigen::RowVector2d turn = Eigen::RowVector2d(-p.y(), p.x()) * w;
             if (motion != nullptr) {
-              coupling.col(0).noalias() += gd * (*motion)[k].linear.col(q);
+              const Eigen::Vector2d v = (*motion)[k].linear.col(q);
+              coupling.col(0).head<2>().noalias() += w * v;
+              coupling(2, 0) += turn.dot(v);
             } else {
-              coupling.noalias() += gd * group.position_jacobian.middleRows(2 * q, 2);
+              const auto dp = group.position_jacobian.middleRows(2 * q, 2);
+              coupling.topRows<2>().noalias() += w * dp;
+              coupling.row(2).noalias() += turn * dp;
             }
           }
         },
@@ -374,12 +386,13 @@ Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
     std::visit(
         [&](const auto& law) {
           for (int q = 0; q < group.size(); ++q) {
-            const auto g = twist_to_point(group.position.col(q));
+            const Eigen::Vector2d p = group.position.col(q);
+            const auto g = twist_to_point(p);
             const Eigen::Matrix2d drag = group.weight(q) * law.linear_drag(group.tangent.col(q));
             const Eigen::Matrix2d dp = group.position_jacobian.middleRows(2 * q, 2);
             const Eigen::Vector2d v1 = g * a1 + dp.col(0), v2 = g * a2 + dp.col(1);
             const Eigen::Vector2d f1 = drag * v1, f2 = drag * v2;
-            stiffness.noalias() += g.transpose() * drag * g;
+            add_point_stiffness(drag, p, stiffness);
             // ∂_i W = ∂_iθ (J W − W J) (the law turns with the tangent); ∂_i(G A_j) = A_θj J ∂_ip;
             // ∂_i Gᵀ f = (0, 0, ∂_ip × f).
             const Eigen::Vector2d turn =
@@ -387,7 +400,7 @@ Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
             const Eigen::Vector2d force =
                 (quarter_turn * drag - drag * quarter_turn) * turn +
                 drag * (quarter_turn * (a2.z() * dp.col(0) - a1.z() * dp.col(1)));
-            curl.noalias() += g.transpose() * force;
+            curl += point_wrench(force, p);
             curl.z() += cross(dp.col(0), f2) - cross(dp.col(1), f1);
           }
         },
