@@ -161,6 +161,32 @@ TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
   }
 }
 
+TEST(Connection, ImplicitDifferentiationDifferencesTheGeometryNotTheLaw) {
+  // ∂F/∂r by central differences of the force balance with each segment's law linearised at the
+  // solution: the law's curvature (1/ε near a stopping point) never enters the O(h²) error. At
+  // this shape of the robot with belly plates, differencing the full residual at h = 1e-4 was off
+  // by 1.3e-7 in dA_y (2.6e-6 of it); a 4-point stencil of solved columns at 1e-3 (error ~1e-10)
+  // is the reference.
+  const Model model = preset("robot-belly");
+  const Eigen::Vector2d r(-1.09956, 1.09956);
+  MechanicsWorkspace ws;
+  const Eigen::Matrix3Xd a = local_connection(model, r, ws);
+  const HeightFunction h = height_function(model, r, a, {}, ws);
+  const double step = 1e-3;
+  auto column_derivative = [&](int column, int axis) {
+    auto at = [&](double offset) {
+      Eigen::Vector2d p = r;
+      p(axis) += offset;
+      return Eigen::Vector3d(local_connection(model, p, ws, &a).col(column));
+    };
+    return Eigen::Vector3d((-at(2 * step) + 8 * at(step) - 8 * at(-step) + at(-2 * step)) /
+                           (12 * step));
+  };
+  const Eigen::Vector3d da = column_derivative(1, 0) - column_derivative(0, 1);
+  ASSERT_GT(da.norm(), 0.05);
+  EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 2e-9);
+}
+
 TEST(Connection, ALinearModelsExteriorDerivativeIsExact) {
   // dA of a limbless linear model is implicit differentiation of K A + C = 0 (no stencil): a
   // six-point stencil of A with step 1e-3 (error ~1e-15) agrees to 1e-10 of |dA|, which the old

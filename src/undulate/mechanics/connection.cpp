@@ -1,7 +1,6 @@
 #include "undulate/mechanics/connection.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -24,13 +23,19 @@ std::string format_vector(const Eigen::VectorXd& v) {
   return out.str();
 }
 
+// `stiffness` and `linearisation`, if given, receive ∂F/∂ξ and the ForceLinearisation at the
+// solution.
 Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
                      MechanicsWorkspace& workspace, const Twist* initial_guess,
-                     Eigen::Matrix3d* stiffness = nullptr, const SolverOptions* options = nullptr) {
+                     Eigen::Matrix3d* stiffness = nullptr,
+                     ForceLinearisation* linearisation = nullptr,
+                     const SolverOptions* options = nullptr) {
   SolverOptions solver = options != nullptr ? *options : model.solver;
-  if (stiffness != nullptr) solver.final_jacobian = true;  // the stiffness is the solution's
+  // The stiffness and linearisation are the solution's.
+  if (stiffness != nullptr || linearisation != nullptr) solver.final_jacobian = true;
   SolverSummary summary;
-  const Twist xi = solve_body_velocity(workspace.contacts, r_dot, solver, summary, initial_guess);
+  const Twist xi =
+      solve_body_velocity(workspace.contacts, r_dot, solver, summary, initial_guess, linearisation);
   workspace.stats.add(summary);
   if (!summary.converged) {
     std::ostringstream message;
@@ -45,14 +50,16 @@ Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::
 }
 
 // Column j of A at the shape already evaluated into workspace.state. An odd model needs only the
-// forward solve, ξ(r, −e_j) = −ξ(r, e_j), whose ∂F/∂ξ goes to `stiffness` if given.
+// forward solve, ξ(r, −e_j) = −ξ(r, e_j), whose ∂F/∂ξ and ForceLinearisation go to `stiffness`
+// and `linearisation` if given.
 Eigen::Vector3d connection_column(const Model& model, const Eigen::VectorXd& r, int j,
                                   MechanicsWorkspace& workspace, const Eigen::Vector3d* hint,
-                                  Eigen::Matrix3d* stiffness = nullptr) {
+                                  Eigen::Matrix3d* stiffness = nullptr,
+                                  ForceLinearisation* linearisation = nullptr) {
   const Eigen::VectorXd e = Eigen::VectorXd::Unit(r.size(), j);
   const Twist guess = hint != nullptr ? Twist::from_vector(*hint) : Twist{};
-  const Twist forward =
-      solve_at_state(model, r, e, workspace, hint != nullptr ? &guess : nullptr, stiffness);
+  const Twist forward = solve_at_state(model, r, e, workspace, hint != nullptr ? &guess : nullptr,
+                                       stiffness, linearisation);
   if (model.is_odd()) return forward.vector();
   const Twist backward_guess = -forward;
   const Twist backward = solve_at_state(model, r, -e, workspace, &backward_guess);
@@ -62,6 +69,7 @@ Eigen::Vector3d connection_column(const Model& model, const Eigen::VectorXd& r, 
 Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& r,
                                      MechanicsWorkspace& workspace, const Eigen::Matrix3Xd* hint) {
   workspace.column_stiffness.stiffness.clear();
+  workspace.column_stiffness.linearisation.clear();
   if (model.is_linear()) {
     SolverSummary summary;
     summary.converged = true;
@@ -71,47 +79,59 @@ Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& 
   }
   Eigen::Matrix3Xd a(3, r.size());
   auto& cached = workspace.column_stiffness;
-  cached.stiffness.resize(model.is_odd() ? static_cast<std::size_t>(r.size()) : 0);
+  const std::size_t kept = model.is_odd() ? static_cast<std::size_t>(r.size()) : 0;
+  cached.stiffness.resize(kept);
+  cached.linearisation.resize(kept);
   for (int j = 0; j < r.size(); ++j) {
     const Eigen::Vector3d column_hint =
         hint != nullptr ? Eigen::Vector3d(hint->col(j)) : Eigen::Vector3d();
-    a.col(j) = connection_column(
-        model, r, j, workspace, hint != nullptr ? &column_hint : nullptr,
-        model.is_odd() ? &cached.stiffness[static_cast<std::size_t>(j)] : nullptr);
+    const auto column = static_cast<std::size_t>(j);
+    a.col(j) = connection_column(model, r, j, workspace, hint != nullptr ? &column_hint : nullptr,
+                                 model.is_odd() ? &cached.stiffness[column] : nullptr,
+                                 model.is_odd() ? &cached.linearisation[column] : nullptr);
   }
   cached.shape = r;
   cached.connection = a;
   return a;
 }
 
-// ∂F/∂ξ of the force balance for ṙ = e_j at ξ = A_j(r), j = 0, 1: from the last local_connection
-// if it was this shape and connection, else evaluated (and the contact state left at r).
-std::array<Eigen::Matrix3d, 2> column_stiffness(const Model& model, const Eigen::VectorXd& r,
-                                                const Eigen::Matrix3Xd& connection,
-                                                MechanicsWorkspace& workspace) {
-  const auto& cached = workspace.column_stiffness;
-  if (cached.stiffness.size() == 2 && cached.shape.size() == r.size() && cached.shape == r &&
+// ∂F/∂ξ and the ForceLinearisation of the force balance for ṙ = e_j at ξ = A_j(r), j = 0, 1: from
+// the last local_connection if it was this shape and connection, else evaluated into the
+// workspace's cache (and the contact state left at r).
+const MechanicsWorkspace::ColumnStiffness& column_state(const Model& model,
+                                                        const Eigen::VectorXd& r,
+                                                        const Eigen::Matrix3Xd& connection,
+                                                        MechanicsWorkspace& workspace) {
+  auto& cached = workspace.column_stiffness;
+  if (cached.stiffness.size() == 2 && cached.linearisation.size() == 2 &&
+      cached.shape.size() == r.size() && cached.shape == r &&
       cached.connection.cols() == connection.cols() && cached.connection == connection) {
-    return {cached.stiffness[0], cached.stiffness[1]};
+    return cached;
   }
   evaluate_contacts(model, r, std::nullopt, workspace);
-  std::array<Eigen::Matrix3d, 2> out;
+  cached.stiffness.resize(2);
+  cached.linearisation.resize(2);
   ShapeMotion motion;
   Eigen::Vector3d residual;
-  for (int j = 0; j < 2; ++j) {
-    shape_motion(workspace.contacts, Eigen::VectorXd::Unit(r.size(), j), motion);
-    force_balance(workspace.contacts, motion, Twist::from_vector(connection.col(j)),
-                  model.solver.regulariser, residual, &out[static_cast<std::size_t>(j)]);
+  for (std::size_t j = 0; j < 2; ++j) {
+    shape_motion(workspace.contacts, Eigen::VectorXd::Unit(r.size(), static_cast<int>(j)), motion);
+    force_balance(workspace.contacts, motion,
+                  Twist::from_vector(connection.col(static_cast<int>(j))), model.solver.regulariser,
+                  residual, &cached.stiffness[j], &cached.linearisation[j]);
   }
-  return out;
+  cached.shape = r;
+  cached.connection = connection;
+  return cached;
 }
 
 // ∂A_j/∂r_axis of a smooth odd model by implicit differentiation of F(ξ, r) = 0 at ξ = A_j(r):
 // dξ/dr = −(∂F/∂ξ)⁻¹ ∂F/∂r, with ∂F/∂ξ at the solution (`stiffness`) and ∂F/∂r by the central
-// difference of the residual at fixed ξ, (F(ξ, r + h) − F(ξ, r − h))/2h, exact to O(h²).
+// difference at fixed ξ across r ± h of the force balance with the segments' laws linearised at
+// the solution (`linearisation`; linearised_force_balance), exact to O(h²) as the residual's own.
 Eigen::Vector3d implicit_column_derivative(const Model& model, const Eigen::VectorXd& r, int j,
                                            int axis, const Eigen::Vector3d& column,
-                                           const Eigen::Matrix3d& stiffness, double h,
+                                           const Eigen::Matrix3d& stiffness,
+                                           const ForceLinearisation& linearisation, double h,
                                            MechanicsWorkspace& workspace) {
   const Eigen::VectorXd e = Eigen::VectorXd::Unit(r.size(), j);
   const Twist xi = Twist::from_vector(column);
@@ -122,8 +142,8 @@ Eigen::Vector3d implicit_column_derivative(const Model& model, const Eigen::Vect
     shifted(axis) += side == 0 ? h : -h;
     evaluate_contacts(model, shifted, std::nullopt, workspace);
     shape_motion(workspace.contacts, e, motion);
-    force_balance(workspace.contacts, motion, xi, model.solver.regulariser, residual[side],
-                  nullptr);
+    linearised_force_balance(workspace.contacts, motion, xi, model.solver.regulariser,
+                             linearisation, residual[side]);
   }
   return -stiffness.partialPivLu().solve((residual[0] - residual[1]) / (2.0 * h));
 }
@@ -187,13 +207,14 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
   // ∂A_column/∂r_axis: implicit differentiation where the force balance is smooth and odd,
   // central differences of solved columns otherwise (linear laws with legs: exact linear solves).
   const bool implicit = !model.is_linear() && model.is_odd() && model.is_smooth();
-  const auto stiffness = implicit ? column_stiffness(model, r, connection_at_r, workspace)
-                                  : std::array<Eigen::Matrix3d, 2>{};
+  const MechanicsWorkspace::ColumnStiffness* solution =
+      implicit ? &column_state(model, r, connection_at_r, workspace) : nullptr;
   auto derivative = [&](int column, int axis) -> Eigen::Vector3d {
     const Eigen::Vector3d at_r = connection_at_r.col(column);
     if (implicit) {
-      return implicit_column_derivative(model, r, column, axis, at_r,
-                                        stiffness[static_cast<std::size_t>(column)], h, workspace);
+      const auto k = static_cast<std::size_t>(column);
+      return implicit_column_derivative(model, r, column, axis, at_r, solution->stiffness[k],
+                                        solution->linearisation[k], h, workspace);
     }
     return solved_column_derivative(model, r, column, axis, at_r, h, workspace);
   };
@@ -217,13 +238,21 @@ double linearity_error(const Model& model, const Eigen::VectorXd& r,
                        const Eigen::Matrix3Xd& connection_at_r, const ConnectionOptions& options,
                        MechanicsWorkspace& workspace, LinearityWarmStart* warm_start) {
   if (model.is_linear() || options.linearity_directions <= 0) return 0.0;
+  evaluate_contacts(model, r, std::nullopt, workspace);
+  return linearity_error_at_state(model, r, connection_at_r, options, workspace, warm_start);
+}
+
+double linearity_error_at_state(const Model& model, const Eigen::VectorXd& r,
+                                const Eigen::Matrix3Xd& connection_at_r,
+                                const ConnectionOptions& options, MechanicsWorkspace& workspace,
+                                LinearityWarmStart* warm_start) {
+  if (model.is_linear() || options.linearity_directions <= 0) return 0.0;
   if (r.size() != 2 || connection_at_r.cols() != 2) {
     throw std::invalid_argument(model.name +
                                 ": the linearity diagnostic needs a 2-D shape space, "
                                 "got a shape with " +
                                 std::to_string(r.size()) + " coordinates");
   }
-  evaluate_contacts(model, r, std::nullopt, workspace);
   // The diagnostic reports relative differences of ξ (≳ 1e-4 where it matters); solving the
   // directions to a residual of 1e-8 of the weight leaves ξ's own error far below them, and
   // they need no Jacobian at the solution. Their solves stay out of the solver statistics, which
@@ -252,7 +281,7 @@ double linearity_error(const Model& model, const Eigen::VectorXd& r,
     }
     const Twist start = Twist::from_vector(guess);
     const Eigen::Vector3d xi =
-        solve_at_state(model, r, u, workspace, &start, nullptr, &solver).vector();
+        solve_at_state(model, r, u, workspace, &start, nullptr, nullptr, &solver).vector();
     deviations.col(k) = xi - linear;
     const double norm = xi.norm();
     if (norm > 0.0) worst = std::max(worst, deviations.col(k).norm() / norm);

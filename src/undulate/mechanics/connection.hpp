@@ -11,8 +11,8 @@ namespace undulate::mechanics {
 
 /// Options for the connection, its derivatives and the linearity diagnostic.
 struct ConnectionOptions {
-  /// Step h of the central differences used for dA (shape units): of the force balance's
-  /// residual at fixed ξ for nonlinear odd smooth models (implicit differentiation), of
+  /// Step h of the central differences used for dA (shape units): of the (linearised) force
+  /// balance at fixed ξ for nonlinear odd smooth models (implicit differentiation), of
   /// A(r ± h e_i) for the others; unused by limbless linear models, whose dA is exact.
   double derivative_step = 1e-4;
   /// Directions sampled by the linearity diagnostic (0 turns it off).
@@ -37,8 +37,9 @@ Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
 /// Height function (constraint curvature) at a 2-D shape, science.md §1:
 /// H = dA + [A₁, A₂], dA = ∂A₂/∂r₁ − ∂A₁/∂r₂, differentiated at r (not across a grid): exact
 /// for a limbless linear model (linear_exterior_derivative); for a nonlinear odd smooth one
-/// dξ = −(∂F/∂ξ)⁻¹ ∂F/∂r at each solution, ∂F/∂r by central differences of the force balance at
-/// fixed ξ; central differences of A otherwise (docs/mechanics.md).
+/// dξ = −(∂F/∂ξ)⁻¹ ∂F/∂r at each solution, ∂F/∂r by central differences at fixed ξ of the force
+/// balance with the segments' laws linearised at the solution (linearised_force_balance);
+/// central differences of A otherwise (docs/mechanics.md).
 struct HeightFunction {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   Eigen::Vector3d exterior_derivative = Eigen::Vector3d::Zero();
@@ -75,5 +76,12 @@ struct LinearityWarmStart {
 double linearity_error(const Model& model, const Eigen::VectorXd& r,
                        const Eigen::Matrix3Xd& connection_at_r, const ConnectionOptions& options,
                        MechanicsWorkspace& workspace, LinearityWarmStart* warm_start = nullptr);
+
+/// linearity_error from shape r's contact state already in `workspace` (as local_connection
+/// leaves it), without evaluating the body again.
+double linearity_error_at_state(const Model& model, const Eigen::VectorXd& r,
+                                const Eigen::Matrix3Xd& connection_at_r,
+                                const ConnectionOptions& options, MechanicsWorkspace& workspace,
+                                LinearityWarmStart* warm_start = nullptr);
 
 }  // namespace undulate::mechanics

@@ -135,11 +135,12 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
           point.contact = workspace.contact;
           point.tipover = tips_over(model, workspace);
           point.collision = self_collides(workspace.body);
-          // A limbless linear model's H needs only the contact state local_connection left.
+          // The diagnostic, and a limbless linear model's H, need only the contact state
+          // local_connection left.
+          point.linearity_error =
+              linearity_error_at_state(model, point.shape, a, options, workspace, &directions);
           point.height = exact_height ? linear_height_function(workspace.contacts, a)
                                       : height_function(model, point.shape, a, options, workspace);
-          point.linearity_error =
-              linearity_error(model, point.shape, a, options, workspace, &directions);
         } catch (const ComputationError& error) {
           std::lock_guard lock(mutex);
           if (k < failed_index) {

@@ -65,13 +65,14 @@ struct MechanicsWorkspace {
   Eigen::VectorXd contact;
   ContactState contacts;
   SolverStats stats;
-  /// ∂F/∂ξ at each column's solution from the last local_connection of a nonlinear odd model
-  /// (empty otherwise), with the shape and connection it belongs to: height_function reuses it
-  /// when they are its own arguments.
+  /// ∂F/∂ξ and the ForceLinearisation at each column's solution from the last local_connection
+  /// of a nonlinear odd model (empty otherwise), with the shape and connection they belong to:
+  /// height_function reuses them when those are its own arguments.
   struct ColumnStiffness {
     Eigen::VectorXd shape;
     Eigen::Matrix3Xd connection;
     std::vector<Eigen::Matrix3d> stiffness;
+    std::vector<ForceLinearisation> linearisation;
   } column_stiffness;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -95,9 +96,13 @@ SegmentTerms segment_terms(const ContactGroup& group, const GroupMotion& motion,
 template <class Law>
 void accumulate_segments(const Law& law, const ContactGroup& group, const GroupMotion& motion,
                          const Twist& xi, double epsilon, Eigen::Vector3d& residual,
-                         Eigen::Matrix3d* jacobian) {
+                         Eigen::Matrix3d* jacobian, ForceLinearisation::Group* linearisation) {
   SegmentForceJacobian law_jacobian;
   const Eigen::Vector3d twist = xi.vector();
+  if (linearisation != nullptr) {
+    linearisation->moments.resize(static_cast<std::size_t>(group.size()));
+    linearisation->wrench_jacobian.resize(static_cast<std::size_t>(group.size()));
+  }
   for (int q = 0; q < group.size(); ++q) {
     const SegmentTerms& terms = motion.segments[static_cast<std::size_t>(q)];
     const Eigen::Vector4d a = terms.from_twist * twist + terms.offset;
@@ -107,7 +112,12 @@ void accumulate_segments(const Law& law, const ContactGroup& group, const GroupM
         law.segment_force(v, epsilon, jacobian != nullptr ? &law_jacobian : nullptr);
     residual.noalias() += terms.to_wrench * f;
     if (jacobian != nullptr) {
-      jacobian->noalias() += (terms.to_wrench * law_jacobian) * terms.from_twist;
+      const Eigen::Matrix<double, 3, 4> wrench_jacobian = terms.to_wrench * law_jacobian;
+      jacobian->noalias() += wrench_jacobian * terms.from_twist;
+      if (linearisation != nullptr) {
+        linearisation->moments[static_cast<std::size_t>(q)] = f;
+        linearisation->wrench_jacobian[static_cast<std::size_t>(q)] = wrench_jacobian;
+      }
     }
   }
 }
@@ -115,12 +125,16 @@ void accumulate_segments(const Law& law, const ContactGroup& group, const GroupM
 template <class Law>
 void accumulate(const Law& law, const ContactGroup& group, const GroupMotion& group_motion,
                 const Twist& xi, double epsilon, Eigen::Vector3d& residual,
-                Eigen::Matrix3d* jacobian) {
+                Eigen::Matrix3d* jacobian, ForceLinearisation::Group* linearisation = nullptr) {
   if constexpr (!Law::is_linear()) {
     if (group.is_segments()) {
-      accumulate_segments(law, group, group_motion, xi, epsilon, residual, jacobian);
+      accumulate_segments(law, group, group_motion, xi, epsilon, residual, jacobian, linearisation);
       return;
     }
+  }
+  if (linearisation != nullptr) {
+    linearisation->moments.clear();
+    linearisation->wrench_jacobian.clear();
   }
   UNDULATE_ASSERT(!group.is_segments(), "a linear law integrates exactly at the Gauss points");
   const Eigen::Matrix2Xd& motion = group_motion.linear;
@@ -175,15 +189,25 @@ Twist linear_solve(const ContactState& contacts, const ShapeMotion& motion) {
 }
 
 // Newton with backtracking on ‖F‖₂ at regulariser `eps`, then Levenberg–Marquardt if Newton
-// stalls; for a unit shape velocity.
+// stalls; for a unit shape velocity. `linearisation`, if given, is kept at the current iterate
+// (each accepted trial's), so it ends at the solution.
 Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, const Twist& start,
-                   double eps, const SolverOptions& options, SolverSummary& summary) {
+                   double eps, const SolverOptions& options, SolverSummary& summary,
+                   ForceLinearisation* linearisation) {
+  UNDULATE_ASSERT(linearisation == nullptr || options.final_jacobian,
+                  "the linearisation at the solution needs its Jacobian");
   summary = SolverSummary{};
   const double weight = contacts.total_weight();
   Twist xi = start;
   Eigen::Vector3d residual;
   Eigen::Matrix3d jacobian;
-  force_balance(contacts, motion, xi, eps, residual, &jacobian);
+  ForceLinearisation trial_linearisation;
+  ForceLinearisation* const trial_record =
+      linearisation != nullptr ? &trial_linearisation : nullptr;
+  auto accept_linearisation = [&] {
+    if (linearisation != nullptr) std::swap(*linearisation, trial_linearisation);
+  };
+  force_balance(contacts, motion, xi, eps, residual, &jacobian, linearisation);
   double merit = max_norm(residual) / weight;
 
   auto finish = [&](StopReason reason) {
@@ -233,9 +257,10 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
     Eigen::Matrix3d trial_jacobian;
     for (int halving = 0; halving < 30; ++halving, alpha *= 0.5) {
       const Twist trial = xi + Twist::from_vector(alpha * step);
-      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian);
+      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian, trial_record);
       if (trial_residual.norm() <= (1.0 - 1e-4 * alpha) * norm0) {
         xi = trial;
+        accept_linearisation();
         accepted = true;
         break;
       }
@@ -269,9 +294,10 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
       const Twist trial = xi + Twist::from_vector(-damped.ldlt().solve(gradient));
       Eigen::Vector3d trial_residual;
       Eigen::Matrix3d trial_jacobian;
-      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian);
+      force_balance(contacts, motion, trial, eps, trial_residual, &trial_jacobian, trial_record);
       if (trial_residual.norm() < residual.norm()) {
         xi = trial;
+        accept_linearisation();
         residual = trial_residual;
         jacobian = trial_jacobian;
         merit = max_norm(residual) / weight;
@@ -346,16 +372,49 @@ void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_vel
 }
 
 void force_balance(const ContactState& contacts, const ShapeMotion& motion, const Twist& xi,
-                   double epsilon, Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian) {
+                   double epsilon, Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian,
+                   ForceLinearisation* linearisation) {
+  UNDULATE_ASSERT(linearisation == nullptr || jacobian != nullptr,
+                  "a force linearisation is recorded with the Jacobian");
   residual.setZero();
   if (jacobian != nullptr) jacobian->setZero();
+  if (linearisation != nullptr) linearisation->groups.resize(contacts.groups.size());
   for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
     const ContactGroup& group = contacts.groups[k];
     std::visit(
         [&](const auto& law) {
-          accumulate(law, group, motion[k], xi, epsilon, residual, jacobian);
+          accumulate(law, group, motion[k], xi, epsilon, residual, jacobian,
+                     linearisation != nullptr ? &linearisation->groups[k] : nullptr);
         },
         *group.law);
+  }
+}
+
+void linearised_force_balance(const ContactState& contacts, const ShapeMotion& motion,
+                              const Twist& xi, double epsilon,
+                              const ForceLinearisation& linearisation, Eigen::Vector3d& residual) {
+  UNDULATE_ASSERT(linearisation.groups.size() == contacts.groups.size(),
+                  "a force linearisation of another body");
+  residual.setZero();
+  const Eigen::Vector3d twist = xi.vector();
+  for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
+    const ContactGroup& group = contacts.groups[k];
+    const ForceLinearisation::Group& recorded = linearisation.groups[k];
+    if (recorded.moments.empty()) {
+      std::visit(
+          [&](const auto& law) {
+            accumulate(law, group, motion[k], xi, epsilon, residual, nullptr);
+          },
+          *group.law);
+      continue;
+    }
+    UNDULATE_ASSERT(recorded.moments.size() == motion[k].segments.size(),
+                    "a force linearisation of another body");
+    for (std::size_t q = 0; q < recorded.moments.size(); ++q) {
+      const SegmentTerms& terms = motion[k].segments[q];
+      residual.noalias() += terms.to_wrench * recorded.moments[q] +
+                            recorded.wrench_jacobian[q] * (terms.from_twist * twist + terms.offset);
+    }
   }
 }
 
@@ -411,8 +470,9 @@ Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
 
 Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& shape_velocity,
                           const SolverOptions& options, SolverSummary& summary,
-                          const Twist* initial_guess) {
+                          const Twist* initial_guess, ForceLinearisation* at_solution) {
   summary = SolverSummary{};
+  if (at_solution != nullptr) at_solution->groups.clear();
   const double speed = shape_velocity.norm();
   if (speed == 0.0) {
     summary.converged = true;
@@ -436,16 +496,17 @@ Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& s
   shape_motion(contacts, shape_velocity / speed, motion);
   const Twist start =
       initial_guess != nullptr ? (*initial_guess) * (1.0 / speed) : linear_solve(contacts, motion);
-  Twist xi = newton_solve(contacts, motion, start, options.regulariser, options, summary);
+  Twist xi =
+      newton_solve(contacts, motion, start, options.regulariser, options, summary, at_solution);
   if (!summary.converged && summary.reason != StopReason::non_finite) {
     // Continuation in ε: solve a smoother problem first and sharpen it step by step, each solve
     // starting from the last (near-sticking point contacts defeat Newton at the target ε).
     const int spent = summary.iterations;
     xi = linear_solve(contacts, motion);
     for (double epsilon = 0.1; epsilon > options.regulariser; epsilon *= 0.25) {
-      xi = newton_solve(contacts, motion, xi, epsilon, options, summary);
+      xi = newton_solve(contacts, motion, xi, epsilon, options, summary, nullptr);
     }
-    xi = newton_solve(contacts, motion, xi, options.regulariser, options, summary);
+    xi = newton_solve(contacts, motion, xi, options.regulariser, options, summary, at_solution);
     summary.iterations += spent;
     summary.used_fallback = true;
   }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -85,18 +86,47 @@ using ShapeMotion = std::vector<GroupMotion>;
 void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_velocity,
                   ShapeMotion& motion);
 
+/// The law's response at one twist on each straight segment q of every segment group: its six
+/// moments f_q (SegmentForce) and W_q = T_q ∂f_q/∂(a₀, a₁, b₀, b₁), the segment's wrench per unit
+/// change of the velocity the law sees (3 × 4; T_q is SegmentTerms::to_wrench). Point groups keep
+/// nothing. With it the force balance at a nearby shape moves the geometry and not the law
+/// (linearised_force_balance).
+struct ForceLinearisation {
+  struct Group {
+    std::vector<SegmentForce> moments;
+    std::vector<Eigen::Matrix<double, 3, 4>> wrench_jacobian;
+  };
+  std::vector<Group> groups;
+};
+
 /// Net force and torque about the body origin over every group, F(ξ) = Σ_q (f_q, p_q × f_q), for
-/// point velocities v_q = G_q ξ + motion_q, and optionally ∂F/∂ξ.
+/// point velocities v_q = G_q ξ + motion_q, and optionally ∂F/∂ξ; with a `jacobian`, also the
+/// segments' ForceLinearisation at ξ if `linearisation` is given.
 void force_balance(const ContactState& contacts, const ShapeMotion& motion, const Twist& xi,
-                   double epsilon, Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian);
+                   double epsilon, Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian,
+                   ForceLinearisation* linearisation = nullptr);
+
+/// The force balance with each segment's law replaced by its linearisation at another state of
+/// the same body (same groups and segments): Σ_q [T_q f_q⁰ + W_q⁰ a_q(ξ)] over segment groups,
+/// with this state's T_q and a_q = from_twist ξ + offset and the recorded f_q⁰, W_q⁰; point
+/// groups' laws are evaluated. It differs from F by a constant plus O(|state − recorded|²), and
+/// that O(h²) part is even in a shift ±h, so a central difference of it across r ± h e_i is
+/// ∂F/∂r_i to O(h²), as that of F is, without evaluating the segments' laws
+/// (docs/mechanics.md "Connection, height function, linearity").
+void linearised_force_balance(const ContactState& contacts, const ShapeMotion& motion,
+                              const Twist& xi, double epsilon,
+                              const ForceLinearisation& linearisation, Eigen::Vector3d& residual);
 
 /// Body velocity ξ(r, ṙ) with zero net force and torque (science.md §4) for the contact groups
 /// of one shape. Linear laws: one linear solve. Otherwise: Newton with the analytic Jacobian and
 /// a backtracking line search, then Levenberg–Marquardt if Newton stalls. Never hides a failure:
 /// `summary.converged` is false and `summary.reason` says why.
+/// `at_solution`, if given (with `options.final_jacobian`), receives the ForceLinearisation at
+/// the solution for the unit shape velocity ṙ/|ṙ| (rate-independent laws).
 Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& shape_velocity,
                           const SolverOptions& options, SolverSummary& summary,
-                          const Twist* initial_guess = nullptr);
+                          const Twist* initial_guess = nullptr,
+                          ForceLinearisation* at_solution = nullptr);
 
 /// Exact local connection of a linear model, A = −K⁻¹C with K = ∂F/∂ξ, C = ∂F/∂ṙ.
 Eigen::Matrix3Xd linear_connection(const ContactState& contacts);
