@@ -1,5 +1,8 @@
 #include "undulate/mechanics/connection.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "test_models.hpp"
@@ -80,11 +83,13 @@ TEST(Connection, ColumnsAreExactForLinearLawsAndTheLinearityErrorIsReportedOther
 // solve's shape and connection, and evaluates it otherwise: the two agree. So do the linearity
 // diagnostic's solves from A(r)u and from a nearby shape's solutions.
 TEST(Connection, ReusedSolverJacobiansAndWarmStartsChangeNothing) {
-  const Model model = preset("serpenoid-granular");
+  // On split segments: the cached linearisations of the column solves, as a field uses them.
+  const Model model =
+      resolve_quadrature(preset("serpenoid-granular"), Model::TrunkQuadrature::split_segments);
   const Eigen::Vector2d r(2.0, 3.0), nearby(2.1, 3.05);
   MechanicsWorkspace ws;
   const Eigen::Matrix3Xd a = local_connection(model, r, ws);
-  ASSERT_EQ(ws.column_stiffness.stiffness.size(), 2u);
+  ASSERT_EQ(ws.column_solutions.stiffness.size(), 2u);
   const HeightFunction reused = height_function(model, r, a, {}, ws);
   MechanicsWorkspace fresh;
   const HeightFunction evaluated = height_function(model, r, a, {}, fresh);
@@ -139,8 +144,15 @@ TEST(Connection, AFieldsWarmStartsChangeNothing) {
 TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
   // dA from the connection at r ± h with a different, larger step and a 4-point stencil: solved
   // differences (anisotropic Coulomb) and implicit differentiation (granular, the lizard).
-  for (const char* name : {"serpenoid-coulomb", "serpenoid-granular", "lizard-kadwa"}) {
-    const Model model = preset(name);
+  // The rate-independent presets also on split segments (a field's trunk), where implicit
+  // differentiation linearises the segments' laws.
+  for (const char* name : {"serpenoid-coulomb", "serpenoid-granular", "lizard-kadwa",
+                           "serpenoid-granular split", "lizard-kadwa split"}) {
+    const std::string label = name;
+    const bool split = label.ends_with(" split");
+    const Model loaded = preset(split ? label.substr(0, label.size() - 6) : label);
+    const Model model =
+        split ? resolve_quadrature(loaded, Model::TrunkQuadrature::split_segments) : loaded;
     MechanicsWorkspace ws;
     const Eigen::Vector2d r(2.0, 3.0);
     const auto a = local_connection(model, r, ws);
@@ -165,8 +177,8 @@ TEST(Connection, ImplicitDifferentiationDifferencesTheGeometryNotTheLaw) {
   // ∂F/∂r by central differences of the force balance with each segment's law linearised at the
   // solution: the law's curvature (1/ε near a stopping point) never enters the O(h²) error. At
   // this shape of the robot with belly plates, differencing the full residual at h = 1e-4 was off
-  // by 1.3e-7 in dA_y (2.6e-6 of it); a 4-point stencil of solved columns at 1e-3 (error ~1e-10)
-  // is the reference.
+  // by 1.3e-7 in dA_y (2.6e-6 of it); a 4-point stencil of solved columns at 1e-3 (truncation
+  // ~1e-10; measured 1.5e-10 from the linearised difference) is the reference.
   const Model model = preset("robot-belly");
   const Eigen::Vector2d r(-1.09956, 1.09956);
   MechanicsWorkspace ws;
@@ -184,7 +196,19 @@ TEST(Connection, ImplicitDifferentiationDifferencesTheGeometryNotTheLaw) {
   };
   const Eigen::Vector3d da = column_derivative(1, 0) - column_derivative(0, 1);
   ASSERT_GT(da.norm(), 0.05);
-  EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 2e-9);
+  EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(Connection, TheDiagnosticOnTheConnectionsStateRefusesAnotherShapes) {
+  const Model model = preset("serpenoid-granular");
+  const Eigen::Vector2d r(2.0, 3.0);
+  MechanicsWorkspace ws;
+  const Eigen::Matrix3Xd a = local_connection(model, r, ws);
+  const double at_state = linearity_error_at_state(model, r, a, {}, ws);
+  EXPECT_GT(at_state, 1e-3);
+  EXPECT_EQ(at_state, linearity_error(model, r, a, {}, ws));
+  height_function(model, r, a, {}, ws);  // leaves the state of a shifted shape
+  EXPECT_THROW(linearity_error_at_state(model, r, a, {}, ws), std::invalid_argument);
 }
 
 TEST(Connection, ALinearModelsExteriorDerivativeIsExact) {

@@ -1,6 +1,7 @@
 #include "undulate/mechanics/solver.hpp"
 
 #include <random>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -83,25 +84,31 @@ TEST(Solver, NonlinearSolveBalancesForcesAndIsHomogeneous) {
   }
 }
 
-TEST(Solver, AStepConfirmedByItsResidualAloneLandsOnTheSameSolution) {
-  // Without final_jacobian the last step is confirmed by a residual only where quadratic
-  // convergence predicts it; the result is the same solution to the tolerance, the residual it
-  // reports is the one there, and the Jacobian is marked as not the solution's (zero).
+TEST(Solver, StepsConfirmedByTheirResidualAloneLandOnTheSameSolution) {
+  // Without final_jacobian steps are confirmed by their residual alone, chord steps reuse the
+  // Jacobian in hand: from a cold start and from one near the solution (the diagnostic's warm
+  // start), the result is the same solution to the tolerance, the residual it reports is the one
+  // there, and the Jacobian is marked as not the solution's (zero).
   for (const char* name : {"serpenoid-coulomb", "serpenoid-granular"}) {
     const Model model = preset(name);
     const ContactState state = state_at(model, Eigen::Vector2d(4.0, 1.0));
     const Eigen::Vector2d r_dot(-0.3, 0.9);
     SolverOptions options = model.solver;
-    options.tolerance = 1e-8;  // the linearity diagnostic's
-    SolverSummary full, confirmed;
+    SolverSummary full, confirmed, warm;
     const Twist xi = solve_body_velocity(state, r_dot, options, full);
+    options.tolerance = 1e-8;  // the linearity diagnostic's
     options.final_jacobian = false;
     const Twist same = solve_body_velocity(state, r_dot, options, confirmed);
-    ASSERT_TRUE(confirmed.converged) << describe(confirmed.reason);
-    EXPECT_LE(confirmed.residual, options.tolerance);
-    EXPECT_NEAR((same.vector() - xi.vector()).norm(), 0.0, 1e-14) << name;
-    EXPECT_EQ(confirmed.iterations, full.iterations) << name;
-    EXPECT_TRUE(confirmed.jacobian.isZero()) << name << ": the last step was not confirmed";
+    const Twist near_start = xi * (1.0 + 1e-3);
+    const Twist from_near = solve_body_velocity(state, r_dot, options, warm, &near_start);
+    for (const auto& [solution, summary] :
+         {std::pair{same, confirmed}, std::pair{from_near, warm}}) {
+      ASSERT_TRUE(summary.converged) << describe(summary.reason);
+      EXPECT_LE(summary.residual, options.tolerance);
+      EXPECT_LT((solution.vector() - xi.vector()).norm(), 1e-6 * xi.vector().norm()) << name;
+    }
+    EXPECT_TRUE(confirmed.jacobian.isZero() && warm.jacobian.isZero())
+        << name << ": the last step was not confirmed";
     EXPECT_FALSE(full.jacobian.isZero());
     const ShapeMotion shape_part = motion_of(state, r_dot / r_dot.norm());
     Eigen::Vector3d f;
@@ -109,6 +116,27 @@ TEST(Solver, AStepConfirmedByItsResidualAloneLandsOnTheSameSolution) {
                   nullptr);
     EXPECT_NEAR(f.cwiseAbs().maxCoeff() / state.total_weight(), confirmed.residual, 1e-15);
   }
+}
+
+TEST(Solver, ALinearisationOfAnotherBodyOrWithoutItsJacobianIsRefused) {
+  const Model model = preset("serpenoid-granular", {"body.contact_quadrature=\"split-segments\""});
+  MechanicsWorkspace ws;
+  evaluate_contacts(model, Eigen::Vector2d(4.0, 1.0), std::nullopt, ws);
+  const ContactState& state = ws.contacts;
+  const ShapeMotion motion = motion_of(state, Eigen::Vector2d(1.0, 0.0));
+  Eigen::Vector3d f;
+  Eigen::Matrix3d k;
+  ForceLinearisation recorded;
+  EXPECT_THROW(force_balance(state, motion, Twist{}, 1e-3, f, nullptr, &recorded),
+               std::invalid_argument);
+  EXPECT_THROW(linearised_force_balance(state, motion, Twist{}, 1e-3, recorded, f),
+               std::invalid_argument);
+  force_balance(state, motion, Twist{}, 1e-3, f, &k, &recorded);
+  ASSERT_FALSE(recorded.groups.front().moments.empty());
+  recorded.groups.front().moments.pop_back();
+  recorded.groups.front().wrench_jacobian.pop_back();
+  EXPECT_THROW(linearised_force_balance(state, motion, Twist{}, 1e-3, recorded, f),
+               std::invalid_argument);
 }
 
 TEST(Solver, ReportsAFailureInsteadOfReturningSilently) {

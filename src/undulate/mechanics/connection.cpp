@@ -68,8 +68,9 @@ Eigen::Vector3d connection_column(const Model& model, const Eigen::VectorXd& r, 
 
 Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& r,
                                      MechanicsWorkspace& workspace, const Eigen::Matrix3Xd* hint) {
-  workspace.column_stiffness.stiffness.clear();
-  workspace.column_stiffness.linearisation.clear();
+  auto& cached = workspace.column_solutions;
+  cached.shape.resize(0);  // nothing cached matches until every column is solved
+  cached.stiffness.clear();
   if (model.is_linear()) {
     SolverSummary summary;
     summary.converged = true;
@@ -78,7 +79,6 @@ Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& 
     return linear_connection(workspace.contacts);
   }
   Eigen::Matrix3Xd a(3, r.size());
-  auto& cached = workspace.column_stiffness;
   const std::size_t kept = model.is_odd() ? static_cast<std::size_t>(r.size()) : 0;
   cached.stiffness.resize(kept);
   cached.linearisation.resize(kept);
@@ -98,11 +98,11 @@ Eigen::Matrix3Xd connection_at_state(const Model& model, const Eigen::VectorXd& 
 // ∂F/∂ξ and the ForceLinearisation of the force balance for ṙ = e_j at ξ = A_j(r), j = 0, 1: from
 // the last local_connection if it was this shape and connection, else evaluated into the
 // workspace's cache (and the contact state left at r).
-const MechanicsWorkspace::ColumnStiffness& column_state(const Model& model,
+const MechanicsWorkspace::ColumnSolutions& column_state(const Model& model,
                                                         const Eigen::VectorXd& r,
                                                         const Eigen::Matrix3Xd& connection,
                                                         MechanicsWorkspace& workspace) {
-  auto& cached = workspace.column_stiffness;
+  auto& cached = workspace.column_solutions;
   if (cached.stiffness.size() == 2 && cached.linearisation.size() == 2 &&
       cached.shape.size() == r.size() && cached.shape == r &&
       cached.connection.cols() == connection.cols() && cached.connection == connection) {
@@ -180,7 +180,10 @@ Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
   evaluate_contacts(model, r, phase, workspace);
   Eigen::Matrix3Xd a = connection_at_state(model, r, workspace, hint);
   // The height function differentiates the phase-free state only.
-  if (phase) workspace.column_stiffness.stiffness.clear();
+  if (phase) {
+    workspace.column_solutions.shape.resize(0);
+    workspace.column_solutions.stiffness.clear();
+  }
   return a;
 }
 
@@ -207,7 +210,7 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
   // ∂A_column/∂r_axis: implicit differentiation where the force balance is smooth and odd,
   // central differences of solved columns otherwise (linear laws with legs: exact linear solves).
   const bool implicit = !model.is_linear() && model.is_odd() && model.is_smooth();
-  const MechanicsWorkspace::ColumnStiffness* solution =
+  const MechanicsWorkspace::ColumnSolutions* solution =
       implicit ? &column_state(model, r, connection_at_r, workspace) : nullptr;
   auto derivative = [&](int column, int axis) -> Eigen::Vector3d {
     const Eigen::Vector3d at_r = connection_at_r.col(column);
@@ -252,6 +255,13 @@ double linearity_error_at_state(const Model& model, const Eigen::VectorXd& r,
                                 ": the linearity diagnostic needs a 2-D shape space, "
                                 "got a shape with " +
                                 std::to_string(r.size()) + " coordinates");
+  }
+  if (workspace.evaluated_phase || workspace.evaluated_shape.size() != r.size() ||
+      workspace.evaluated_shape != r) {
+    throw std::invalid_argument(model.name +
+                                ": linearity_error_at_state needs the contact state of shape r "
+                                "in the workspace (local_connection at r leaves it); it holds "
+                                "another shape's");
   }
   // The diagnostic reports relative differences of ξ (≳ 1e-4 where it matters); solving the
   // directions to a residual of 1e-8 of the weight leaves ξ's own error far below them, and

@@ -78,7 +78,8 @@ double linearity_error(const Model& model, const Eigen::VectorXd& r,
                        MechanicsWorkspace& workspace, LinearityWarmStart* warm_start = nullptr);
 
 /// linearity_error from shape r's contact state already in `workspace` (as local_connection
-/// leaves it), without evaluating the body again.
+/// leaves it), without evaluating the body again; std::invalid_argument if the workspace holds
+/// another shape's state.
 double linearity_error_at_state(const Model& model, const Eigen::VectorXd& r,
                                 const Eigen::Matrix3Xd& connection_at_r,
                                 const ConnectionOptions& options, MechanicsWorkspace& workspace,

@@ -24,7 +24,7 @@ namespace {
 // lizard-kadwa mostly below 1e3). Only odd nonlinear models keep their stiffness, so only they
 // extrapolate.
 bool well_conditioned(const MechanicsWorkspace& workspace) {
-  const auto& stiffness = workspace.column_stiffness.stiffness;
+  const auto& stiffness = workspace.column_solutions.stiffness;
   return !stiffness.empty() &&
          std::all_of(stiffness.begin(), stiffness.end(), [](const Eigen::Matrix3d& k) {
            const Eigen::Vector3d sigma = Eigen::JacobiSVD<Eigen::Matrix3d>(k).singularValues();

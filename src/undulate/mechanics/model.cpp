@@ -33,6 +33,8 @@ void evaluate_contacts(const Model& model, const Eigen::VectorXd& r, std::option
   assemble_contacts(model.law, model.limbs, workspace.body,
                     load_share(model.limbs, workspace.contact), model.splits_segments(),
                     workspace.contacts);
+  workspace.evaluated_shape = r;
+  workspace.evaluated_phase = phase;
 }
 
 bool tips_over(const Model& model, const MechanicsWorkspace& workspace) {

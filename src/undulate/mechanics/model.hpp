@@ -64,16 +64,19 @@ struct MechanicsWorkspace {
   /// c_i per leg at the last evaluated shape.
   Eigen::VectorXd contact;
   ContactState contacts;
+  /// The shape and phase `body`, `contact` and `contacts` were last evaluated at.
+  Eigen::VectorXd evaluated_shape;
+  std::optional<double> evaluated_phase;
   SolverStats stats;
   /// ∂F/∂ξ and the ForceLinearisation at each column's solution from the last local_connection
   /// of a nonlinear odd model (empty otherwise), with the shape and connection they belong to:
   /// height_function reuses them when those are its own arguments.
-  struct ColumnStiffness {
+  struct ColumnSolutions {
     Eigen::VectorXd shape;
     Eigen::Matrix3Xd connection;
     std::vector<Eigen::Matrix3d> stiffness;
     std::vector<ForceLinearisation> linearisation;
-  } column_stiffness;
+  } column_solutions;
 };
 
 /// Evaluates the body, the legs' contact values and every contact group at shape r (and gait

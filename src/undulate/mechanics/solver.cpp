@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 #include <Eigen/Cholesky>
@@ -201,7 +202,8 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
   Twist xi = start;
   Eigen::Vector3d residual;
   Eigen::Matrix3d jacobian;
-  ForceLinearisation trial_linearisation;
+  // Trials record into a buffer of this thread's that keeps its capacity from solve to solve.
+  thread_local ForceLinearisation trial_linearisation;
   ForceLinearisation* const trial_record =
       linearisation != nullptr ? &trial_linearisation : nullptr;
   auto accept_linearisation = [&] {
@@ -210,18 +212,27 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
   force_balance(contacts, motion, xi, eps, residual, &jacobian, linearisation);
   double merit = max_norm(residual) / weight;
 
+  // Whether `jacobian` is ∂F/∂ξ at xi (else at an earlier iterate: a chord step's).
+  bool current = true;
   auto finish = [&](StopReason reason) {
     summary.reason = reason;
     summary.residual = merit;
     summary.converged = reason == StopReason::converged;
-    summary.jacobian = jacobian;
+    summary.jacobian = current ? jacobian : Eigen::Matrix3d::Zero();
     return xi;
   };
+  auto refresh_jacobian = [&] {
+    force_balance(contacts, motion, xi, eps, residual, &jacobian, linearisation);
+    current = true;
+  };
 
-  // Newton with backtracking on ‖F‖₂.
+  // Newton with backtracking on ‖F‖₂. Where the solution's Jacobian is not needed, each full step
+  // with the Jacobian in hand is first confirmed by its residual alone, and taken if it converges
+  // or cuts the residual tenfold; the next step then reuses that Jacobian (a chord step: its
+  // error is O(the distance the iterates moved), so near the solution the steps contract about as
+  // Newton's do), and the Jacobian is evaluated afresh only when a step stops contracting.
   int iteration = 0;
   bool stalled = false;
-  double previous_merit = 0.0;
   for (; iteration < options.max_iterations; ++iteration) {
     if (!std::isfinite(merit)) return finish(StopReason::non_finite);
     if (merit <= options.tolerance) {
@@ -230,28 +241,33 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
     }
     const Eigen::FullPivLU<Eigen::Matrix3d> lu(jacobian);
     if (!lu.isInvertible()) {
+      if (!current) {
+        refresh_jacobian();
+        continue;
+      }
       stalled = true;
       break;
     }
     const Eigen::Vector3d step = -lu.solve(residual);
     const double norm0 = residual.norm();
     Eigen::Vector3d trial_residual;
-    // Quadratic convergence, merit' ≈ C merit² with C ≈ merit/previous², predicting the full
-    // step to converge (with a margin of 10): confirm it by its residual alone.
-    if (!options.final_jacobian && previous_merit > 0.0 &&
-        10.0 * merit * merit * merit <= options.tolerance * previous_merit * previous_merit) {
+    if (!options.final_jacobian) {
       const Twist trial = xi + Twist::from_vector(step);
       force_balance(contacts, motion, trial, eps, trial_residual, nullptr);
       const double trial_merit = max_norm(trial_residual) / weight;
-      if (trial_merit <= options.tolerance && trial_residual.norm() <= (1.0 - 1e-4) * norm0) {
+      if (trial_residual.norm() <= (1.0 - 1e-4) * norm0 &&
+          (trial_merit <= options.tolerance || trial_merit <= 0.1 * merit)) {
         xi = trial;
+        residual = trial_residual;
         merit = trial_merit;
-        jacobian.setZero();
-        summary.iterations = iteration + 1;
-        return finish(StopReason::converged);
+        current = false;
+        continue;
+      }
+      if (!current) {
+        refresh_jacobian();
+        continue;
       }
     }
-    previous_merit = merit;
     double alpha = 1.0;
     bool accepted = false;
     Eigen::Matrix3d trial_jacobian;
@@ -374,8 +390,11 @@ void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_vel
 void force_balance(const ContactState& contacts, const ShapeMotion& motion, const Twist& xi,
                    double epsilon, Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian,
                    ForceLinearisation* linearisation) {
-  UNDULATE_ASSERT(linearisation == nullptr || jacobian != nullptr,
-                  "a force linearisation is recorded with the Jacobian");
+  if (linearisation != nullptr && jacobian == nullptr) {
+    throw std::invalid_argument(
+        "force_balance: a force linearisation is recorded with the "
+        "Jacobian, and none was asked for");
+  }
   residual.setZero();
   if (jacobian != nullptr) jacobian->setZero();
   if (linearisation != nullptr) linearisation->groups.resize(contacts.groups.size());
@@ -393,8 +412,12 @@ void force_balance(const ContactState& contacts, const ShapeMotion& motion, cons
 void linearised_force_balance(const ContactState& contacts, const ShapeMotion& motion,
                               const Twist& xi, double epsilon,
                               const ForceLinearisation& linearisation, Eigen::Vector3d& residual) {
-  UNDULATE_ASSERT(linearisation.groups.size() == contacts.groups.size(),
-                  "a force linearisation of another body");
+  const auto other_body = [] {
+    return std::invalid_argument(
+        "linearised_force_balance: the linearisation was recorded on another body (or none was "
+        "recorded: linear laws and a zero shape velocity record none)");
+  };
+  if (linearisation.groups.size() != contacts.groups.size()) throw other_body();
   residual.setZero();
   const Eigen::Vector3d twist = xi.vector();
   for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
@@ -408,8 +431,7 @@ void linearised_force_balance(const ContactState& contacts, const ShapeMotion& m
           *group.law);
       continue;
     }
-    UNDULATE_ASSERT(recorded.moments.size() == motion[k].segments.size(),
-                    "a force linearisation of another body");
+    if (recorded.moments.size() != motion[k].segments.size()) throw other_body();
     for (std::size_t q = 0; q < recorded.moments.size(); ++q) {
       const SegmentTerms& terms = motion[k].segments[q];
       residual.noalias() += terms.to_wrench * recorded.moments[q] +
@@ -472,8 +494,10 @@ Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& s
                           const SolverOptions& options, SolverSummary& summary,
                           const Twist* initial_guess, ForceLinearisation* at_solution) {
   summary = SolverSummary{};
-  if (at_solution != nullptr) at_solution->groups.clear();
   const double speed = shape_velocity.norm();
+  if (at_solution != nullptr && (speed == 0.0 || contacts.is_linear())) {
+    at_solution->groups.clear();  // nothing to record
+  }
   if (speed == 0.0) {
     summary.converged = true;
     summary.reason = StopReason::zero_shape_velocity;
@@ -492,21 +516,24 @@ Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& s
     return xi;
   }
 
+  // The linearisation at the solution is taken with the solution's Jacobian.
+  SolverOptions solver = options;
+  if (at_solution != nullptr) solver.final_jacobian = true;
   // Rate-independent laws are homogeneous of degree 1 in ṙ: solve for the unit direction.
   shape_motion(contacts, shape_velocity / speed, motion);
   const Twist start =
       initial_guess != nullptr ? (*initial_guess) * (1.0 / speed) : linear_solve(contacts, motion);
   Twist xi =
-      newton_solve(contacts, motion, start, options.regulariser, options, summary, at_solution);
+      newton_solve(contacts, motion, start, solver.regulariser, solver, summary, at_solution);
   if (!summary.converged && summary.reason != StopReason::non_finite) {
     // Continuation in ε: solve a smoother problem first and sharpen it step by step, each solve
     // starting from the last (near-sticking point contacts defeat Newton at the target ε).
     const int spent = summary.iterations;
     xi = linear_solve(contacts, motion);
-    for (double epsilon = 0.1; epsilon > options.regulariser; epsilon *= 0.25) {
-      xi = newton_solve(contacts, motion, xi, epsilon, options, summary, nullptr);
+    for (double epsilon = 0.1; epsilon > solver.regulariser; epsilon *= 0.25) {
+      xi = newton_solve(contacts, motion, xi, epsilon, solver, summary, nullptr);
     }
-    xi = newton_solve(contacts, motion, xi, options.regulariser, options, summary, at_solution);
+    xi = newton_solve(contacts, motion, xi, solver.regulariser, solver, summary, at_solution);
     summary.iterations += spent;
     summary.used_fallback = true;
   }

@@ -18,9 +18,11 @@ struct SolverOptions {
   int max_iterations = 60;
   /// ε in û = v/√(|v|² + ε²), relative to the body speed: the solve normalises |ṙ| to 1.
   double regulariser = 1e-3;
-  /// Whether SolverSummary::jacobian must be ∂F/∂ξ at the solution. If not, a Newton step that
-  /// the previous steps' quadratic convergence predicts to converge is confirmed by its residual
-  /// alone (the linearity diagnostic's solves, which only need ξ).
+  /// Whether SolverSummary::jacobian must be ∂F/∂ξ at the solution. If not (the linearity
+  /// diagnostic's solves, which only need ξ), a step is first confirmed by its residual alone and
+  /// taken if it converges or cuts the residual tenfold, and the next reuses the same Jacobian
+  /// (chord steps), which is evaluated afresh only when they stop contracting; the summary's
+  /// Jacobian is then zero.
   bool final_jacobian = true;
 };
 
@@ -101,7 +103,7 @@ struct ForceLinearisation {
 
 /// Net force and torque about the body origin over every group, F(ξ) = Σ_q (f_q, p_q × f_q), for
 /// point velocities v_q = G_q ξ + motion_q, and optionally ∂F/∂ξ; with a `jacobian`, also the
-/// segments' ForceLinearisation at ξ if `linearisation` is given.
+/// segments' ForceLinearisation at ξ if `linearisation` is given (std::invalid_argument without).
 void force_balance(const ContactState& contacts, const ShapeMotion& motion, const Twist& xi,
                    double epsilon, Eigen::Vector3d& residual, Eigen::Matrix3d* jacobian,
                    ForceLinearisation* linearisation = nullptr);
@@ -109,10 +111,11 @@ void force_balance(const ContactState& contacts, const ShapeMotion& motion, cons
 /// The force balance with each segment's law replaced by its linearisation at another state of
 /// the same body (same groups and segments): Σ_q [T_q f_q⁰ + W_q⁰ a_q(ξ)] over segment groups,
 /// with this state's T_q and a_q = from_twist ξ + offset and the recorded f_q⁰, W_q⁰; point
-/// groups' laws are evaluated. It differs from F by a constant plus O(|state − recorded|²), and
-/// that O(h²) part is even in a shift ±h, so a central difference of it across r ± h e_i is
-/// ∂F/∂r_i to O(h²), as that of F is, without evaluating the segments' laws
-/// (docs/mechanics.md "Connection, height function, linearity").
+/// groups' laws are evaluated (at regulariser `epsilon`). Its derivative in the shape at the
+/// recorded state is F's, and it is smooth in the geometry alone, so a central difference of it
+/// across r ± h e_i is ∂F/∂r_i to O(h²) without evaluating the segments' laws
+/// (docs/mechanics.md "Connection, height function, linearity"). std::invalid_argument if the
+/// linearisation's groups or segments are not this body's.
 void linearised_force_balance(const ContactState& contacts, const ShapeMotion& motion,
                               const Twist& xi, double epsilon,
                               const ForceLinearisation& linearisation, Eigen::Vector3d& residual);
