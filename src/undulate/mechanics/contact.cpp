@@ -56,6 +56,58 @@ bool inside(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p, 
   return true;
 }
 
+// The law integrated exactly along the trunk's straight segments. On segment q (length L,
+// centre p_c, tangent t, normal n) the point u behind the centre (u ∈ [−L/2, L/2]) sits at
+// p_c − u t and moves at v(u) = v_c − u Ω n, the chain's velocity, continuous from segment to
+// segment. The frame the law sees is interpolated linearly from the head node's to the tail
+// node's (the bisector of the two segments' tangents on a backbone; the link's own on a chain),
+// t̃ = t_m + u dt, ñ = n_m + u dn, and so are the velocity's components in it,
+// α(u) = a₀ + a₁u and z(u) = b₀ + b₁u: both are continuous along the body, and the law
+// integrates in closed form (segment_integral.hpp). The force is ∫ (f_t t̃ + f_n ñ) du and its
+// torque ∫ (p_c − u t) × (f_t t̃ + f_n ñ) du, both linear in the law's six moments; the Jacobian
+// chains the law's derivatives in (a₀, a₁, b₀, b₁) with theirs in ξ. All of it but the law and
+// the shape velocity's part is fixed by the shape: segment_maps computes it once per state.
+SegmentMaps segment_maps(const ContactGroup& group, int q) {
+  auto left_normal = [](const Eigen::Vector2d& t) { return Eigen::Vector2d(-t.y(), t.x()); };
+  const Eigen::Vector2d p = group.position.col(q);
+  const Eigen::Vector2d t = group.tangent.col(q);
+  const Eigen::Vector2d n = left_normal(t);
+  const double length = group.segment_length(q);
+  const double half = 0.5 * length;
+  // Head node at u = −L/2, tail node at u = L/2.
+  const Eigen::Vector2d head_t = group.law_tangent.col(3 * q);
+  const Eigen::Vector2d tail_t = group.law_tangent.col(3 * q + 2);
+  const Eigen::Vector2d head_n = left_normal(head_t);
+  const Eigen::Vector2d tail_n = left_normal(tail_t);
+  // (a₀, a₁, b₀, b₁) from the centre's velocity and the spin (v_c, Ω): the nodes move at
+  // v_c ± (L/2) Ω n.
+  SegmentMaps maps;
+  Eigen::Matrix<double, 4, 3>& from_centre = maps.from_centre;
+  const auto node_row = [&](const Eigen::Vector2d& axis, double side) {
+    return Eigen::RowVector3d(axis.x(), axis.y(), side * half * axis.dot(n));
+  };
+  const Eigen::RowVector3d head_alpha = node_row(head_t, 1.0), tail_alpha = node_row(tail_t, -1.0);
+  const Eigen::RowVector3d head_z = node_row(head_n, 1.0), tail_z = node_row(tail_n, -1.0);
+  from_centre << 0.5 * (head_alpha + tail_alpha), (tail_alpha - head_alpha) / length,
+      0.5 * (head_z + tail_z), (tail_z - head_z) / length;
+  // (v_c, Ω) = [G(p_c); e_θᵀ] ξ + (the shape velocity's linear, angular).
+  Eigen::Matrix3d centre_from_twist;
+  centre_from_twist << 1.0, 0.0, -p.y(), 0.0, 1.0, p.x(), 0.0, 0.0, 1.0;
+  maps.from_twist = from_centre * centre_from_twist;
+  // (F_x, F_y, τ) = density · mix · (∫f_t, ∫u f_t, ∫u² f_t, ∫f_n, ∫u f_n, ∫u² f_n).
+  const Eigen::Vector2d t_m = 0.5 * (head_t + tail_t), dt = (tail_t - head_t) / length;
+  const Eigen::Vector2d n_m = 0.5 * (head_n + tail_n), dn = (tail_n - head_n) / length;
+  const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 2, 6> force_mix, moment_mix;
+  force_mix << t_m, dt, zero, n_m, dn, zero;
+  moment_mix << zero, t_m, dt, zero, n_m, dn;
+  const double density = group.weight(q) / length;
+  maps.to_wrench.topRows<2>() = density * force_mix;
+  maps.to_wrench.row(2) = density * (p.x() * force_mix.row(1) - p.y() * force_mix.row(0) -
+                                     (t.x() * moment_mix.row(1) - t.y() * moment_mix.row(0)));
+  return maps;
+}
+
 }  // namespace
 
 double smooth_contact(double u, double width) {
@@ -190,6 +242,10 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
       trunk.law_tangent.col(3 * k + 1) = t;
       trunk.law_tangent.col(3 * k + 2) = k + 1 == n ? node(k - 1, true) : node(k + 1, false);
     }
+    trunk.segment_maps.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      trunk.segment_maps[static_cast<std::size_t>(k)] = segment_maps(trunk, k);
+    }
   } else {
     UNDULATE_ASSERT(body.position_jacobian.rows() == 2 * body.size(),
                     "points need the points' Jacobians (a body evaluated without segment frames)");
@@ -199,6 +255,7 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
     trunk.position_jacobian = body.position_jacobian;
     trunk.heading_jacobian = body.heading_jacobian;
     trunk.segment_length.resize(0);
+    trunk.segment_maps.clear();
   }
   if (count == 1) return;
 

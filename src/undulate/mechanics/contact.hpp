@@ -94,6 +94,18 @@ LoadShare load_share(const Limbs& limbs, const Eigen::VectorXd& contact);
 /// A group of straight segments (non-empty `segment_length`) has each segment's centre as its
 /// point: the solver integrates the law exactly along the segment, in a frame it interpolates
 /// between the nodes' `law_tangent`s (docs/mechanics.md "Quadrature of the trunk").
+/// One straight segment's maps, fixed by the shape (contact.cpp, segment_maps): the velocity the
+/// law sees along it, (a₀, a₁, b₀, b₁) = from_twist ξ + from_centre (v_c, Ω) for a body twist ξ and
+/// the centre's velocity and spin due to the shape change (segment_integral.hpp), and to_wrench
+/// from the law's six moments to the segment's (F_x, F_y, τ).
+struct SegmentMaps {
+  // Left uninitialised (no zeroing when a group grows): segment_maps fills every member.
+  SegmentMaps() {}  // NOLINT(modernize-use-equals-default)
+  Eigen::Matrix<double, 4, 3> from_centre;
+  Eigen::Matrix<double, 4, 3> from_twist;
+  Eigen::Matrix<double, 3, 6> to_wrench;
+};
+
 struct ContactGroup {
   const ForceLaw* law = nullptr;
   Eigen::Matrix2Xd position;
@@ -110,6 +122,8 @@ struct ContactGroup {
   /// its two segments' (the end nodes extrapolate), so the frame is continuous along the body;
   /// on a link chain all three are the link's.
   Eigen::Matrix2Xd law_tangent;
+  /// Segments only: each one's SegmentMaps.
+  std::vector<SegmentMaps> segment_maps;
 
   int size() const { return static_cast<int>(weight.size()); }
   bool is_segments() const { return segment_length.size() > 0; }

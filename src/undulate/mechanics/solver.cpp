@@ -40,60 +40,6 @@ Eigen::Vector3d point_wrench(const Eigen::Vector2d& f, const Eigen::Vector2d& p)
   return {f.x(), f.y(), p.x() * f.y() - p.y() * f.x()};
 }
 
-// The law integrated exactly along the trunk's straight segments. On segment q (length L,
-// centre p_c, tangent t, normal n) the point u behind the centre (u ∈ [−L/2, L/2]) sits at
-// p_c − u t and moves at v(u) = v_c − u Ω n, the chain's velocity, continuous from segment to
-// segment. The frame the law sees is interpolated linearly from the head node's to the tail
-// node's (the bisector of the two segments' tangents on a backbone; the link's own on a chain),
-// t̃ = t_m + u dt, ñ = n_m + u dn, and so are the velocity's components in it,
-// α(u) = a₀ + a₁u and z(u) = b₀ + b₁u: both are continuous along the body, and the law
-// integrates in closed form (segment_integral.hpp). The force is ∫ (f_t t̃ + f_n ñ) du and its
-// torque ∫ (p_c − u t) × (f_t t̃ + f_n ñ) du, both linear in the law's six moments; the Jacobian
-// chains the law's derivatives in (a₀, a₁, b₀, b₁) with theirs in ξ. All of it but the law is
-// fixed for one shape velocity: segment_terms computes it once per solve.
-SegmentTerms segment_terms(const ContactGroup& group, const GroupMotion& motion, int q) {
-  auto left_normal = [](const Eigen::Vector2d& t) { return Eigen::Vector2d(-t.y(), t.x()); };
-  const Eigen::Vector2d p = group.position.col(q);
-  const Eigen::Vector2d t = group.tangent.col(q);
-  const Eigen::Vector2d n = left_normal(t);
-  const double length = group.segment_length(q);
-  const double half = 0.5 * length;
-  // Head node at u = −L/2, tail node at u = L/2.
-  const Eigen::Vector2d head_t = group.law_tangent.col(3 * q);
-  const Eigen::Vector2d tail_t = group.law_tangent.col(3 * q + 2);
-  const Eigen::Vector2d head_n = left_normal(head_t);
-  const Eigen::Vector2d tail_n = left_normal(tail_t);
-  // (a₀, a₁, b₀, b₁) from the centre's velocity and the spin (v_c, Ω): the nodes move at
-  // v_c ± (L/2) Ω n.
-  Eigen::Matrix<double, 4, 3> from_centre;
-  const auto node_row = [&](const Eigen::Vector2d& axis, double side) {
-    return Eigen::RowVector3d(axis.x(), axis.y(), side * half * axis.dot(n));
-  };
-  const Eigen::RowVector3d head_alpha = node_row(head_t, 1.0), tail_alpha = node_row(tail_t, -1.0);
-  const Eigen::RowVector3d head_z = node_row(head_n, 1.0), tail_z = node_row(tail_n, -1.0);
-  from_centre << 0.5 * (head_alpha + tail_alpha), (tail_alpha - head_alpha) / length,
-      0.5 * (head_z + tail_z), (tail_z - head_z) / length;
-  SegmentTerms terms;
-  // (v_c, Ω) = [G(p_c); e_θᵀ] ξ + (motion's linear, angular).
-  Eigen::Matrix3d centre_from_twist;
-  centre_from_twist << 1.0, 0.0, -p.y(), 0.0, 1.0, p.x(), 0.0, 0.0, 1.0;
-  terms.from_twist = from_centre * centre_from_twist;
-  terms.offset =
-      from_centre * Eigen::Vector3d(motion.linear(0, q), motion.linear(1, q), motion.angular(q));
-  // (F_x, F_y, τ) = density · mix · (∫f_t, ∫u f_t, ∫u² f_t, ∫f_n, ∫u f_n, ∫u² f_n).
-  const Eigen::Vector2d t_m = 0.5 * (head_t + tail_t), dt = (tail_t - head_t) / length;
-  const Eigen::Vector2d n_m = 0.5 * (head_n + tail_n), dn = (tail_n - head_n) / length;
-  const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
-  Eigen::Matrix<double, 2, 6> force_mix, moment_mix;
-  force_mix << t_m, dt, zero, n_m, dn, zero;
-  moment_mix << zero, t_m, dt, zero, n_m, dn;
-  const double density = group.weight(q) / length;
-  terms.to_wrench.topRows<2>() = density * force_mix;
-  terms.to_wrench.row(2) = density * (p.x() * force_mix.row(1) - p.y() * force_mix.row(0) -
-                                      (t.x() * moment_mix.row(1) - t.y() * moment_mix.row(0)));
-  return terms;
-}
-
 template <class Law>
 void accumulate_segments(const Law& law, const ContactGroup& group, const GroupMotion& motion,
                          const Twist& xi, double epsilon, Eigen::Vector3d& residual,
@@ -105,8 +51,8 @@ void accumulate_segments(const Law& law, const ContactGroup& group, const GroupM
     linearisation->wrench_jacobian.resize(static_cast<std::size_t>(group.size()));
   }
   for (int q = 0; q < group.size(); ++q) {
-    const SegmentTerms& terms = motion.segments[static_cast<std::size_t>(q)];
-    const Eigen::Vector4d a = terms.from_twist * twist + terms.offset;
+    const SegmentMaps& terms = group.segment_maps[static_cast<std::size_t>(q)];
+    const Eigen::Vector4d a = terms.from_twist * twist + motion.segment_offset.col(q);
     const double half = 0.5 * group.segment_length(q);
     const SegmentVelocity v{a(0), a(1), a(2), a(3), -half, half};
     const SegmentForce f =
@@ -376,13 +322,15 @@ void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_vel
     const ContactGroup& group = contacts.groups[k];
     motion[k].linear = (group.position_jacobian * shape_velocity).reshaped(2, group.size());
     if (!group.is_segments() || is_linear(*group.law)) {
-      motion[k].segments.clear();
+      motion[k].segment_offset.resize(4, 0);
       continue;
     }
     motion[k].angular = group.heading_jacobian * shape_velocity;
-    motion[k].segments.resize(static_cast<std::size_t>(group.size()));
+    motion[k].segment_offset.resize(4, group.size());
     for (int q = 0; q < group.size(); ++q) {
-      motion[k].segments[static_cast<std::size_t>(q)] = segment_terms(group, motion[k], q);
+      motion[k].segment_offset.col(q) =
+          group.segment_maps[static_cast<std::size_t>(q)].from_centre *
+          Eigen::Vector3d(motion[k].linear(0, q), motion[k].linear(1, q), motion[k].angular(q));
     }
   }
 }
@@ -431,11 +379,12 @@ void linearised_force_balance(const ContactState& contacts, const ShapeMotion& m
           *group.law);
       continue;
     }
-    if (recorded.moments.size() != motion[k].segments.size()) throw other_body();
+    if (recorded.moments.size() != group.segment_maps.size()) throw other_body();
     for (std::size_t q = 0; q < recorded.moments.size(); ++q) {
-      const SegmentTerms& terms = motion[k].segments[q];
-      residual.noalias() += terms.to_wrench * recorded.moments[q] +
-                            recorded.wrench_jacobian[q] * (terms.from_twist * twist + terms.offset);
+      const SegmentMaps& terms = group.segment_maps[q];
+      const Eigen::Vector4d a =
+          terms.from_twist * twist + motion[k].segment_offset.col(static_cast<Eigen::Index>(q));
+      residual.noalias() += terms.to_wrench * recorded.moments[q] + recorded.wrench_jacobian[q] * a;
     }
   }
 }

@@ -65,23 +65,13 @@ struct SolverStats {
   void merge(const SolverStats& other);
 };
 
-/// One straight segment's force balance terms for one shape velocity (solver.cpp,
-/// accumulate_segments): the velocity the law sees, (a₀, a₁, b₀, b₁) = from_twist ξ + offset, and
-/// the map from the law's six moments to the segment's (F_x, F_y, τ).
-struct SegmentTerms {
-  // Left uninitialised (no zeroing when a ShapeMotion grows): shape_motion fills every member.
-  SegmentTerms() {}  // NOLINT(modernize-use-equals-default)
-  Eigen::Matrix<double, 4, 3> from_twist;
-  Eigen::Vector4d offset;
-  Eigen::Matrix<double, 3, 6> to_wrench;
-};
-
 /// Velocities of a group's points due to the shape change alone, (∂p/∂r) ṙ, and for segments
-/// their angular velocities (∂θ/∂r) ṙ and each one's SegmentTerms.
+/// their angular velocities (∂θ/∂r) ṙ and the part of the velocity the law sees that they make,
+/// column q: SegmentMaps::from_centre (v_q, Ω_q), so that (a₀, a₁, b₀, b₁) = from_twist ξ + offset.
 struct GroupMotion {
   Eigen::Matrix2Xd linear;
   Eigen::VectorXd angular;
-  std::vector<SegmentTerms> segments;
+  Eigen::Matrix4Xd segment_offset;
 };
 /// One GroupMotion per contact group.
 using ShapeMotion = std::vector<GroupMotion>;
@@ -90,7 +80,7 @@ void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_vel
 
 /// The law's response at one twist on each straight segment q of every segment group: its six
 /// moments f_q (SegmentForce) and W_q = T_q ∂f_q/∂(a₀, a₁, b₀, b₁), the segment's wrench per unit
-/// change of the velocity the law sees (3 × 4; T_q is SegmentTerms::to_wrench). Point groups keep
+/// change of the velocity the law sees (3 × 4; T_q is SegmentMaps::to_wrench). Point groups keep
 /// nothing. With it the force balance at a nearby shape moves the geometry and not the law
 /// (linearised_force_balance).
 struct ForceLinearisation {
@@ -110,7 +100,7 @@ void force_balance(const ContactState& contacts, const ShapeMotion& motion, cons
 
 /// The force balance with each segment's law replaced by its linearisation at another state of
 /// the same body (same groups and segments): Σ_q [T_q f_q⁰ + W_q⁰ a_q(ξ)] over segment groups,
-/// with this state's T_q and a_q = from_twist ξ + offset and the recorded f_q⁰, W_q⁰; point
+/// with this state's T_q and a_q = from_twist ξ + segment_offset and the recorded f_q⁰, W_q⁰; point
 /// groups' laws are evaluated (at regulariser `epsilon`). Its derivative in the shape at the
 /// recorded state is F's, and it is smooth in the geometry alone, so a central difference of it
 /// across r ± h e_i is ∂F/∂r_i to O(h²) without evaluating the segments' laws
