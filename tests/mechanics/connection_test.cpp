@@ -141,6 +141,22 @@ TEST(Connection, AFieldsWarmStartsChangeNothing) {
   }
 }
 
+// dA = ∂A₂/∂r₁ − ∂A₁/∂r₂ by a 4-point stencil of solved columns (solves started from `hint`).
+Eigen::Vector3d stencil_exterior_derivative(const Model& model, const Eigen::Vector2d& r,
+                                            double step, MechanicsWorkspace& ws,
+                                            const Eigen::Matrix3Xd* hint = nullptr) {
+  auto column_derivative = [&](int column, int axis) {
+    auto at = [&](double offset) {
+      Eigen::Vector2d p = r;
+      p(axis) += offset;
+      return Eigen::Vector3d(local_connection(model, p, ws, hint).col(column));
+    };
+    return Eigen::Vector3d((-at(2 * step) + 8 * at(step) - 8 * at(-step) + at(-2 * step)) /
+                           (12 * step));
+  };
+  return column_derivative(1, 0) - column_derivative(0, 1);
+}
+
 TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
   // dA from the connection at r ± h with a different, larger step and a 4-point stencil: solved
   // differences (anisotropic Coulomb) and implicit differentiation (granular, the lizard).
@@ -157,17 +173,7 @@ TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
     const Eigen::Vector2d r(2.0, 3.0);
     const auto a = local_connection(model, r, ws);
     const auto h = height_function(model, r, a, {}, ws);
-    const double step = 1e-2;
-    auto column_derivative = [&](int column, int axis) {
-      auto at = [&](double offset) {
-        Eigen::Vector2d p = r;
-        p(axis) += offset;
-        return Eigen::Vector3d(local_connection(model, p, ws).col(column));
-      };
-      return Eigen::Vector3d((-at(2 * step) + 8 * at(step) - 8 * at(-step) + at(-2 * step)) /
-                             (12 * step));
-    };
-    const Eigen::Vector3d da = column_derivative(1, 0) - column_derivative(0, 1);
+    const Eigen::Vector3d da = stencil_exterior_derivative(model, r, 1e-2, ws);
     EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 1e-5) << name;
     EXPECT_NEAR((h.total - h.exterior_derivative - h.bracket).norm(), 0.0, 1e-15) << name;
   }
@@ -184,17 +190,7 @@ TEST(Connection, ImplicitDifferentiationDifferencesTheGeometryNotTheLaw) {
   MechanicsWorkspace ws;
   const Eigen::Matrix3Xd a = local_connection(model, r, ws);
   const HeightFunction h = height_function(model, r, a, {}, ws);
-  const double step = 1e-3;
-  auto column_derivative = [&](int column, int axis) {
-    auto at = [&](double offset) {
-      Eigen::Vector2d p = r;
-      p(axis) += offset;
-      return Eigen::Vector3d(local_connection(model, p, ws, &a).col(column));
-    };
-    return Eigen::Vector3d((-at(2 * step) + 8 * at(step) - 8 * at(-step) + at(-2 * step)) /
-                           (12 * step));
-  };
-  const Eigen::Vector3d da = column_derivative(1, 0) - column_derivative(0, 1);
+  const Eigen::Vector3d da = stencil_exterior_derivative(model, r, 1e-3, ws, &a);
   ASSERT_GT(da.norm(), 0.05);
   EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 1e-8);
 }
