@@ -35,6 +35,40 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points) {
   return hull;
 }
 
+// The Minkowski sum of two convex polygons, ccw as convex_hull gives them (a point or a segment
+// too), by merging their edges in angular order from each one's lowest vertex: O(n + m), its
+// vertices the sums p_i + q_j of the extreme pairs.
+std::vector<Eigen::Vector2d> minkowski_sum(std::vector<Eigen::Vector2d> p,
+                                           std::vector<Eigen::Vector2d> q) {
+  auto from_lowest = [](std::vector<Eigen::Vector2d>& polygon) {
+    const auto lowest =
+        std::min_element(polygon.begin(), polygon.end(), [](const auto& a, const auto& b) {
+          return a.y() < b.y() || (a.y() == b.y() && a.x() < b.x());
+        });
+    std::rotate(polygon.begin(), lowest, polygon.end());
+    polygon.push_back(polygon[0]);
+    polygon.push_back(polygon[1 % (polygon.size() - 1)]);
+  };
+  from_lowest(p);
+  from_lowest(q);
+  std::vector<Eigen::Vector2d> sum;
+  sum.reserve(p.size() + q.size());
+  std::size_t i = 0, j = 0;
+  while (i + 2 < p.size() || j + 2 < q.size()) {
+    sum.push_back(p[i] + q[j]);
+    const Eigen::Vector2d a = p[i + 1] - p[i], b = q[j + 1] - q[j];
+    const double turn = a.x() * b.y() - a.y() * b.x();
+    // The edge that turns less goes first (both when parallel); once one polygon's edges are all
+    // taken, the other's follow whatever rounding says of the turn.
+    const bool more_p = i + 2 < p.size(), more_q = j + 2 < q.size();
+    const bool take_p = more_p && (turn >= 0.0 || !more_q);
+    const bool take_q = more_q && (turn <= 0.0 || !more_p);
+    if (take_p) ++i;
+    if (take_q) ++j;
+  }
+  return sum;
+}
+
 double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
                            const Eigen::Vector2d& b) {
   const Eigen::Vector2d d = b - a;
@@ -396,16 +430,12 @@ bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd
   }
   centre /= length;
 
-  const std::vector<Eigen::Vector2d> belly = convex_hull(std::move(footprint));
-  std::vector<Eigen::Vector2d> sums;
-  if (stance.empty()) {
-    sums = belly;
-  } else {
-    for (const auto& foot : convex_hull(stance)) {
-      for (const auto& b : belly) sums.emplace_back(gamma * foot + (1.0 - gamma) * b);
-    }
-  }
-  return !inside(convex_hull(std::move(sums)), centre, 1e-12);
+  std::vector<Eigen::Vector2d> belly = convex_hull(std::move(footprint));
+  if (stance.empty()) return !inside(belly, centre, 1e-12);
+  std::vector<Eigen::Vector2d> feet_hull = convex_hull(std::move(stance));
+  for (auto& foot : feet_hull) foot *= gamma;
+  for (auto& b : belly) b *= 1.0 - gamma;
+  return !inside(minkowski_sum(std::move(feet_hull), std::move(belly)), centre, 1e-12);
 }
 
 }  // namespace undulate::mechanics
