@@ -1,6 +1,7 @@
 #include "undulate/mechanics/contact.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -228,6 +229,18 @@ TEST(Limbs, ScheduleNeedsThePhaseAndHasNoField) {
   const LoopContacts loop = loop_contacts(model, parse_gait("circle:r=5,direction=cw"), 400, ws);
   EXPECT_GT(loop.contact[100](0), 0.99);
   EXPECT_LT(loop.contact[300](0), 0.01);
+}
+
+TEST(Limbs, TipOverEndsOnAFootThatIsNotFinite) {
+  // The Minkowski sum's edge merge advances on every pass, a NaN turn included.
+  const Model model = preset("lizard-kadwa");
+  MechanicsWorkspace ws;
+  evaluate_contacts(model, Eigen::Vector2d(2.0, -3.0), std::nullopt, ws);
+  Eigen::Matrix2Xd feet = ws.contacts.groups[1].position;
+  feet(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector4d contact(1.0, 1.0, 1.0, 1.0);
+  // Before, it pushed the same vertex until memory ran out (std::bad_alloc).
+  EXPECT_NO_THROW(static_cast<void>(tips_over(model.limbs, ws.body, feet, contact)));
 }
 
 TEST(Limbs, TipOverAgreesWithTheHullOfEveryPairOfLoadPoints) {

@@ -59,10 +59,11 @@ std::vector<Eigen::Vector2d> minkowski_sum(std::vector<Eigen::Vector2d> p,
     const Eigen::Vector2d a = p[i + 1] - p[i], b = q[j + 1] - q[j];
     const double turn = a.x() * b.y() - a.y() * b.x();
     // The edge that turns less goes first (both when parallel); once one polygon's edges are all
-    // taken, the other's follow whatever rounding says of the turn.
+    // taken, the other's follow whatever rounding says of the turn, and every pass advances (a
+    // NaN turn takes q's edge).
     const bool more_p = i + 2 < p.size(), more_q = j + 2 < q.size();
     const bool take_p = more_p && (turn >= 0.0 || !more_q);
-    const bool take_q = more_q && (turn <= 0.0 || !more_p);
+    const bool take_q = more_q && (!(turn > 0.0) || !more_p);
     if (take_p) ++i;
     if (take_q) ++j;
   }

@@ -21,8 +21,8 @@ struct SolverOptions {
   /// Whether SolverSummary::jacobian must be ∂F/∂ξ at the solution. If not (the linearity
   /// diagnostic's solves, which only need ξ), a step is first confirmed by its residual alone and
   /// taken if it converges or cuts the residual tenfold, and the next reuses the same Jacobian
-  /// (chord steps), which is evaluated afresh only when they stop contracting; the summary's
-  /// Jacobian is then zero.
+  /// (chord steps), which is evaluated afresh only when they stop contracting (a refresh counts
+  /// as an iteration); the summary's Jacobian is zero when the last step was such a step.
   bool final_jacobian = true;
 };
 
