@@ -186,11 +186,8 @@ Twist newton_solve(const ContactState& contacts, const ShapeMotion& motion, cons
       return finish(StopReason::converged);
     }
     const Eigen::FullPivLU<Eigen::Matrix3d> lu(jacobian);
+    // A chord step's Jacobian was factorised, and found invertible, at the step before.
     if (!lu.isInvertible()) {
-      if (!current) {
-        refresh_jacobian();
-        continue;
-      }
       stalled = true;
       break;
     }
