@@ -256,8 +256,7 @@ double linearity_error_at_state(const Model& model, const Eigen::VectorXd& r,
                                 "got a shape with " +
                                 std::to_string(r.size()) + " coordinates");
   }
-  if (workspace.evaluated_phase || workspace.evaluated_shape.size() != r.size() ||
-      workspace.evaluated_shape != r) {
+  if (!holds_shape(workspace, r)) {
     throw std::invalid_argument(model.name +
                                 ": linearity_error_at_state needs the contact state of shape r "
                                 "in the workspace (local_connection at r leaves it); it holds "

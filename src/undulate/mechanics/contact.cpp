@@ -407,7 +407,6 @@ bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd
   for (Eigen::Index i = 0; i < contact.size(); ++i) {
     if (contact(i) >= 0.5) stance.emplace_back(feet.col(i));
   }
-  const double gamma = stance.empty() ? 0.0 : limbs.weight_share;
 
   // The footprint: each segment's rectangle of width b about the midline; the centre of mass of
   // the uniform midline.
@@ -433,6 +432,7 @@ bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd
 
   std::vector<Eigen::Vector2d> belly = convex_hull(std::move(footprint));
   if (stance.empty()) return !inside(belly, centre, 1e-12);
+  const double gamma = limbs.weight_share;
   std::vector<Eigen::Vector2d> feet_hull = convex_hull(std::move(stance));
   for (auto& foot : feet_hull) foot *= gamma;
   for (auto& b : belly) b *= 1.0 - gamma;

@@ -28,6 +28,7 @@ Model resolve_quadrature(const Model& model, Model::TrunkQuadrature choice) {
 
 void evaluate_contacts(const Model& model, const Eigen::VectorXd& r, std::optional<double> phase,
                        MechanicsWorkspace& workspace) {
+  workspace.evaluated_shape.resize(0);  // none while (or if an error stops) evaluating
   model.body.evaluate(r, workspace.body, model.limbs.girdles, model.splits_segments());
   contact_values(model.limbs, r, phase, workspace.contact);
   assemble_contacts(model.law, model.limbs, workspace.body,
@@ -35,6 +36,11 @@ void evaluate_contacts(const Model& model, const Eigen::VectorXd& r, std::option
                     workspace.contacts);
   workspace.evaluated_shape = r;
   workspace.evaluated_phase = phase;
+}
+
+bool holds_shape(const MechanicsWorkspace& workspace, const Eigen::VectorXd& r) {
+  return !workspace.evaluated_phase && workspace.evaluated_shape.size() == r.size() &&
+         workspace.evaluated_shape == r;
 }
 
 bool tips_over(const Model& model, const MechanicsWorkspace& workspace) {

@@ -64,7 +64,8 @@ struct MechanicsWorkspace {
   /// c_i per leg at the last evaluated shape.
   Eigen::VectorXd contact;
   ContactState contacts;
-  /// The shape and phase `body`, `contact` and `contacts` were last evaluated at.
+  /// The shape and phase `body`, `contact` and `contacts` were last evaluated at (empty while
+  /// none, or after a failed evaluation).
   Eigen::VectorXd evaluated_shape;
   std::optional<double> evaluated_phase;
   SolverStats stats;
@@ -83,6 +84,9 @@ struct MechanicsWorkspace {
 /// phase fraction `phase` ∈ [0, 1), which contact schedules need) into `workspace`.
 void evaluate_contacts(const Model& model, const Eigen::VectorXd& r, std::optional<double> phase,
                        MechanicsWorkspace& workspace);
+
+/// Whether `workspace` holds the phase-free state of shape r.
+bool holds_shape(const MechanicsWorkspace& workspace, const Eigen::VectorXd& r);
 
 /// Whether the model tips over at the shape last evaluated into `workspace` (science.md §2.4);
 /// false for a limbless model.

@@ -51,16 +51,16 @@ void accumulate_segments(const Law& law, const ContactGroup& group, const GroupM
     linearisation->wrench_jacobian.resize(static_cast<std::size_t>(group.size()));
   }
   for (int q = 0; q < group.size(); ++q) {
-    const SegmentMaps& terms = group.segment_maps[static_cast<std::size_t>(q)];
-    const Eigen::Vector4d a = terms.from_twist * twist + motion.segment_offset.col(q);
+    const SegmentMaps& maps = group.segment_maps[static_cast<std::size_t>(q)];
+    const Eigen::Vector4d a = maps.from_twist * twist + motion.segment_offset.col(q);
     const double half = 0.5 * group.segment_length(q);
     const SegmentVelocity v{a(0), a(1), a(2), a(3), -half, half};
     const SegmentForce f =
         law.segment_force(v, epsilon, jacobian != nullptr ? &law_jacobian : nullptr);
-    residual.noalias() += terms.to_wrench * f;
+    residual.noalias() += maps.to_wrench * f;
     if (jacobian != nullptr) {
-      const Eigen::Matrix<double, 3, 4> wrench_jacobian = terms.to_wrench * law_jacobian;
-      jacobian->noalias() += wrench_jacobian * terms.from_twist;
+      const Eigen::Matrix<double, 3, 4> wrench_jacobian = maps.to_wrench * law_jacobian;
+      jacobian->noalias() += wrench_jacobian * maps.from_twist;
       if (linearisation != nullptr) {
         linearisation->moments[static_cast<std::size_t>(q)] = f;
         linearisation->wrench_jacobian[static_cast<std::size_t>(q)] = wrench_jacobian;
@@ -378,10 +378,10 @@ void linearised_force_balance(const ContactState& contacts, const ShapeMotion& m
     }
     if (recorded.moments.size() != group.segment_maps.size()) throw other_body();
     for (std::size_t q = 0; q < recorded.moments.size(); ++q) {
-      const SegmentMaps& terms = group.segment_maps[q];
+      const SegmentMaps& maps = group.segment_maps[q];
       const Eigen::Vector4d a =
-          terms.from_twist * twist + motion[k].segment_offset.col(static_cast<Eigen::Index>(q));
-      residual.noalias() += terms.to_wrench * recorded.moments[q] + recorded.wrench_jacobian[q] * a;
+          maps.from_twist * twist + motion[k].segment_offset.col(static_cast<Eigen::Index>(q));
+      residual.noalias() += maps.to_wrench * recorded.moments[q] + recorded.wrench_jacobian[q] * a;
     }
   }
 }
