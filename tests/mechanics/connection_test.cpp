@@ -106,26 +106,26 @@ TEST(Connection, ReusedSolverJacobiansAndWarmStartsChangeNothing) {
       (height_function(model, nearby, other_again, {}, ws).total - nearby_evaluated.total).norm(),
       1e-9 * nearby_evaluated.total.norm());
 
-  const Eigen::Matrix3Xd a_nearby = local_connection(model, nearby, ws);
-  // The diagnostic warm-started from one nearby shape, then extrapolated from two.
-  const Eigen::Vector2d farther = nearby + (nearby - r);
-  LinearityWarmStart directions;
-  linearity_error(model, farther, local_connection(model, farther, ws), {}, ws, &directions);
-  ASSERT_EQ(directions.last.cols(), 2);
-  ASSERT_EQ(directions.before.cols(), 0);
+  // The diagnostic warm-started from one nearby shape, then extrapolated from two, three, four
+  // (and still four, the oldest dropped).
   const double cold = linearity_error(model, r, a, {}, ws);
-  LinearityWarmStart one = directions;
-  EXPECT_NEAR(linearity_error(model, r, a, {}, ws, &one), cold, 1e-7);
-  linearity_error(model, nearby, a_nearby, {}, ws, &directions);
-  ASSERT_EQ(directions.before.cols(), 2);
   EXPECT_GT(cold, 1e-3);
-  EXPECT_NEAR(linearity_error(model, r, a, {}, ws, &directions), cold, 1e-7);
+  LinearityWarmStart directions;
+  for (int back = 5; back >= 1; --back) {
+    const Eigen::Vector2d earlier = r + back * (nearby - r);
+    linearity_error(model, earlier, local_connection(model, earlier, ws), {}, ws, &directions);
+    ASSERT_EQ(directions.deviations.size(), std::min<std::size_t>(6 - back, 4));
+    ASSERT_EQ(directions.deviations.front().cols(), 2);
+    LinearityWarmStart copy = directions;
+    EXPECT_NEAR(linearity_error(model, r, a, {}, ws, &copy), cold, 1e-7) << back;
+  }
 }
 
 TEST(Connection, AFieldsWarmStartsChangeNothing) {
-  // Along a row each point's solves start from A extrapolated from the last two points (where
-  // the last was well conditioned) and the diagnostic's from the last two deviations: every point
-  // equals its own cold solve to the tolerance.
+  // Along a row each point's solves start from A extrapolated from the last points' A and ∂A/∂r₁
+  // (where the last was well conditioned; from the fourth point on, the quintic through three) and
+  // the diagnostic's from the last deviations (cubic from the fifth): every point equals its own
+  // cold solve to the tolerance.
   for (const char* name : {"serpenoid-granular", "lizard-kadwa"}) {
     const Model model = preset(name);
     const Field field = compute_field(model, FieldGrid{{-4.0, 4.0}, {-3.0, 3.0}, 7, 3}, {});
@@ -193,6 +193,46 @@ TEST(Connection, ImplicitDifferentiationDifferencesTheGeometryNotTheLaw) {
   const Eigen::Vector3d da = stencil_exterior_derivative(model, r, 1e-3, ws, &a);
   ASSERT_GT(da.norm(), 0.05);
   EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+TEST(Connection, ImplicitDifferentiationGivesBothColumnsAlongR1) {
+  // ∂A/∂r₁ in full (a row's starts extrapolate with it) against a 4-point stencil of solved
+  // connections; only where the differentiation is implicit.
+  for (const char* name : {"serpenoid-granular", "lizard-kadwa"}) {
+    const Model model = resolve_quadrature(preset(name), Model::TrunkQuadrature::split_segments);
+    MechanicsWorkspace ws;
+    const Eigen::Vector2d r(2.0, 3.0);
+    const Eigen::Matrix3Xd a = local_connection(model, r, ws);
+    const HeightFunction h = height_function(model, r, a, {}, ws);
+    ASSERT_EQ(h.derivative_r1.cols(), 2) << name;
+    const double step = 1e-3;
+    auto at = [&](double offset) {
+      return local_connection(model, Eigen::Vector2d(r.x() + offset, r.y()), ws, &a);
+    };
+    const Eigen::Matrix3Xd stencil =
+        (-at(2 * step) + 8 * at(step) - 8 * at(-step) + at(-2 * step)) / (12 * step);
+    const double size = stencil.cwiseAbs().maxCoeff();
+    ASSERT_GT(size, 1e-3) << name;
+    EXPECT_LT((h.derivative_r1 - stencil).cwiseAbs().maxCoeff(), 1e-8 * size) << name;
+  }
+  const Model coulomb = preset("serpenoid-coulomb");
+  MechanicsWorkspace ws;
+  const Eigen::Vector2d r(2.0, 3.0);
+  const Eigen::Matrix3Xd a = local_connection(coulomb, r, ws);
+  EXPECT_EQ(height_function(coulomb, r, a, {}, ws).derivative_r1.size(), 0);
+}
+
+TEST(Connection, ARowsExtrapolatedStartsNeedAboutOneNewtonStep) {
+  // From the quintic through the last three points' A and ∂A/∂r₁, most of a 101-point row's
+  // connection solves converge after one Newton step (measured 1.20 a solve on these five rows;
+  // from linear extrapolation 2.07); each row's first points start farther away.
+  const Model model = preset("serpenoid-granular");
+  ConnectionOptions options;
+  options.linearity_directions = 0;
+  const Field field = compute_field(model, FieldGrid{{-8.0, 8.0}, {-8.0, 8.0}, 101, 5}, options);
+  ASSERT_EQ(field.stats.solves, 2 * 5 * 101);
+  EXPECT_LT(static_cast<double>(field.stats.iterations) / static_cast<double>(field.stats.solves),
+            1.3);
 }
 
 TEST(Connection, TheDiagnosticOnTheConnectionsStateRefusesAnotherShapes) {

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 #include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -92,6 +93,43 @@ TEST(ForceLaw, SegmentIntegralsAgreeAcrossTheRuleSwitches) {
       }
     }
   }
+}
+
+// Many intervals at once (several to a SIMD register, in any mix of rules and a count that does
+// not fill the last register) give each interval's own integral and derivatives, to rounding.
+TEST(ForceLaw, SegmentForcesOfManyIntervalsAreEachIntervalsOwn) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  const GranularLaw granular{0.51, 0.28, 4.06};
+  const CoulombLaw coulomb{2.0, 1.0, 1.5};
+  std::vector<SegmentVelocity> intervals;
+  for (int i = 0; i < 39; ++i) {
+    SegmentVelocity v = random_interval(rng);
+    if (i % 3 != 0) {  // and speeds far from vanishing: the four- and eight-point rules
+      v.a0 = d(rng);
+      v.b0 = std::pow(10.0, -2.0 * std::abs(d(rng)));
+    }
+    intervals.push_back(v);
+  }
+  const double eps = 1e-3;
+  const int n = static_cast<int>(intervals.size());
+  auto check = [&](const auto& law) {
+    std::vector<SegmentForce> forces(intervals.size());
+    std::vector<SegmentForceJacobian> jacobians(intervals.size());
+    std::vector<SegmentForce> residual_only(intervals.size());
+    law.segment_forces(intervals.data(), n, eps, forces.data(), jacobians.data());
+    law.segment_forces(intervals.data(), n, eps, residual_only.data(), nullptr);
+    for (int i = 0; i < n; ++i) {
+      SegmentForceJacobian jacobian;
+      const SegmentForce own = law.segment_force(intervals[i], eps, &jacobian);
+      const double size = own.cwiseAbs().maxCoeff(), slope = jacobian.cwiseAbs().maxCoeff();
+      EXPECT_LE((forces[i] - own).cwiseAbs().maxCoeff(), 1e-14 * size) << law.name() << i;
+      EXPECT_LE((residual_only[i] - own).cwiseAbs().maxCoeff(), 1e-14 * size) << law.name() << i;
+      EXPECT_LE((jacobians[i] - jacobian).cwiseAbs().maxCoeff(), 1e-14 * slope) << law.name() << i;
+    }
+  };
+  check(granular);
+  check(coulomb);
 }
 
 // The derivatives with respect to (a₀, a₁, b₀, b₁) against central differences.

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <Eigen/LU>
 
@@ -124,28 +125,39 @@ const MechanicsWorkspace::ColumnSolutions& column_state(const Model& model,
   return cached;
 }
 
-// ∂A_j/∂r_axis of a smooth odd model by implicit differentiation of F(ξ, r) = 0 at ξ = A_j(r):
-// dξ/dr = −(∂F/∂ξ)⁻¹ ∂F/∂r, with ∂F/∂ξ at the solution (`stiffness`) and ∂F/∂r by the central
-// difference at fixed ξ across r ± h of the force balance with the segments' laws linearised at
-// the solution (`linearisation`; linearised_force_balance), exact to O(h²) as the residual's own.
-Eigen::Vector3d implicit_column_derivative(const Model& model, const Eigen::VectorXd& r, int j,
-                                           int axis, const Eigen::Vector3d& column,
-                                           const Eigen::Matrix3d& stiffness,
-                                           const ForceLinearisation& linearisation, double h,
-                                           MechanicsWorkspace& workspace) {
-  const Eigen::VectorXd e = Eigen::VectorXd::Unit(r.size(), j);
-  const Twist xi = Twist::from_vector(column);
+// ∂A_j/∂r_axis of a smooth odd model for the columns j in `columns`, by implicit differentiation
+// of F(ξ, r) = 0 at ξ = A_j(r): dξ/dr = −(∂F/∂ξ)⁻¹ ∂F/∂r, with ∂F/∂ξ at the solution (the
+// column's stiffness) and ∂F/∂r by the central difference at fixed ξ across r ± h of the force
+// balance with the segments' laws linearised at the solution (linearised_force_balance), exact to
+// O(h²) as the residual's own. The columns share the body's evaluation at r ± h.
+Eigen::Matrix3Xd implicit_derivatives(const Model& model, const Eigen::VectorXd& r, int axis,
+                                      const std::vector<int>& columns,
+                                      const Eigen::Matrix3Xd& connection,
+                                      const MechanicsWorkspace::ColumnSolutions& solution, double h,
+                                      MechanicsWorkspace& workspace) {
+  Eigen::Matrix3Xd residual_difference = Eigen::Matrix3Xd::Zero(3, std::ssize(columns));
   ShapeMotion motion;
-  Eigen::Vector3d residual[2];
+  Eigen::Vector3d residual;
   for (int side = 0; side < 2; ++side) {
     Eigen::VectorXd shifted = r;
     shifted(axis) += side == 0 ? h : -h;
     evaluate_contacts(model, shifted, std::nullopt, workspace);
-    shape_motion(workspace.contacts, e, motion);
-    linearised_force_balance(workspace.contacts, motion, xi, model.solver.regulariser,
-                             linearisation, residual[side]);
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      const int j = columns[c];
+      shape_motion(workspace.contacts, Eigen::VectorXd::Unit(r.size(), j), motion);
+      linearised_force_balance(workspace.contacts, motion, Twist::from_vector(connection.col(j)),
+                               model.solver.regulariser,
+                               solution.linearisation[static_cast<std::size_t>(j)], residual);
+      residual_difference.col(static_cast<int>(c)) += side == 0 ? residual : -residual;
+    }
   }
-  return -stiffness.partialPivLu().solve((residual[0] - residual[1]) / (2.0 * h));
+  Eigen::Matrix3Xd out(3, std::ssize(columns));
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    const auto j = static_cast<std::size_t>(columns[c]);
+    out.col(static_cast<int>(c)) = -solution.stiffness[j].partialPivLu().solve(
+        residual_difference.col(static_cast<int>(c)) / (2.0 * h));
+  }
+  return out;
 }
 
 // ∂A_j/∂r_axis by central differences of A_j, each side solved afresh from A_j(r).
@@ -207,21 +219,24 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
                         Twist::from_vector(connection_at_r.col(1)))
                     .vector();
   const double h = options.derivative_step;
-  // ∂A_column/∂r_axis: implicit differentiation where the force balance is smooth and odd,
-  // central differences of solved columns otherwise (linear laws with legs: exact linear solves).
-  const bool implicit = !model.is_linear() && model.is_odd() && model.is_smooth();
-  const MechanicsWorkspace::ColumnSolutions* solution =
-      implicit ? &column_state(model, r, connection_at_r, workspace) : nullptr;
-  auto derivative = [&](int column, int axis) -> Eigen::Vector3d {
-    const Eigen::Vector3d at_r = connection_at_r.col(column);
-    if (implicit) {
-      const auto k = static_cast<std::size_t>(column);
-      return implicit_column_derivative(model, r, column, axis, at_r, solution->stiffness[k],
-                                        solution->linearisation[k], h, workspace);
-    }
-    return solved_column_derivative(model, r, column, axis, at_r, h, workspace);
-  };
-  out.exterior_derivative = derivative(1, 0) - derivative(0, 1);
+  // ∂A_column/∂r_axis: implicit differentiation where the force balance is smooth and odd (then
+  // ∂A₁/∂r₁ too, at the cost of one linearised balance at r ± h e₁), central differences of
+  // solved columns otherwise (linear laws with legs: exact linear solves).
+  if (!model.is_linear() && model.is_odd() && model.is_smooth()) {
+    const MechanicsWorkspace::ColumnSolutions& solution =
+        column_state(model, r, connection_at_r, workspace);
+    out.derivative_r1 =
+        implicit_derivatives(model, r, 0, {0, 1}, connection_at_r, solution, h, workspace);
+    const Eigen::Matrix3Xd along_r2 =
+        implicit_derivatives(model, r, 1, {0}, connection_at_r, solution, h, workspace);
+    out.exterior_derivative = out.derivative_r1.col(1) - along_r2.col(0);
+  } else {
+    auto derivative = [&](int column, int axis) -> Eigen::Vector3d {
+      return solved_column_derivative(model, r, column, axis, connection_at_r.col(column), h,
+                                      workspace);
+    };
+    out.exterior_derivative = derivative(1, 0) - derivative(0, 1);
+  }
   out.total = out.exterior_derivative + out.bracket;
   return out;
 }
@@ -274,8 +289,15 @@ double linearity_error_at_state(const Model& model, const Eigen::VectorXd& r,
   // An odd model's error at −u equals its error at u.
   const int n = options.linearity_directions;
   const int distinct = model.is_odd() && n % 2 == 0 ? n / 2 : n;
-  const bool last = warm_start != nullptr && warm_start->last.cols() == distinct;
-  const bool before = last && warm_start->before.cols() == distinct;
+  // The extrapolating polynomial's weights on the last 1…4 deviations.
+  static constexpr double weights[4][4] = {{1}, {2, -1}, {3, -3, 1}, {4, -6, 4, -1}};
+  std::size_t history = 0;
+  if (warm_start != nullptr) {
+    while (history < warm_start->deviations.size() &&
+           warm_start->deviations[history].cols() == distinct) {
+      ++history;
+    }
+  }
   Eigen::Matrix3Xd deviations(3, distinct);
   for (int k = 0; k < distinct; ++k) {
     // Directions between the axes, where superposition of the columns is actually tested.
@@ -283,10 +305,8 @@ double linearity_error_at_state(const Model& model, const Eigen::VectorXd& r,
     const Eigen::VectorXd u = Eigen::Vector2d(std::cos(angle), std::sin(angle));
     const Eigen::Vector3d linear = connection_at_r * u;
     Eigen::Vector3d guess = linear;
-    if (before) {
-      guess += 2.0 * warm_start->last.col(k) - warm_start->before.col(k);
-    } else if (last) {
-      guess += warm_start->last.col(k);
+    for (std::size_t i = 0; i < history; ++i) {
+      guess += weights[history - 1][i] * warm_start->deviations[i].col(k);
     }
     const Twist start = Twist::from_vector(guess);
     const Eigen::Vector3d xi =
@@ -297,8 +317,10 @@ double linearity_error_at_state(const Model& model, const Eigen::VectorXd& r,
   }
   workspace.stats = connection_stats;
   if (warm_start != nullptr) {
-    warm_start->before = last ? warm_start->last : Eigen::Matrix3Xd(3, 0);
-    warm_start->last = deviations;
+    auto& kept = warm_start->deviations;
+    kept.resize(std::min(history + 1, LinearityWarmStart::kKept));
+    std::move_backward(kept.begin(), kept.end() - 1, kept.end());
+    kept.front() = deviations;
   }
   return worst;
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -44,6 +45,9 @@ struct HeightFunction {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   Eigen::Vector3d exterior_derivative = Eigen::Vector3d::Zero();
   Eigen::Vector3d bracket = Eigen::Vector3d::Zero();
+  /// ∂A/∂r₁ (3 × 2) where the implicit differentiation gives it at no extra solve (nonlinear odd
+  /// smooth models; a grid row's solves extrapolate their starts with it); empty otherwise.
+  Eigen::Matrix3Xd derivative_r1;
 };
 
 /// H at r given A(r) (m must be 2).
@@ -56,17 +60,16 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
 HeightFunction linear_height_function(const ContactState& contacts,
                                       const Eigen::Matrix3Xd& connection_at_r);
 
-/// The linearity diagnostic's solutions at the last two shapes of a line of equally spaced
-/// shapes (a grid row), kept as each direction's deviation d = ξ(r, u) − A(r)u: the next shape's
-/// solves start from A(r)u + 2d_last − d_before (from A(r)u + d_last after one shape).
+/// The linearity diagnostic's solutions at the last shapes of a line of equally spaced shapes (a
+/// grid row), kept as each direction's deviation d = ξ(r, u) − A(r)u: the next shape's solves
+/// start from A(r)u plus the deviation extrapolated by the polynomial through the last ones (up to
+/// four: cubic; from one, d itself).
 struct LinearityWarmStart {
-  Eigen::Matrix3Xd last;    // 3 × directions solved; empty: none yet
-  Eigen::Matrix3Xd before;  // the shape before last's, or empty
+  /// 3 × directions solved each, the last shape's first; at most kKept.
+  std::vector<Eigen::Matrix3Xd> deviations;
+  static constexpr std::size_t kKept = 4;
 
-  void clear() {
-    last.resize(3, 0);
-    before.resize(3, 0);
-  }
+  void clear() { deviations.clear(); }
 };
 
 /// max over sampled unit directions u of |ξ(r, u) − A(r)u| / |ξ(r, u)| (science.md §4); 0 for

@@ -1,6 +1,7 @@
 #include "undulate/mechanics/field.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <exception>
@@ -33,28 +34,58 @@ bool well_conditioned(const MechanicsWorkspace& workspace) {
 }
 
 // Where a row's connection solves start: the last point's A, or, after a well-conditioned point,
-// A extrapolated linearly from the last two (solved again from the last A if that start does
-// not converge; the failed attempt is not in the solver statistics, which describe A's solves).
-// Where the next point is ill-conditioned its A depends on the start, to about κ times the
-// force tolerance, whichever start it gets (docs/claims.md C4).
+// A extrapolated from the last points: by the polynomial through their A and ∂A/∂r₁ where the
+// height function gave them (the last three: quintic, O(h⁶) from the solution; two: cubic,
+// O(h⁴)), else linearly from the last two (O(h²)); solved again from the last A if that start
+// does not converge (the failed attempt is not in the solver statistics, which describe A's
+// solves). Where the next point is ill-conditioned its A depends on the start, to about κ times
+// the force tolerance, whichever start it gets (docs/claims.md C4).
 struct ConnectionStart {
-  Eigen::Matrix3Xd previous, before;
+  // A at the last three points, the last first, and h ∂A/∂r₁ there (h the row's step), or empty.
+  std::array<Eigen::Matrix3Xd, 3> connection, slope;
   bool extrapolate = false;
 
   void clear() {
-    previous.resize(3, 0);
-    before.resize(3, 0);
+    for (int k = 0; k < 3; ++k) {
+      connection[k].resize(3, 0);
+      slope[k].resize(3, 0);
+    }
     extrapolate = false;
+  }
+  // The next point's connection has been solved: shift the history (its slope comes later).
+  void push(const Eigen::Matrix3Xd& a) {
+    for (int k = 2; k > 0; --k) {
+      connection[k] = connection[k - 1];
+      slope[k] = slope[k - 1];
+    }
+    connection[0] = a;
+    slope[0].resize(3, 0);
+  }
+  bool has(int points) const {
+    for (int k = 0; k < points; ++k) {
+      if (connection[k].size() == 0 || slope[k].size() == 0) return false;
+    }
+    return true;
+  }
+  Eigen::Matrix3Xd hint() const {
+    const auto& a = connection;
+    const auto& d = slope;
+    // Hermite interpolants on the last points' r, evaluated one step on.
+    if (has(3)) {
+      return 10.0 * a[2] + 9.0 * a[1] - 18.0 * a[0] + 3.0 * d[2] + 18.0 * d[1] + 9.0 * d[0];
+    }
+    if (has(2)) return 5.0 * a[1] - 4.0 * a[0] + 2.0 * d[1] + 4.0 * d[0];
+    return 2.0 * a[0] - a[1];
   }
 };
 
 Eigen::Matrix3Xd row_connection(const Model& model, const Eigen::Vector2d& r,
                                 MechanicsWorkspace& workspace, ConnectionStart& start) {
-  const Eigen::Matrix3Xd* last = start.previous.size() != 0 ? &start.previous : nullptr;
+  const Eigen::Matrix3Xd* last = start.connection[0].size() != 0 ? &start.connection[0] : nullptr;
   Eigen::Matrix3Xd a;
   bool solved = false;
   if (start.extrapolate) {
-    const Eigen::Matrix3Xd hint = 2.0 * start.previous - start.before;
+    const Eigen::Matrix3Xd hint = start.hint();
     const SolverStats used = workspace.stats;
     try {
       a = local_connection(model, r, workspace, &hint);
@@ -65,8 +96,7 @@ Eigen::Matrix3Xd row_connection(const Model& model, const Eigen::Vector2d& r,
   }
   if (!solved) a = local_connection(model, r, workspace, last);
   start.extrapolate = last != nullptr && well_conditioned(workspace);
-  start.before = start.previous;
-  start.previous = a;
+  start.push(a);
   return a;
 }
 
@@ -104,6 +134,7 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
     throw std::invalid_argument("a field grid needs finite ranges with lower < upper");
   }
   const bool exact_height = model.is_linear() && model.limbs.empty();
+  const double row_step = (grid.r1[1] - grid.r1[0]) / (grid.points1 - 1);
   Field field;
   field.grid = grid;
   field.points.resize(static_cast<std::size_t>(grid.size()));
@@ -141,6 +172,9 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
               linearity_error_at_state(model, point.shape, a, options, workspace, &directions);
           point.height = exact_height ? linear_height_function(workspace.contacts, a)
                                       : height_function(model, point.shape, a, options, workspace);
+          if (point.height.derivative_r1.size() != 0) {
+            start.slope[0] = row_step * point.height.derivative_r1;
+          }
         } catch (const ComputationError& error) {
           std::lock_guard lock(mutex);
           if (k < failed_index) {

@@ -1,5 +1,6 @@
 #include "undulate/mechanics/force_law.hpp"
 
+#include <array>
 #include <utility>
 
 namespace undulate::mechanics {
@@ -57,12 +58,32 @@ SegmentForce CoulombLaw::segment_force(const SegmentVelocity& v, double epsilon,
   return out;
 }
 
+void CoulombLaw::segment_forces(const SegmentVelocity* v, int n, double epsilon, SegmentForce* out,
+                                SegmentForceJacobian* jacobians) const {
+  for (int i = 0; i < n; ++i) {
+    out[i] = segment_force(v[i], epsilon, jacobians != nullptr ? &jacobians[i] : nullptr);
+  }
+}
+
+namespace {
+// f_t = −C_F α/√Q, f_n = −(C_F/√Q + C_S γ₀/√Q_κ) z.
+std::array<LawTerm, 3> granular_terms(const GranularLaw& law) {
+  return {{{law.c_f, false, 1.0},
+           {law.c_f, true, 1.0},
+           {law.c_s * law.gamma0, true, 1.0 + law.gamma0 * law.gamma0}}};
+}
+}  // namespace
+
 SegmentForce GranularLaw::segment_force(const SegmentVelocity& v, double epsilon,
                                         SegmentForceJacobian* jacobian) const {
-  // f_n = −(C_F/√Q + C_S γ₀/√Q_κ) z.
-  const LawTerm terms[3] = {
-      {c_f, false, 1.0}, {c_f, true, 1.0}, {c_s * gamma0, true, 1.0 + gamma0 * gamma0}};
-  return integrate_terms(v, epsilon, terms, 3, jacobian);
+  const auto terms = granular_terms(*this);
+  return integrate_terms(v, epsilon, terms.data(), 3, jacobian);
+}
+
+void GranularLaw::segment_forces(const SegmentVelocity* v, int n, double epsilon, SegmentForce* out,
+                                 SegmentForceJacobian* jacobians) const {
+  const auto terms = granular_terms(*this);
+  integrate_terms(v, n, epsilon, terms.data(), 3, out, jacobians);
 }
 
 }  // namespace undulate::mechanics

@@ -92,6 +92,9 @@ struct CoulombLaw {
   /// f_n = −μ_t z/√Q, split where α changes sign (μ_f where α > 0, μ_b where α < 0).
   SegmentForce segment_force(const SegmentVelocity& v, double epsilon,
                              SegmentForceJacobian* jacobian) const;
+  /// segment_force for n intervals: out[i] (and jacobians[i], if given) for v[i].
+  void segment_forces(const SegmentVelocity* v, int n, double epsilon, SegmentForce* out,
+                      SegmentForceJacobian* jacobians) const;
 };
 
 /// Granular resistive force (Maladen et al. 2009 form; science.md §3), ψ the angle between v and t:
@@ -138,6 +141,10 @@ struct GranularLaw {
   /// f_n = −C_F z/√Q − C_S γ₀ z/√Q_κ with κ = 1 + γ₀² (g(û·n) = γ₀ z/√Q_κ).
   SegmentForce segment_force(const SegmentVelocity& v, double epsilon,
                              SegmentForceJacobian* jacobian) const;
+  /// segment_force for n intervals at once (integrate_terms' form for many, several intervals
+  /// to a SIMD register): out[i] (and jacobians[i], if given) for v[i].
+  void segment_forces(const SegmentVelocity* v, int n, double epsilon, SegmentForce* out,
+                      SegmentForceJacobian* jacobians) const;
 };
 
 using ForceLaw = std::variant<ViscousLaw, CoulombLaw, GranularLaw>;

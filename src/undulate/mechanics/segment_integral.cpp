@@ -1,5 +1,6 @@
 #include "undulate/mechanics/segment_integral.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -100,8 +101,27 @@ void closed_form(const SegmentVelocity& v, double c, double eps2, bool derivativ
   shift(cube, mu, out.cube);
 }
 
-// N-point Gauss–Legendre on [u_a, u_b] (N = 4, 8): its nodes u and weights (the interval's half
-// length included).
+// N-point Gauss–Legendre on [−1, 1] (N = 4, 8).
+template <int N>
+struct Gauss;
+template <>
+struct Gauss<4> {
+  static constexpr double nodes[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                      0.8611363115940526};
+  static constexpr double weights[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                        0.3478548451374538};
+};
+template <>
+struct Gauss<8> {
+  static constexpr double nodes[8] = {-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
+                                      -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
+                                      0.7966664774136267,  0.9602898564975363};
+  static constexpr double weights[8] = {0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
+                                        0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
+                                        0.2223810344533745, 0.1012285362903763};
+};
+
+// The rule on [u_a, u_b]: its nodes u and weights (the interval's half length included).
 template <int N>
 struct GaussRule {
   Eigen::Array<double, N, 1> u;
@@ -109,19 +129,10 @@ struct GaussRule {
 };
 template <int N>
 GaussRule<N> gauss_rule(const SegmentVelocity& v) {
-  static_assert(N == 4 || N == 8);
-  Eigen::Array<double, N, 1> nodes, weights;
-  if constexpr (N == 4) {
-    nodes << -0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526;
-    weights << 0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538;
-  } else {
-    nodes << -0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
-        0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363;
-    weights << 0.1012285362903763, 0.2223810344533745, 0.3137066458778873, 0.3626837833783620,
-        0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763;
-  }
+  using Nodes = Eigen::Array<double, N, 1>;
   const double half = 0.5 * (v.ub - v.ua);
-  return {0.5 * (v.ua + v.ub) + half * nodes, half * weights};
+  return {0.5 * (v.ua + v.ub) + half * Eigen::Map<const Nodes>(Gauss<N>::nodes),
+          half * Eigen::Map<const Nodes>(Gauss<N>::weights)};
 }
 
 struct RootMoments {
@@ -158,6 +169,51 @@ void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, dou
   jacobian->block<3, 1>(row, parameter + 1) -= coefficient * value.tail<3>();
 }
 
+// The law's terms at points (α, z), arrays of them: the columns f_t, ∂f_t/∂α, ∂f_t/∂z, f_n,
+// ∂f_n/∂α, ∂f_n/∂z (the derivatives left zero without `derivatives`).
+template <class Values>
+[[gnu::always_inline]] inline void nodal_terms(const Values& alpha, const Values& z, double eps2,
+                                               const LawTerm* terms, int count, bool derivatives,
+                                               Values (&nodal)[6]) {
+  for (Values& column : nodal) column.setZero();
+  const Values alpha2 = alpha.square(), z2 = z.square();
+  Values inverse, inverse2;
+  for (int i = 0; i < count; ++i) {
+    const LawTerm& term = terms[i];
+    if (i == 0 || term.c != terms[i - 1].c) {  // consecutive terms with one c share 1/√Q_c
+      inverse = (alpha2 + term.c * z2 + eps2).rsqrt();
+      inverse2 = inverse.square();
+    }
+    const Values& p = term.normal ? z : alpha;
+    const Values g = term.coefficient * inverse;
+    const int column = term.normal ? 3 : 0;
+    nodal[column] -= g * p;
+    if (!derivatives) continue;
+    // ∂(p/√Q_c)/∂α = δ_{pα}/√Q_c − p α/Q_c^{3/2}, ∂/∂z = δ_{pz}/√Q_c − c p z/Q_c^{3/2}.
+    const Values g3 = g * inverse2 * p;
+    nodal[column + 1] += g3 * alpha;
+    nodal[column + 2] += term.c * g3 * z;
+    nodal[column + (term.normal ? 2 : 1)] -= g;
+  }
+}
+
+// The moments of the nodal columns into the force and its Jacobian: moments[j][k] = ∫ u^k
+// (column j); column pairs (a₀, a₁), (b₀, b₁) with ∂α/∂a₀ = 1, ∂α/∂a₁ = u.
+void add_nodal_moments(const double (&moments)[6][4], SegmentForce& sum,
+                       SegmentForceJacobian* jacobian) {
+  for (int block = 0; block < 2; ++block) {
+    const int row = 3 * block;
+    for (int k = 0; k < 3; ++k) {
+      sum(row + k) += moments[row][k];
+      if (jacobian == nullptr) continue;
+      (*jacobian)(row + k, 0) += moments[row + 1][k];
+      (*jacobian)(row + k, 1) += moments[row + 1][k + 1];
+      (*jacobian)(row + k, 2) += moments[row + 2][k];
+      (*jacobian)(row + k, 3) += moments[row + 2][k + 1];
+    }
+  }
+}
+
 // The Gauss rule applied to the law itself: at its N nodes each term's value and its
 // derivatives in (α, z), summed into f_t and f_n, then all their moments in one product.
 template <int N>
@@ -165,43 +221,97 @@ void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, in
                  SegmentForce& sum, SegmentForceJacobian* jacobian) {
   using Nodes = Eigen::Array<double, N, 1>;
   const auto [u, weights] = gauss_rule<N>(v);
-  const Nodes alpha = v.a0 + v.a1 * u;
-  const Nodes z = v.b0 + v.b1 * u;
-  const Nodes alpha2 = alpha.square(), z2 = z.square();
-  // Columns at the nodes: f_t, ∂f_t/∂α, ∂f_t/∂z, f_n, ∂f_n/∂α, ∂f_n/∂z.
-  Eigen::Matrix<double, N, 6> nodal = Eigen::Matrix<double, N, 6>::Zero();
-  Nodes inverse, inverse2;
-  for (int i = 0; i < count; ++i) {
-    const LawTerm& term = terms[i];
-    if (i == 0 || term.c != terms[i - 1].c) {  // consecutive terms with one c share 1/√Q_c
-      inverse = (alpha2 + term.c * z2 + eps2).rsqrt();
-      inverse2 = inverse.square();
-    }
-    const Nodes& p = term.normal ? z : alpha;
-    const Nodes g = term.coefficient * inverse;
-    const int column = term.normal ? 3 : 0;
-    nodal.col(column).array() -= g * p;
-    if (jacobian == nullptr) continue;
-    // ∂(p/√Q_c)/∂α = δ_{pα}/√Q_c − p α/Q_c^{3/2}, ∂/∂z = δ_{pz}/√Q_c − c p z/Q_c^{3/2}.
-    const Nodes g3 = g * inverse2 * p;
-    nodal.col(column + 1).array() += g3 * alpha;
-    nodal.col(column + 2).array() += term.c * g3 * z;
-    nodal.col(column + (term.normal ? 2 : 1)).array() -= g;
-  }
+  Nodes columns[6];
+  nodal_terms<Nodes>(v.a0 + v.a1 * u, v.b0 + v.b1 * u, eps2, terms, count, jacobian != nullptr,
+                     columns);
+  Eigen::Matrix<double, N, 6> nodal;
+  for (int j = 0; j < 6; ++j) nodal.col(j) = columns[j].matrix();
   // moments(k, ·) = Σ_nodes w u^k (·), k = 0…3.
   Eigen::Matrix<double, N, 4> powers;
   powers.col(0) = weights.matrix();
   for (int k = 1; k < 4; ++k) powers.col(k) = (powers.col(k - 1).array() * u).matrix();
-  const Eigen::Matrix<double, 4, 6> moments = powers.transpose() * nodal;
-  for (int block = 0; block < 2; ++block) {
-    const int row = 3 * block;
-    sum.segment<3>(row) += moments.block<3, 1>(0, row);
-    if (jacobian == nullptr) continue;
-    // Column pairs (a₀, a₁), (b₀, b₁): ∂α/∂a₀ = 1, ∂α/∂a₁ = u.
-    jacobian->block<3, 1>(row, 0) += moments.block<3, 1>(0, row + 1);
-    jacobian->block<3, 1>(row, 1) += moments.block<3, 1>(1, row + 1);
-    jacobian->block<3, 1>(row, 2) += moments.block<3, 1>(0, row + 2);
-    jacobian->block<3, 1>(row, 3) += moments.block<3, 1>(1, row + 2);
+  const Eigen::Matrix<double, 4, 6> product = powers.transpose() * nodal;
+  double moments[6][4];
+  for (int j = 0; j < 6; ++j) {
+    for (int k = 0; k < 4; ++k) moments[j][k] = product(k, j);
+  }
+  add_nodal_moments(moments, sum, jacobian);
+}
+
+// The N-point rule across intervals, one to each of kLanes lanes: intervals index[0…lanes),
+// lanes ≤ kLanes (the remaining lanes repeat the last interval and are discarded).
+constexpr int kLanes = 4;
+template <int N>
+void gauss_lanes(const SegmentVelocity* v, const int* index, int lanes, double eps2,
+                 const LawTerm* terms, int count, SegmentForce* out,
+                 SegmentForceJacobian* jacobians) {
+  using Lanes = Eigen::Array<double, kLanes, 1>;
+  Lanes a0, a1, b0, b1, centre, half;
+  for (int l = 0; l < kLanes; ++l) {
+    const SegmentVelocity& s = v[index[std::min(l, lanes - 1)]];
+    a0(l) = s.a0;
+    a1(l) = s.a1;
+    b0(l) = s.b0;
+    b1(l) = s.b1;
+    centre(l) = 0.5 * (s.ua + s.ub);
+    half(l) = 0.5 * (s.ub - s.ua);
+  }
+  const bool derivatives = jacobians != nullptr;
+  Lanes moments[6][4];
+  for (auto& column : moments) {
+    for (Lanes& m : column) m.setZero();
+  }
+  for (int i = 0; i < N; ++i) {
+    const Lanes u = centre + half * Gauss<N>::nodes[i];
+    Lanes nodal[6];
+    nodal_terms<Lanes>(a0 + a1 * u, b0 + b1 * u, eps2, terms, count, derivatives, nodal);
+    Lanes power = half * Gauss<N>::weights[i];
+    for (int k = 0; k < 4; ++k) {
+      if (k < 3) {
+        moments[0][k] += power * nodal[0];
+        moments[3][k] += power * nodal[3];
+      }
+      if (derivatives) {
+        for (const int j : {1, 2, 4, 5}) moments[j][k] += power * nodal[j];
+      }
+      power *= u;
+    }
+  }
+  for (int l = 0; l < lanes; ++l) {
+    double lane[6][4];
+    for (int j = 0; j < 6; ++j) {
+      for (int k = 0; k < 4; ++k) lane[j][k] = moments[j][k](l);
+    }
+    SegmentForce& sum = out[index[l]];
+    sum.setZero();
+    SegmentForceJacobian* jacobian = derivatives ? &jacobians[index[l]] : nullptr;
+    if (jacobian != nullptr) jacobian->setZero();
+    add_nodal_moments(lane, sum, jacobian);
+  }
+}
+
+// Intervals waiting for a rule's lanes.
+template <int N>
+struct LaneQueue {
+  int index[kLanes];
+  int size = 0;
+
+  void push(int i, const SegmentVelocity* v, double eps2, const LawTerm* terms, int count,
+            SegmentForce* out, SegmentForceJacobian* jacobians) {
+    index[size++] = i;
+    if (size == kLanes) flush(v, eps2, terms, count, out, jacobians);
+  }
+  void flush(const SegmentVelocity* v, double eps2, const LawTerm* terms, int count,
+             SegmentForce* out, SegmentForceJacobian* jacobians) {
+    if (size > 0) gauss_lanes<N>(v, index, size, eps2, terms, count, out, jacobians);
+    size = 0;
+  }
+};
+
+void check_term_count(int count) {
+  if (count < 0 || count > kMaxLawTerms) {
+    throw std::invalid_argument("integrate_terms takes 0 to " + std::to_string(kMaxLawTerms) +
+                                " law terms, got " + std::to_string(count));
   }
 }
 
@@ -209,41 +319,68 @@ void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, in
 
 SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const LawTerm* terms,
                              int count, SegmentForceJacobian* jacobian) {
-  if (count < 0 || count > kMaxLawTerms) {
-    throw std::invalid_argument("integrate_terms takes 0 to " + std::to_string(kMaxLawTerms) +
-                                " law terms, got " + std::to_string(count));
-  }
+  check_term_count(count);
   SegmentForce out = SegmentForce::Zero();
   if (jacobian != nullptr) jacobian->setZero();
   const double eps2 = epsilon * epsilon;
   // Consecutive terms with the same c share their rule (and, in closed form, their moments); the
-  // terms for each Gauss rule are applied together.
-  LawTerm gauss8[kMaxLawTerms], gauss4[kMaxLawTerms];
-  int count8 = 0, count4 = 0;
+  // others are applied together, with the finer Gauss rule that any of their c needs.
+  LawTerm gauss[kMaxLawTerms];
+  int gauss_count = 0;
+  Rule shared_rule = Rule::gauss4;
   for (int i = 0; i < count;) {
     int end = i + 1;
     while (end < count && terms[end].c == terms[i].c) ++end;
-    switch (rule_for(v, terms[i].c, eps2)) {
-      case Rule::closed_form: {
-        const RootMoments m = root_moments(v, terms[i].c, eps2, jacobian != nullptr);
-        for (int k = i; k < end; ++k) {
-          add_moments(out, jacobian, terms[k].normal ? 3 : 0, terms[k].coefficient, v,
-                      terms[k].normal ? 2 : 0, m);
-        }
-        break;
+    const Rule rule = rule_for(v, terms[i].c, eps2);
+    if (rule == Rule::closed_form) {
+      const RootMoments m = root_moments(v, terms[i].c, eps2, jacobian != nullptr);
+      for (int k = i; k < end; ++k) {
+        add_moments(out, jacobian, terms[k].normal ? 3 : 0, terms[k].coefficient, v,
+                    terms[k].normal ? 2 : 0, m);
       }
-      case Rule::gauss8:
-        for (int k = i; k < end; ++k) gauss8[count8++] = terms[k];
-        break;
-      case Rule::gauss4:
-        for (int k = i; k < end; ++k) gauss4[count4++] = terms[k];
-        break;
+    } else {
+      shared_rule = std::min(shared_rule, rule);
+      for (int k = i; k < end; ++k) gauss[gauss_count++] = terms[k];
     }
     i = end;
   }
-  if (count8 > 0) gauss_terms<8>(v, eps2, gauss8, count8, out, jacobian);
-  if (count4 > 0) gauss_terms<4>(v, eps2, gauss4, count4, out, jacobian);
+  if (gauss_count > 0) {
+    if (shared_rule == Rule::gauss8) {
+      gauss_terms<8>(v, eps2, gauss, gauss_count, out, jacobian);
+    } else {
+      gauss_terms<4>(v, eps2, gauss, gauss_count, out, jacobian);
+    }
+  }
   return out;
+}
+
+void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawTerm* terms,
+                     int count, SegmentForce* out, SegmentForceJacobian* jacobians) {
+  check_term_count(count);
+  const double eps2 = epsilon * epsilon;
+  LaneQueue<4> four;
+  LaneQueue<8> eight;
+  for (int i = 0; i < n; ++i) {
+    Rule rule = Rule::gauss4;
+    for (int k = 0; k < count; ++k) {
+      if (k == 0 || terms[k].c != terms[k - 1].c)
+        rule = std::min(rule, rule_for(v[i], terms[k].c, eps2));
+    }
+    switch (rule) {
+      case Rule::closed_form:
+        out[i] = integrate_terms(v[i], epsilon, terms, count,
+                                 jacobians != nullptr ? &jacobians[i] : nullptr);
+        break;
+      case Rule::gauss8:
+        eight.push(i, v, eps2, terms, count, out, jacobians);
+        break;
+      case Rule::gauss4:
+        four.push(i, v, eps2, terms, count, out, jacobians);
+        break;
+    }
+  }
+  four.flush(v, eps2, terms, count, out, jacobians);
+  eight.flush(v, eps2, terms, count, out, jacobians);
 }
 
 }  // namespace undulate::mechanics

@@ -47,8 +47,9 @@ inline constexpr int kMaxLawTerms = 4;
 /// the interval's centre to Q_c's complex zeros (where the speed nearly vanishes), for each c:
 /// within 1.5 interval lengths the m_k in closed form (their rounding grows with powers of that
 /// distance), with their derivatives ∂m_k/∂a₀ = −∫u^k α/Q_c^{3/2}, ∂m_k/∂a₁ = −∫u^{k+1} α/Q_c^{3/2}
-/// (c z for b₀, b₁), from the moments ∫u^k/Q_c^{3/2}, k = 0…5, also in closed form; within 4
-/// lengths the eight-point Gauss rule of the law's terms, beyond that the four-point one. The zeros
+/// (c z for b₀, b₁), from the moments ∫u^k/Q_c^{3/2}, k = 0…5, also in closed form; the other
+/// terms together by one Gauss rule of the law's terms: the eight-point one if any of their c has
+/// its zeros within 4 lengths, else the four-point one. The zeros
 /// then lie outside the rule's Bernstein ellipse of ρ = 5.8 or 16 (ρ^{−2N} ≈ 6e-13 or 2.5e-10):
 /// at the switches ∫1/√Q_c is within about 1e-12 or 4e-10 of exact, its higher moments (and the
 /// derivatives) less closely relative to their own size (the four-point u² moment 2e-8), which
@@ -56,5 +57,12 @@ inline constexpr int kMaxLawTerms = 4;
 /// (docs/mechanics.md "Quadrature of the trunk").
 SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const LawTerm* terms,
                              int count, SegmentForceJacobian* jacobian);
+
+/// integrate_terms for n intervals at once: out[i] (and jacobians[i], if given) for interval v[i].
+/// The same rules and the same arithmetic at each node; the intervals that take the four-point
+/// rule for every c are integrated several at a time, one interval to each SIMD lane, so the sums
+/// over the nodes may round differently (by a few units in the last place).
+void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawTerm* terms,
+                     int count, SegmentForce* out, SegmentForceJacobian* jacobians);
 
 }  // namespace undulate::mechanics

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -44,22 +45,34 @@ template <class Law>
 void accumulate_segments(const Law& law, const ContactGroup& group, const GroupMotion& motion,
                          const Twist& xi, double epsilon, Eigen::Vector3d& residual,
                          Eigen::Matrix3d* jacobian, ForceLinearisation::Group* linearisation) {
-  SegmentForceJacobian law_jacobian;
+  const auto n = static_cast<std::size_t>(group.size());
+  // The group's intervals, then the law on all of them at once (it may vectorise across them).
+  thread_local std::vector<SegmentVelocity> velocities;
+  thread_local std::vector<SegmentForce> forces;
+  thread_local std::vector<SegmentForceJacobian> law_jacobians;
+  velocities.resize(n);
+  forces.resize(n);
+  if (jacobian != nullptr) law_jacobians.resize(n);
   const Eigen::Vector3d twist = xi.vector();
-  if (linearisation != nullptr) {
-    linearisation->moments.resize(static_cast<std::size_t>(group.size()));
-    linearisation->wrench_jacobian.resize(static_cast<std::size_t>(group.size()));
-  }
   for (int q = 0; q < group.size(); ++q) {
     const SegmentMaps& maps = group.segment_maps[static_cast<std::size_t>(q)];
     const Eigen::Vector4d a = maps.from_twist * twist + motion.segment_offset.col(q);
     const double half = 0.5 * group.segment_length(q);
-    const SegmentVelocity v{a(0), a(1), a(2), a(3), -half, half};
-    const SegmentForce f =
-        law.segment_force(v, epsilon, jacobian != nullptr ? &law_jacobian : nullptr);
+    velocities[static_cast<std::size_t>(q)] = {a(0), a(1), a(2), a(3), -half, half};
+  }
+  law.segment_forces(velocities.data(), group.size(), epsilon, forces.data(),
+                     jacobian != nullptr ? law_jacobians.data() : nullptr);
+  if (linearisation != nullptr) {
+    linearisation->moments.resize(n);
+    linearisation->wrench_jacobian.resize(n);
+  }
+  for (int q = 0; q < group.size(); ++q) {
+    const SegmentMaps& maps = group.segment_maps[static_cast<std::size_t>(q)];
+    const SegmentForce& f = forces[static_cast<std::size_t>(q)];
     residual.noalias() += maps.to_wrench * f;
     if (jacobian != nullptr) {
-      const Eigen::Matrix<double, 3, 4> wrench_jacobian = maps.to_wrench * law_jacobian;
+      const Eigen::Matrix<double, 3, 4> wrench_jacobian =
+          maps.to_wrench * law_jacobians[static_cast<std::size_t>(q)];
       jacobian->noalias() += wrench_jacobian * maps.from_twist;
       if (linearisation != nullptr) {
         linearisation->moments[static_cast<std::size_t>(q)] = f;
