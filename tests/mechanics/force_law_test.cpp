@@ -130,6 +130,20 @@ TEST(ForceLaw, SegmentForcesOfManyIntervalsAreEachIntervalsOwn) {
   };
   check(granular);
   check(coulomb);
+
+  // AVX2's registers (where the processor has them) and SSE2's give the same bits, so a result
+  // does not depend on the machine's vector width.
+  const LawTerm terms[3] = {{0.28, false, 1.0}, {0.28, true, 1.0}, {0.51 * 4.06, true, 17.4836}};
+  std::vector<SegmentForce> wide(intervals.size()), narrow(intervals.size());
+  std::vector<SegmentForceJacobian> wide_jacobians(intervals.size()),
+      narrow_jacobians(intervals.size());
+  integrate_terms(intervals.data(), n, eps, terms, 3, wide.data(), wide_jacobians.data(), true);
+  integrate_terms(intervals.data(), n, eps, terms, 3, narrow.data(), narrow_jacobians.data(),
+                  false);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_TRUE(wide[i] == narrow[i]) << i;
+    EXPECT_TRUE(wide_jacobians[i] == narrow_jacobians[i]) << i;
+  }
 }
 
 // The derivatives with respect to (a₀, a₁, b₀, b₁) against central differences.

@@ -5,3 +5,6 @@ add_library(undulate_mechanics body.cpp force_law.cpp segment_integral.cpp rft.c
 add_library(undulate::mechanics ALIAS undulate_mechanics)
 target_link_libraries(undulate_mechanics PUBLIC undulate::core
                                          PRIVATE undulate_options OpenMP::OpenMP_CXX NLopt::nlopt)
+# Vector square roots in the segment integrals' SIMD lanes need sqrt free of errno (nothing reads
+# it).
+set_source_files_properties(segment_integral.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -169,20 +169,47 @@ void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, dou
   jacobian->block<3, 1>(row, parameter + 1) -= coefficient * value.tail<3>();
 }
 
-// The law's terms at points (α, z), arrays of them: the columns f_t, ∂f_t/∂α, ∂f_t/∂z, f_n,
-// ∂f_n/∂α, ∂f_n/∂z (the derivatives left zero without `derivatives`).
+// Four doubles, one interval's to each lane (GCC's vector extension): one register in an AVX2
+// function, two SSE2 registers elsewhere.
+typedef double Lanes __attribute__((vector_size(4 * sizeof(double))));
+constexpr int kLanes = 4;
+
+template <int N>
+void set_zero(Eigen::Array<double, N, 1>& x) {
+  x.setZero();
+}
+[[gnu::always_inline]] inline void set_zero(Lanes& x) {
+  x = Lanes{};
+}
+template <int N>
+void reciprocal_sqrt(const Eigen::Array<double, N, 1>& q, Eigen::Array<double, N, 1>& out) {
+  out = q.rsqrt();
+}
+// 1/√q lane by lane, which the compiler turns into one vector square root and one division (the
+// file is built without errno from sqrt).
+[[gnu::always_inline]] inline void reciprocal_sqrt(const Lanes& q, Lanes& out) {
+  for (int l = 0; l < kLanes; ++l) out[l] = std::sqrt(q[l]);
+  out = 1.0 / out;
+}
+
+// The law's terms at points (α, z), arrays of them (a Gauss rule's nodes, or one node of several
+// intervals): the columns f_t, ∂f_t/∂α, ∂f_t/∂z, f_n, ∂f_n/∂α, ∂f_n/∂z (the derivatives left zero
+// without `derivatives`).
 template <class Values>
 [[gnu::always_inline]] inline void nodal_terms(const Values& alpha, const Values& z, double eps2,
                                                const LawTerm* terms, int count, bool derivatives,
                                                Values (&nodal)[6]) {
-  for (Values& column : nodal) column.setZero();
-  const Values alpha2 = alpha.square(), z2 = z.square();
+  for (Values& column : nodal) set_zero(column);
+  const Values alpha2 = alpha * alpha, z2 = z * z;
   Values inverse, inverse2;
+  set_zero(inverse);
+  set_zero(inverse2);
   for (int i = 0; i < count; ++i) {
     const LawTerm& term = terms[i];
     if (i == 0 || term.c != terms[i - 1].c) {  // consecutive terms with one c share 1/√Q_c
-      inverse = (alpha2 + term.c * z2 + eps2).rsqrt();
-      inverse2 = inverse.square();
+      const Values q = alpha2 + term.c * z2 + eps2;
+      reciprocal_sqrt(q, inverse);
+      inverse2 = inverse * inverse;
     }
     const Values& p = term.normal ? z : alpha;
     const Values g = term.coefficient * inverse;
@@ -197,19 +224,22 @@ template <class Values>
   }
 }
 
-// The moments of the nodal columns into the force and its Jacobian: moments[j][k] = ∫ u^k
-// (column j); column pairs (a₀, a₁), (b₀, b₁) with ∂α/∂a₀ = 1, ∂α/∂a₁ = u.
-void add_nodal_moments(const double (&moments)[6][4], SegmentForce& sum,
-                       SegmentForceJacobian* jacobian) {
+// The moments of the nodal columns into the force and its Jacobian, moment(j, k) = ∫ u^k (column
+// j), column pairs (a₀, a₁), (b₀, b₁) with ∂α/∂a₀ = 1, ∂α/∂a₁ = u: `store(entry, value)` adds or
+// assigns (every entry of both is stored).
+template <class Moment, class Store>
+[[gnu::always_inline]] inline void store_nodal_moments(const Moment& moment, SegmentForce& sum,
+                                                       SegmentForceJacobian* jacobian,
+                                                       Store store) {
   for (int block = 0; block < 2; ++block) {
     const int row = 3 * block;
     for (int k = 0; k < 3; ++k) {
-      sum(row + k) += moments[row][k];
+      store(sum(row + k), moment(row, k));
       if (jacobian == nullptr) continue;
-      (*jacobian)(row + k, 0) += moments[row + 1][k];
-      (*jacobian)(row + k, 1) += moments[row + 1][k + 1];
-      (*jacobian)(row + k, 2) += moments[row + 2][k];
-      (*jacobian)(row + k, 3) += moments[row + 2][k + 1];
+      store((*jacobian)(row + k, 0), moment(row + 1, k));
+      store((*jacobian)(row + k, 1), moment(row + 1, k + 1));
+      store((*jacobian)(row + k, 2), moment(row + 2, k));
+      store((*jacobian)(row + k, 3), moment(row + 2, k + 1));
     }
   }
 }
@@ -235,36 +265,36 @@ void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, in
   for (int j = 0; j < 6; ++j) {
     for (int k = 0; k < 4; ++k) moments[j][k] = product(k, j);
   }
-  add_nodal_moments(moments, sum, jacobian);
+  store_nodal_moments([&](int j, int k) { return moments[j][k]; }, sum, jacobian,
+                      [](double& entry, double value) { entry += value; });
 }
 
-// The N-point rule across intervals, one to each of kLanes lanes: intervals index[0…lanes),
-// lanes ≤ kLanes (the remaining lanes repeat the last interval and are discarded).
-constexpr int kLanes = 4;
+// The N-point rule across intervals, one to each of the kLanes lanes: intervals index[0…lanes),
+// lanes ≤ kLanes (the remaining lanes repeat the last interval and are discarded). Compiled twice:
+// gauss_lanes with SSE2's two doubles a register, gauss_lanes_avx2 with AVX2's four (without FMA:
+// the two give the same bits).
 template <int N>
-void gauss_lanes(const SegmentVelocity* v, const int* index, int lanes, double eps2,
-                 const LawTerm* terms, int count, SegmentForce* out,
-                 SegmentForceJacobian* jacobians) {
-  using Lanes = Eigen::Array<double, kLanes, 1>;
+[[gnu::always_inline]] inline void gauss_lanes_body(const SegmentVelocity* v, const int* index,
+                                                    int lanes, double eps2, const LawTerm* terms,
+                                                    int count, SegmentForce* out,
+                                                    SegmentForceJacobian* jacobians) {
   Lanes a0, a1, b0, b1, centre, half;
   for (int l = 0; l < kLanes; ++l) {
     const SegmentVelocity& s = v[index[std::min(l, lanes - 1)]];
-    a0(l) = s.a0;
-    a1(l) = s.a1;
-    b0(l) = s.b0;
-    b1(l) = s.b1;
-    centre(l) = 0.5 * (s.ua + s.ub);
-    half(l) = 0.5 * (s.ub - s.ua);
+    a0[l] = s.a0;
+    a1[l] = s.a1;
+    b0[l] = s.b0;
+    b1[l] = s.b1;
+    centre[l] = 0.5 * (s.ua + s.ub);
+    half[l] = 0.5 * (s.ub - s.ua);
   }
   const bool derivatives = jacobians != nullptr;
-  Lanes moments[6][4];
-  for (auto& column : moments) {
-    for (Lanes& m : column) m.setZero();
-  }
+  Lanes moments[6][4] = {};
   for (int i = 0; i < N; ++i) {
     const Lanes u = centre + half * Gauss<N>::nodes[i];
+    const Lanes alpha = a0 + a1 * u, z = b0 + b1 * u;
     Lanes nodal[6];
-    nodal_terms<Lanes>(a0 + a1 * u, b0 + b1 * u, eps2, terms, count, derivatives, nodal);
+    nodal_terms(alpha, z, eps2, terms, count, derivatives, nodal);
     Lanes power = half * Gauss<N>::weights[i];
     for (int k = 0; k < 4; ++k) {
       if (k < 3) {
@@ -277,22 +307,34 @@ void gauss_lanes(const SegmentVelocity* v, const int* index, int lanes, double e
       power *= u;
     }
   }
+  // Each lane's entries assigned, none zeroed first (a block store read back at once stalls).
   for (int l = 0; l < lanes; ++l) {
-    double lane[6][4];
-    for (int j = 0; j < 6; ++j) {
-      for (int k = 0; k < 4; ++k) lane[j][k] = moments[j][k](l);
-    }
-    SegmentForce& sum = out[index[l]];
-    sum.setZero();
-    SegmentForceJacobian* jacobian = derivatives ? &jacobians[index[l]] : nullptr;
-    if (jacobian != nullptr) jacobian->setZero();
-    add_nodal_moments(lane, sum, jacobian);
+    store_nodal_moments([&](int j, int k) { return moments[j][k][l]; }, out[index[l]],
+                        derivatives ? &jacobians[index[l]] : nullptr,
+                        [](double& entry, double value) { entry = value; });
   }
+}
+
+template <int N>
+void gauss_lanes(const SegmentVelocity* v, const int* index, int lanes, double eps2,
+                 const LawTerm* terms, int count, SegmentForce* out,
+                 SegmentForceJacobian* jacobians) {
+  gauss_lanes_body<N>(v, index, lanes, eps2, terms, count, out, jacobians);
+}
+
+template <int N>
+[[gnu::target("avx2")]] void gauss_lanes_avx2(const SegmentVelocity* v, const int* index, int lanes,
+                                              double eps2, const LawTerm* terms, int count,
+                                              SegmentForce* out, SegmentForceJacobian* jacobians) {
+  gauss_lanes_body<N>(v, index, lanes, eps2, terms, count, out, jacobians);
+  // The SSE2 code that follows must not find the AVX registers' upper halves in use.
+  __builtin_ia32_vzeroupper();
 }
 
 // Intervals waiting for a rule's lanes.
 template <int N>
 struct LaneQueue {
+  bool wide = false;  // AVX2
   int index[kLanes];
   int size = 0;
 
@@ -303,7 +345,12 @@ struct LaneQueue {
   }
   void flush(const SegmentVelocity* v, double eps2, const LawTerm* terms, int count,
              SegmentForce* out, SegmentForceJacobian* jacobians) {
-    if (size > 0) gauss_lanes<N>(v, index, size, eps2, terms, count, out, jacobians);
+    if (size == 0) return;
+    if (wide) {
+      gauss_lanes_avx2<N>(v, index, size, eps2, terms, count, out, jacobians);
+    } else {
+      gauss_lanes<N>(v, index, size, eps2, terms, count, out, jacobians);
+    }
     size = 0;
   }
 };
@@ -355,11 +402,13 @@ SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const Law
 }
 
 void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawTerm* terms,
-                     int count, SegmentForce* out, SegmentForceJacobian* jacobians) {
+                     int count, SegmentForce* out, SegmentForceJacobian* jacobians, bool wide) {
   check_term_count(count);
   const double eps2 = epsilon * epsilon;
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
   LaneQueue<4> four;
   LaneQueue<8> eight;
+  four.wide = eight.wide = wide && has_avx2;
   for (int i = 0; i < n; ++i) {
     Rule rule = Rule::gauss4;
     for (int k = 0; k < count; ++k) {

@@ -59,10 +59,12 @@ SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const Law
                              int count, SegmentForceJacobian* jacobian);
 
 /// integrate_terms for n intervals at once: out[i] (and jacobians[i], if given) for interval v[i].
-/// The same rules and the same arithmetic at each node; the intervals that take the four-point
-/// rule for every c are integrated several at a time, one interval to each SIMD lane, so the sums
-/// over the nodes may round differently (by a few units in the last place).
+/// The same rules and the same arithmetic at each node; the intervals whose terms all take a
+/// Gauss rule are integrated four at a time, one interval to each SIMD lane, so the sums over the
+/// nodes may round differently (by a few units in the last place). `wide`: in AVX2 registers where
+/// the processor has them, else (and with false) in SSE2's; the two give the same bits.
 void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawTerm* terms,
-                     int count, SegmentForce* out, SegmentForceJacobian* jacobians);
+                     int count, SegmentForce* out, SegmentForceJacobian* jacobians,
+                     bool wide = true);
 
 }  // namespace undulate::mechanics
