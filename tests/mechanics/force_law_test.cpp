@@ -111,6 +111,15 @@ TEST(ForceLaw, SegmentForcesOfManyIntervalsAreEachIntervalsOwn) {
     }
     intervals.push_back(v);
   }
+  // And by construction, interleaved: the speed's zeros 1, 2.5 and 8 lengths from the centre (the
+  // closed forms, the eight-point and the four-point rule; 3, 5 and 6 of them, so that both lane
+  // queues end part full).
+  const double length = 0.01;
+  const int rules[14] = {0, 1, 2, 1, 2, 0, 2, 1, 2, 1, 2, 0, 1, 2};
+  for (const int rule : rules) {
+    const double distance = rule == 0 ? 1.0 : rule == 1 ? 2.5 : 8.0;
+    intervals.push_back({-2.0 * distance * length, 2.0, 1e-4, 0.0, -0.5 * length, 0.5 * length});
+  }
   const double eps = 1e-3;
   const int n = static_cast<int>(intervals.size());
   auto check = [&](const auto& law) {
@@ -130,9 +139,27 @@ TEST(ForceLaw, SegmentForcesOfManyIntervalsAreEachIntervalsOwn) {
   };
   check(granular);
   check(coulomb);
+}
 
-  // AVX2's registers (where the processor has them) and SSE2's give the same bits, so a result
-  // does not depend on the machine's vector width.
+// AVX2's registers and SSE2's give the same bits, so a result does not depend on the machine's
+// vector width.
+TEST(ForceLaw, SegmentForcesInAvx2AndSse2RegistersAreTheSame) {
+#if defined(__x86_64__) || defined(__i386__)
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "the processor has no AVX2";
+#else
+  GTEST_SKIP() << "not an x86 processor";
+#endif
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  std::vector<SegmentVelocity> intervals;
+  for (int i = 0; i < 39; ++i) {
+    SegmentVelocity v = random_interval(rng);
+    v.a0 = d(rng);
+    v.b0 = std::pow(10.0, -2.0 * std::abs(d(rng)));
+    intervals.push_back(v);
+  }
+  const int n = static_cast<int>(intervals.size());
+  const double eps = 1e-3;
   const LawTerm terms[3] = {{0.28, false, 1.0}, {0.28, true, 1.0}, {0.51 * 4.06, true, 17.4836}};
   std::vector<SegmentForce> wide(intervals.size()), narrow(intervals.size());
   std::vector<SegmentForceJacobian> wide_jacobians(intervals.size()),

@@ -6,5 +6,7 @@ add_library(undulate::mechanics ALIAS undulate_mechanics)
 target_link_libraries(undulate_mechanics PUBLIC undulate::core
                                          PRIVATE undulate_options OpenMP::OpenMP_CXX NLopt::nlopt)
 # Vector square roots in the segment integrals' SIMD lanes need sqrt free of errno (nothing reads
-# it).
-set_source_files_properties(segment_integral.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# it); no contraction to fused multiply-adds, so that their SSE2 and AVX2 copies give the same bits
+# whatever -march a build adds.
+set_source_files_properties(segment_integral.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-ffp-contract=off")

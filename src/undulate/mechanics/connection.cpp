@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -131,31 +132,33 @@ const MechanicsWorkspace::ColumnSolutions& column_state(const Model& model,
 // balance with the segments' laws linearised at the solution (linearised_force_balance), exact to
 // O(h²) as the residual's own. The columns share the body's evaluation at r ± h.
 Eigen::Matrix3Xd implicit_derivatives(const Model& model, const Eigen::VectorXd& r, int axis,
-                                      const std::vector<int>& columns,
+                                      std::initializer_list<int> columns,
                                       const Eigen::Matrix3Xd& connection,
                                       const MechanicsWorkspace::ColumnSolutions& solution, double h,
                                       MechanicsWorkspace& workspace) {
-  Eigen::Matrix3Xd residual_difference = Eigen::Matrix3Xd::Zero(3, std::ssize(columns));
+  const auto count = static_cast<int>(columns.size());
+  Eigen::Matrix3Xd residual_difference = Eigen::Matrix3Xd::Zero(3, count);
   ShapeMotion motion;
   Eigen::Vector3d residual;
   for (int side = 0; side < 2; ++side) {
     Eigen::VectorXd shifted = r;
     shifted(axis) += side == 0 ? h : -h;
     evaluate_contacts(model, shifted, std::nullopt, workspace);
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      const int j = columns[c];
+    int c = 0;
+    for (const int j : columns) {
       shape_motion(workspace.contacts, Eigen::VectorXd::Unit(r.size(), j), motion);
       linearised_force_balance(workspace.contacts, motion, Twist::from_vector(connection.col(j)),
                                model.solver.regulariser,
                                solution.linearisation[static_cast<std::size_t>(j)], residual);
-      residual_difference.col(static_cast<int>(c)) += side == 0 ? residual : -residual;
+      residual_difference.col(c++) += side == 0 ? residual : -residual;
     }
   }
-  Eigen::Matrix3Xd out(3, std::ssize(columns));
-  for (std::size_t c = 0; c < columns.size(); ++c) {
-    const auto j = static_cast<std::size_t>(columns[c]);
-    out.col(static_cast<int>(c)) = -solution.stiffness[j].partialPivLu().solve(
-        residual_difference.col(static_cast<int>(c)) / (2.0 * h));
+  Eigen::Matrix3Xd out(3, count);
+  int c = 0;
+  for (const int j : columns) {
+    out.col(c) = -solution.stiffness[static_cast<std::size_t>(j)].partialPivLu().solve(
+        residual_difference.col(c) / (2.0 * h));
+    ++c;
   }
   return out;
 }
@@ -293,8 +296,9 @@ double linearity_error_at_state(const Model& model, const Eigen::VectorXd& r,
   static constexpr double weights[4][4] = {{1}, {2, -1}, {3, -3, 1}, {4, -6, 4, -1}};
   std::size_t history = 0;
   if (warm_start != nullptr) {
-    while (history < warm_start->deviations.size() &&
-           warm_start->deviations[history].cols() == distinct) {
+    // Only the last kKept are used (a caller may have left more).
+    const std::size_t kept = std::min(warm_start->deviations.size(), LinearityWarmStart::kKept);
+    while (history < kept && warm_start->deviations[history].cols() == distinct) {
       ++history;
     }
   }

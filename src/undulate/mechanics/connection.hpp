@@ -46,7 +46,8 @@ struct HeightFunction {
   Eigen::Vector3d exterior_derivative = Eigen::Vector3d::Zero();
   Eigen::Vector3d bracket = Eigen::Vector3d::Zero();
   /// ∂A/∂r₁ (3 × 2) where the implicit differentiation gives it at no extra solve (nonlinear odd
-  /// smooth models; a grid row's solves extrapolate their starts with it); empty otherwise.
+  /// smooth models; a grid row's solves extrapolate their starts with it), for one more
+  /// linearised force balance at r ± h e₁ than dA alone needs; empty otherwise.
   Eigen::Matrix3Xd derivative_r1;
 };
 
@@ -65,8 +66,9 @@ HeightFunction linear_height_function(const ContactState& contacts,
 /// start from A(r)u plus the deviation extrapolated by the polynomial through the last ones (up to
 /// four: cubic; from one, d itself).
 struct LinearityWarmStart {
-  /// 3 × directions solved each, the last shape's first; at most kKept.
+  /// 3 × directions solved each, the last shape's first; at most kKept (more are not read).
   std::vector<Eigen::Matrix3Xd> deviations;
+  /// How many shapes' deviations the extrapolation uses (and keeps).
   static constexpr std::size_t kKept = 4;
 
   void clear() { deviations.clear(); }

@@ -147,8 +147,8 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
   std::atomic<bool> stopping = false;
 
   // One row of r1 per task, each point's solves warm-started from its predecessors' (A as
-  // row_connection says, the linearity diagnostic's directions extrapolated linearly from the
-  // last two points): the result does not depend on how rows are shared among threads.
+  // row_connection says, the linearity diagnostic's directions as LinearityWarmStart says): the
+  // result does not depend on how rows are shared among threads.
 #pragma omp parallel
   {
     MechanicsWorkspace workspace;

@@ -18,7 +18,8 @@ struct Moments {
 };
 
 // How the moments of 1/√Q_c are integrated over the interval: by the distance from its centre
-// to Q_c's complex zeros μ ± id, Q_c(centre) = q₂ · distance², in interval lengths.
+// to Q_c's complex zeros μ ± id, Q_c(centre) = q₂ · distance², in interval lengths. Ordered from
+// the finest (std::min of two is the one both may take).
 enum class Rule { closed_form, gauss8, gauss4 };
 Rule rule_for(const SegmentVelocity& v, double c, double eps2) {
   const double middle = 0.5 * (v.ua + v.ub);
@@ -322,6 +323,7 @@ void gauss_lanes(const SegmentVelocity* v, const int* index, int lanes, double e
   gauss_lanes_body<N>(v, index, lanes, eps2, terms, count, out, jacobians);
 }
 
+#if defined(__x86_64__) || defined(__i386__)
 template <int N>
 [[gnu::target("avx2")]] void gauss_lanes_avx2(const SegmentVelocity* v, const int* index, int lanes,
                                               double eps2, const LawTerm* terms, int count,
@@ -330,6 +332,7 @@ template <int N>
   // The SSE2 code that follows must not find the AVX registers' upper halves in use.
   __builtin_ia32_vzeroupper();
 }
+#endif
 
 // Intervals waiting for a rule's lanes.
 template <int N>
@@ -346,11 +349,14 @@ struct LaneQueue {
   void flush(const SegmentVelocity* v, double eps2, const LawTerm* terms, int count,
              SegmentForce* out, SegmentForceJacobian* jacobians) {
     if (size == 0) return;
+#if defined(__x86_64__) || defined(__i386__)
     if (wide) {
       gauss_lanes_avx2<N>(v, index, size, eps2, terms, count, out, jacobians);
-    } else {
-      gauss_lanes<N>(v, index, size, eps2, terms, count, out, jacobians);
+      size = 0;
+      return;
     }
+#endif
+    gauss_lanes<N>(v, index, size, eps2, terms, count, out, jacobians);
     size = 0;
   }
 };
@@ -404,8 +410,17 @@ SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const Law
 void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawTerm* terms,
                      int count, SegmentForce* out, SegmentForceJacobian* jacobians, bool wide) {
   check_term_count(count);
+  if (n < 0 || (n > 0 && (v == nullptr || out == nullptr))) {
+    throw std::invalid_argument(
+        "integrate_terms needs n >= 0 intervals and, for n > 0, the "
+        "intervals and an output for each");
+  }
   const double eps2 = epsilon * epsilon;
+#if defined(__x86_64__) || defined(__i386__)
   static const bool has_avx2 = __builtin_cpu_supports("avx2");
+#else
+  constexpr bool has_avx2 = false;
+#endif
   LaneQueue<4> four;
   LaneQueue<8> eight;
   four.wide = eight.wide = wide && has_avx2;
