@@ -141,20 +141,24 @@ TEST(Connection, AFieldsWarmStartsChangeNothing) {
   }
 }
 
-// dA = ∂A₂/∂r₁ − ∂A₁/∂r₂ by a 4-point stencil of solved columns (solves started from `hint`).
+// ∂A/∂r_axis by a 4-point stencil of solved connections (solves started from `hint`).
+Eigen::Matrix3Xd stencil_derivative(const Model& model, const Eigen::Vector2d& r, int axis,
+                                    double step, MechanicsWorkspace& ws,
+                                    const Eigen::Matrix3Xd* hint = nullptr) {
+  auto at = [&](double offset) {
+    Eigen::Vector2d p = r;
+    p(axis) += offset;
+    return local_connection(model, p, ws, hint);
+  };
+  return (-at(2 * step) + 8 * at(step) - 8 * at(-step) + at(-2 * step)) / (12 * step);
+}
+
+// dA = ∂A₂/∂r₁ − ∂A₁/∂r₂ by the stencil.
 Eigen::Vector3d stencil_exterior_derivative(const Model& model, const Eigen::Vector2d& r,
                                             double step, MechanicsWorkspace& ws,
                                             const Eigen::Matrix3Xd* hint = nullptr) {
-  auto column_derivative = [&](int column, int axis) {
-    auto at = [&](double offset) {
-      Eigen::Vector2d p = r;
-      p(axis) += offset;
-      return Eigen::Vector3d(local_connection(model, p, ws, hint).col(column));
-    };
-    return Eigen::Vector3d((-at(2 * step) + 8 * at(step) - 8 * at(-step) + at(-2 * step)) /
-                           (12 * step));
-  };
-  return column_derivative(1, 0) - column_derivative(0, 1);
+  return stencil_derivative(model, r, 0, step, ws, hint).col(1) -
+         stencil_derivative(model, r, 1, step, ws, hint).col(0);
 }
 
 TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
@@ -205,12 +209,7 @@ TEST(Connection, ImplicitDifferentiationGivesBothColumnsAlongR1) {
     const Eigen::Matrix3Xd a = local_connection(model, r, ws);
     const HeightFunction h = height_function(model, r, a, {}, ws);
     ASSERT_EQ(h.derivative_r1.cols(), 2) << name;
-    const double step = 1e-3;
-    auto at = [&](double offset) {
-      return local_connection(model, Eigen::Vector2d(r.x() + offset, r.y()), ws, &a);
-    };
-    const Eigen::Matrix3Xd stencil =
-        (-at(2 * step) + 8 * at(step) - 8 * at(-step) + at(-2 * step)) / (12 * step);
+    const Eigen::Matrix3Xd stencil = stencil_derivative(model, r, 0, 1e-3, ws, &a);
     const double size = stencil.cwiseAbs().maxCoeff();
     ASSERT_GT(size, 1e-3) << name;
     EXPECT_LT((h.derivative_r1 - stencil).cwiseAbs().maxCoeff(), 1e-8 * size) << name;

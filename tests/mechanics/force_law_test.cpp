@@ -95,31 +95,37 @@ TEST(ForceLaw, SegmentIntegralsAgreeAcrossTheRuleSwitches) {
   }
 }
 
-// Many intervals at once (several to a SIMD register, in any mix of rules and a count that does
-// not fill the last register) give each interval's own integral and derivatives, to rounding.
-TEST(ForceLaw, SegmentForcesOfManyIntervalsAreEachIntervalsOwn) {
-  std::mt19937 rng(13);
+// Intervals for every rule, in a count that does not fill the last register of either Gauss
+// queue: 39 random ones (a third near a stopping point), then, interleaved, the speed's zeros 1,
+// 2.5 and 8 lengths from the centre by construction (the closed forms, the eight-point and the
+// four-point rule; 3, 5 and 6 of them).
+std::vector<SegmentVelocity> intervals_of_every_rule(unsigned seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> d(-1.0, 1.0);
-  const GranularLaw granular{0.51, 0.28, 4.06};
-  const CoulombLaw coulomb{2.0, 1.0, 1.5};
   std::vector<SegmentVelocity> intervals;
   for (int i = 0; i < 39; ++i) {
     SegmentVelocity v = random_interval(rng);
-    if (i % 3 != 0) {  // and speeds far from vanishing: the four- and eight-point rules
+    if (i % 3 != 0) {  // speeds far from vanishing: the four- and eight-point rules
       v.a0 = d(rng);
       v.b0 = std::pow(10.0, -2.0 * std::abs(d(rng)));
     }
     intervals.push_back(v);
   }
-  // And by construction, interleaved: the speed's zeros 1, 2.5 and 8 lengths from the centre (the
-  // closed forms, the eight-point and the four-point rule; 3, 5 and 6 of them, so that both lane
-  // queues end part full).
   const double length = 0.01;
   const int rules[14] = {0, 1, 2, 1, 2, 0, 2, 1, 2, 1, 2, 0, 1, 2};
   for (const int rule : rules) {
     const double distance = rule == 0 ? 1.0 : rule == 1 ? 2.5 : 8.0;
     intervals.push_back({-2.0 * distance * length, 2.0, 1e-4, 0.0, -0.5 * length, 0.5 * length});
   }
+  return intervals;
+}
+
+// Many intervals at once (several to a SIMD register, in any mix of rules and a count that does
+// not fill the last register) give each interval's own integral and derivatives, to rounding.
+TEST(ForceLaw, SegmentForcesOfManyIntervalsAreEachIntervalsOwn) {
+  const GranularLaw granular{0.51, 0.28, 4.06};
+  const CoulombLaw coulomb{2.0, 1.0, 1.5};
+  const std::vector<SegmentVelocity> intervals = intervals_of_every_rule(13);
   const double eps = 1e-3;
   const int n = static_cast<int>(intervals.size());
   auto check = [&](const auto& law) {
@@ -149,15 +155,7 @@ TEST(ForceLaw, SegmentForcesInAvx2AndSse2RegistersAreTheSame) {
 #else
   GTEST_SKIP() << "not an x86 processor";
 #endif
-  std::mt19937 rng(14);
-  std::uniform_real_distribution<double> d(-1.0, 1.0);
-  std::vector<SegmentVelocity> intervals;
-  for (int i = 0; i < 39; ++i) {
-    SegmentVelocity v = random_interval(rng);
-    v.a0 = d(rng);
-    v.b0 = std::pow(10.0, -2.0 * std::abs(d(rng)));
-    intervals.push_back(v);
-  }
+  const std::vector<SegmentVelocity> intervals = intervals_of_every_rule(14);
   const int n = static_cast<int>(intervals.size());
   const double eps = 1e-3;
   const LawTerm terms[3] = {{0.28, false, 1.0}, {0.28, true, 1.0}, {0.51 * 4.06, true, 17.4836}};

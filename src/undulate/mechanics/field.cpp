@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <Eigen/SVD>
 
@@ -55,8 +56,8 @@ struct ConnectionStart {
   // The next point's connection has been solved: shift the history (its slope comes later).
   void push(const Eigen::Matrix3Xd& a) {
     for (int k = 2; k > 0; --k) {
-      connection[k] = connection[k - 1];
-      slope[k] = slope[k - 1];
+      connection[k] = std::move(connection[k - 1]);
+      slope[k] = std::move(slope[k - 1]);
     }
     connection[0] = a;
     slope[0].resize(3, 0);

@@ -427,8 +427,9 @@ void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawT
   for (int i = 0; i < n; ++i) {
     Rule rule = Rule::gauss4;
     for (int k = 0; k < count; ++k) {
-      if (k == 0 || terms[k].c != terms[k - 1].c)
+      if (k == 0 || terms[k].c != terms[k - 1].c) {
         rule = std::min(rule, rule_for(v[i], terms[k].c, eps2));
+      }
     }
     switch (rule) {
       case Rule::closed_form:
