@@ -1,8 +1,10 @@
 #include "undulate/mechanics/body.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -91,6 +93,65 @@ TEST(Body, PositionJacobianMatchesFiniteDifferences) {
   basis << 1.0, 0.0, 0.5, 0.5, 0.0, 1.0;
   expect_jacobian_matches_finite_differences(Body::link_chain({1.0, 2.0, 1.0, 1.5}, basis, {}, 3),
                                              Eigen::Vector2d(0.4, -0.9));
+}
+
+// Each segment centre's ∂²p/∂r_i∂r_j against central differences of its ∂p/∂r.
+void expect_centre_hessians_match_finite_differences(const Body& body, const Eigen::VectorXd& r) {
+  BodyState state, plus, minus;
+  body.evaluate(r, state, {}, true);
+  Eigen::MatrixXd hessians;
+  body.segment_centre_hessians(state, hessians);
+  const auto m = r.size();
+  ASSERT_EQ(hessians.rows(), 2 * body.segment_count());
+  ASSERT_EQ(hessians.cols(), m * m);
+  const double h = 1e-5;
+  double scale = 0.0, worst = 0.0;
+  for (int i = 0; i < m; ++i) {
+    Eigen::VectorXd rp = r, rm = r;
+    rp(i) += h;
+    rm(i) -= h;
+    body.evaluate(rp, plus, {}, true);
+    body.evaluate(rm, minus, {}, true);
+    for (int k = 0; k < body.segment_count(); ++k) {
+      const auto index = static_cast<std::size_t>(k);
+      const Eigen::Matrix2Xd fd =
+          (plus.segments[index].position_jacobian - minus.segments[index].position_jacobian) /
+          (2 * h);
+      for (int j = 0; j < m; ++j) {
+        const Eigen::Vector2d exact = hessians.block<2, 1>(2 * k, i * m + j);
+        scale = std::max(scale, exact.cwiseAbs().maxCoeff());
+        worst = std::max(worst, (exact - fd.col(j)).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  EXPECT_GT(scale, 1e-3);
+  EXPECT_LT(worst, 1e-8 * scale) << "scale " << scale;
+}
+
+TEST(Body, SegmentCentreHessiansMatchFiniteDifferences) {
+  expect_centre_hessians_match_finite_differences(
+      Body::curvature_backbone(serpenoid_modes(0.65), 32, {}, 2), Eigen::Vector2d(4.2, -2.5));
+  expect_centre_hessians_match_finite_differences(
+      Body::curvature_backbone(serpenoid_modes(1.0), 16, {BodyFrame::Kind::material_point, 0.3, {}},
+                               1),
+      Eigen::Vector2d(-3.0, 5.5));
+  Eigen::MatrixXd basis(3, 2);
+  basis << 1.0, 0.0, 0.5, 0.5, 0.0, 1.0;
+  expect_centre_hessians_match_finite_differences(
+      Body::link_chain({1.0, 2.0, 1.0, 1.5}, basis, {BodyFrame::Kind::material_point, 0.5, {}}, 3),
+      Eigen::Vector2d(0.4, -0.9));
+  Eigen::MatrixXd three(3, 3);
+  three << 1.0, 0.0, 0.2, 0.5, 0.5, 0.0, 0.0, 1.0, -0.7;
+  expect_centre_hessians_match_finite_differences(
+      Body::link_chain({1.0, 2.0, 1.0, 1.5}, three, {}, 1), Eigen::Vector3d(0.4, -0.9, 1.1));
+}
+
+TEST(Body, SegmentCentreHessiansNeedTheSegmentFrames) {
+  const Body body = Body::curvature_backbone(serpenoid_modes(1.0), 8, {}, 1);
+  BodyState state;
+  body.evaluate(Eigen::Vector2d(1.0, 2.0), state);
+  Eigen::MatrixXd hessians;
+  EXPECT_THROW(body.segment_centre_hessians(state, hessians), std::invalid_argument);
 }
 
 TEST(Body, PurcellChainHasItsFrameOnTheMiddleLink) {

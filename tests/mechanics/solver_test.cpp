@@ -139,6 +139,97 @@ TEST(Solver, ALinearisationOfAnotherBodyOrWithoutItsJacobianIsRefused) {
                std::invalid_argument);
 }
 
+// linearised_force_balance_shape_derivative against central differences of
+// linearised_force_balance across r ± h e_i, the law recorded at r.
+void expect_shape_derivative_matches_finite_differences(const Model& model,
+                                                        const Eigen::Vector2d& r) {
+  MechanicsWorkspace ws;
+  evaluate_contacts(model, r, std::nullopt, ws);
+  Eigen::MatrixXd hessians;
+  model.body.segment_centre_hessians(ws.body, hessians);
+  const Eigen::Vector2d r_dot(0.6, -0.8);
+  const Twist xi{0.05, -0.02, 0.3};
+  Eigen::Vector3d f;
+  Eigen::Matrix3d k;
+  ForceLinearisation recorded;
+  force_balance(ws.contacts, motion_of(ws.contacts, r_dot), xi, model.solver.regulariser, f, &k,
+                &recorded);
+  Eigen::Matrix<double, 3, 2> exact;
+  for (int i = 0; i < 2; ++i) {
+    exact.col(i) =
+        linearised_force_balance_shape_derivative(ws.contacts, hessians, r_dot, xi, recorded, i);
+  }
+  const double h = 1e-5;
+  Eigen::Matrix<double, 3, 2> fd;
+  MechanicsWorkspace shifted;
+  for (int i = 0; i < 2; ++i) {
+    Eigen::Vector3d sides[2];
+    for (int side = 0; side < 2; ++side) {
+      Eigen::Vector2d rs = r;
+      rs(i) += side == 0 ? h : -h;
+      evaluate_contacts(model, rs, std::nullopt, shifted);
+      linearised_force_balance(shifted.contacts, motion_of(shifted.contacts, r_dot), xi,
+                               model.solver.regulariser, recorded, sides[side]);
+    }
+    fd.col(i) = (sides[0] - sides[1]) / (2 * h);
+  }
+  const double scale = fd.cwiseAbs().maxCoeff();
+  EXPECT_GT(scale, 1e-3);
+  EXPECT_LT((exact - fd).cwiseAbs().maxCoeff(), 1e-7 * scale) << model.name << "\nexact\n"
+                                                              << exact << "\nfinite differences\n"
+                                                              << fd;
+}
+
+TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceMatchesFiniteDifferences) {
+  const std::vector<std::string> split = {"body.contact_quadrature=\"split-segments\""};
+  // A backbone (nodes bisecting their segments) in two frames, and a link chain.
+  expect_shape_derivative_matches_finite_differences(preset("serpenoid-granular", split),
+                                                     Eigen::Vector2d(4.0, 1.0));
+  expect_shape_derivative_matches_finite_differences(preset("serpenoid-granular", split),
+                                                     Eigen::Vector2d(-6.5, 3.0));
+  std::vector<std::string> material = split;
+  material.emplace_back("body.frame=\"material-point\"");
+  material.emplace_back("body.frame_s=0.3");
+  expect_shape_derivative_matches_finite_differences(preset("serpenoid-coulomb", material),
+                                                     Eigen::Vector2d(2.5, -5.0));
+  std::vector<std::string> chain = split;
+  chain.emplace_back("substrate.law=\"granular\"");
+  expect_shape_derivative_matches_finite_differences(preset("purcell-viscous", chain),
+                                                     Eigen::Vector2d(0.7, -1.1));
+}
+
+TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceRefusesLegsAndMismatches) {
+  const Model lizard = preset("lizard-kadwa");
+  MechanicsWorkspace ws;
+  evaluate_contacts(lizard, Eigen::Vector2d(4.0, 1.0), std::nullopt, ws);
+  const Eigen::MatrixXd hessians = Eigen::MatrixXd::Zero(2 * ws.contacts.groups[0].size(), 4);
+  EXPECT_THROW(
+      linearised_force_balance_shape_derivative(ws.contacts, hessians, Eigen::Vector2d(1.0, 0.0),
+                                                Twist{}, ForceLinearisation{}, 0),
+      std::invalid_argument);
+  const Model model = preset("serpenoid-granular", {"body.contact_quadrature=\"split-segments\""});
+  evaluate_contacts(model, Eigen::Vector2d(4.0, 1.0), std::nullopt, ws);
+  Eigen::MatrixXd own;
+  model.body.segment_centre_hessians(ws.body, own);
+  Eigen::Vector3d f;
+  Eigen::Matrix3d k;
+  ForceLinearisation recorded;
+  const Eigen::Vector2d r_dot(1.0, 0.0);
+  force_balance(ws.contacts, motion_of(ws.contacts, r_dot), Twist{}, 1e-3, f, &k, &recorded);
+  EXPECT_NO_THROW(
+      linearised_force_balance_shape_derivative(ws.contacts, own, r_dot, Twist{}, recorded, 1));
+  EXPECT_THROW(
+      linearised_force_balance_shape_derivative(ws.contacts, own, r_dot, Twist{}, recorded, 2),
+      std::invalid_argument);
+  EXPECT_THROW(linearised_force_balance_shape_derivative(ws.contacts, own.topRows(4), r_dot,
+                                                         Twist{}, recorded, 0),
+               std::invalid_argument);
+  recorded.groups.front().moments.pop_back();
+  EXPECT_THROW(
+      linearised_force_balance_shape_derivative(ws.contacts, own, r_dot, Twist{}, recorded, 0),
+      std::invalid_argument);
+}
+
 TEST(Solver, ReportsAFailureInsteadOfReturningSilently) {
   const Model model = preset("serpenoid-granular", {"solver.max_iterations=1"});
   const ContactState state = state_at(model, Eigen::Vector2d(6.0, -5.0));

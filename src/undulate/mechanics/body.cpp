@@ -328,4 +328,67 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
   }
 }
 
+void Body::segment_centre_hessians(const BodyState& state, Eigen::MatrixXd& hessians) const {
+  const int n = segment_count();
+  const int m = shape_dim();
+  if (state.segments.size() != static_cast<std::size_t>(n) ||
+      state.tangent.cols() != point_count()) {
+    throw std::invalid_argument(
+        "segment_centre_hessians: the state was not evaluated with this body's segment frames");
+  }
+  if (!has_centre_hessians()) {
+    throw std::invalid_argument(
+        "segment_centre_hessians: the body frame has an offset, whose second derivatives in r are "
+        "not known");
+  }
+  const auto q_count = static_cast<int>(node_.size());
+  // ∂φ/∂r of the frame's heading: each segment's heading Jacobian in the body frame is D_k − ∂φ/∂r.
+  const Eigen::RowVectorXd frame_rate = heading_map_.row(0) - state.segments[0].heading_jacobian;
+  // In the chain's raw frame a centre is x_k = −Σ_{l<k} L_l u_l − (L_k/2) u_k, u_l the unit
+  // heading, so ∂²x_k/∂r_i∂r_j = Σ_{l<k} L_l D_li D_lj u_l + (L_k/2) D_ki D_kj u_k; R(−φ) u_l is
+  // the body-frame tangent t_l. `head` is that sum to the head end of segment k, `origin` the frame
+  // origin's, both turned into the body frame.
+  Eigen::MatrixXd head = Eigen::MatrixXd::Zero(2, m * m);
+  Eigen::MatrixXd origin = Eigen::MatrixXd::Zero(2, m * m);
+  hessians.resize(2 * n, m * m);
+  const double total_length = segment_length_.sum();
+  bool frame_found = frame_.kind == BodyFrame::Kind::com_mean;
+  double arc = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector2d t = state.tangent.col(k * q_count);
+    const double length = segment_length_(k);
+    const bool frame_here = !frame_found && (frame_.s <= arc + length || k == n - 1);
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < m; ++j) {
+        const int c = i * m + j;
+        const Eigen::Vector2d turn = heading_map_(k, i) * heading_map_(k, j) * t;
+        hessians.block<2, 1>(2 * k, c) = head.col(c) + 0.5 * length * turn;
+        if (frame_.kind == BodyFrame::Kind::com_mean) {
+          origin.col(c) += (length / total_length) * hessians.block<2, 1>(2 * k, c);
+        } else if (frame_here) {
+          origin.col(c) = head.col(c) + (frame_.s - arc) * turn;
+        }
+        head.col(c) += length * turn;
+      }
+    }
+    frame_found = frame_found || frame_here;
+    arc += length;
+  }
+  // p = R(−φ)(x − o): ∂²p/∂r_i∂r_j = R(−φ)(∂²x − ∂²o) − φ_j J ∂p/∂r_i − φ_i J ∂p/∂r_j + φ_i φ_j p,
+  // J the quarter turn, with φ linear in r.
+  auto quarter_turn = [](const Eigen::Vector2d& v) { return Eigen::Vector2d(-v.y(), v.x()); };
+  for (int k = 0; k < n; ++k) {
+    const MaterialFrame& frame = state.segments[static_cast<std::size_t>(k)];
+    for (int i = 0; i < m; ++i) {
+      for (int j = 0; j < m; ++j) {
+        const int c = i * m + j;
+        hessians.block<2, 1>(2 * k, c) +=
+            -origin.col(c) - frame_rate(j) * quarter_turn(frame.position_jacobian.col(i)) -
+            frame_rate(i) * quarter_turn(frame.position_jacobian.col(j)) +
+            frame_rate(i) * frame_rate(j) * frame.position;
+      }
+    }
+  }
+}
+
 }  // namespace undulate::mechanics

@@ -129,6 +129,15 @@ class Body {
                 const std::vector<MaterialPoint>& material_points = {},
                 bool segment_frames = false) const;
 
+  /// Whether segment_centre_hessians is known: the frame has no offset (an offset's second
+  /// derivatives in r are not).
+  bool has_centre_hessians() const { return !frame_.offset; }
+  /// ∂²p_k/∂r_i∂r_j of each segment's centre in the body frame at the shape `state` holds
+  /// (evaluated with segment frames): rows 2k, 2k + 1, column i·m + j. Exact, as the headings are
+  /// linear in r (docs/mechanics.md "Connection, height function, linearity").
+  /// std::invalid_argument without segment frames or where has_centre_hessians() is false.
+  void segment_centre_hessians(const BodyState& state, Eigen::MatrixXd& hessians) const;
+
  private:
   Body(Eigen::MatrixXd heading_map, Eigen::VectorXd segment_length, BodyFrame frame,
        int points_per_segment, std::vector<CurvatureMode> modes);

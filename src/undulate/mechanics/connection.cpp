@@ -125,38 +125,57 @@ const MechanicsWorkspace::ColumnSolutions& column_state(const Model& model,
   return cached;
 }
 
+// Whether linearised_force_balance_shape_derivative gives ∂F/∂r of this model: a limbless body
+// of segments in a frame whose second derivatives are known.
+bool has_exact_shape_derivative(const Model& model) {
+  return model.limbs.empty() && model.splits_segments() && model.body.has_centre_hessians();
+}
+
 // ∂A_j/∂r_axis of a smooth odd model for the columns j in `columns`, by implicit differentiation
 // of F(ξ, r) = 0 at ξ = A_j(r): dξ/dr = −(∂F/∂ξ)⁻¹ ∂F/∂r, with ∂F/∂ξ at the solution (the
-// column's stiffness) and ∂F/∂r by the central difference at fixed ξ across r ± h of the force
-// balance with the segments' laws linearised at the solution (linearised_force_balance), exact to
-// O(h²) as the residual's own. The columns share the body's evaluation at r ± h.
+// column's stiffness) and ∂F/∂r at fixed ξ from the force balance with the segments' laws
+// linearised at the solution: exact where has_exact_shape_derivative (`centre_hessians` of the
+// state at r, which the workspace must hold), else the central difference across r ± h
+// (linearised_force_balance), exact to O(h²) as the residual's own, the columns sharing the
+// body's evaluation at r ± h.
 Eigen::Matrix3Xd implicit_derivatives(const Model& model, const Eigen::VectorXd& r, int axis,
                                       std::initializer_list<int> columns,
                                       const Eigen::Matrix3Xd& connection,
-                                      const MechanicsWorkspace::ColumnSolutions& solution, double h,
+                                      const MechanicsWorkspace::ColumnSolutions& solution,
+                                      const Eigen::MatrixXd* centre_hessians, double h,
                                       MechanicsWorkspace& workspace) {
   const auto count = static_cast<int>(columns.size());
-  Eigen::Matrix3Xd residual_difference = Eigen::Matrix3Xd::Zero(3, count);
-  ShapeMotion motion;
-  Eigen::Vector3d residual;
-  for (int side = 0; side < 2; ++side) {
-    Eigen::VectorXd shifted = r;
-    shifted(axis) += side == 0 ? h : -h;
-    evaluate_contacts(model, shifted, std::nullopt, workspace);
+  Eigen::Matrix3Xd force_rate = Eigen::Matrix3Xd::Zero(3, count);
+  if (centre_hessians != nullptr) {
     int c = 0;
     for (const int j : columns) {
-      shape_motion(workspace.contacts, Eigen::VectorXd::Unit(r.size(), j), motion);
-      linearised_force_balance(workspace.contacts, motion, Twist::from_vector(connection.col(j)),
-                               model.solver.regulariser,
-                               solution.linearisation[static_cast<std::size_t>(j)], residual);
-      residual_difference.col(c++) += side == 0 ? residual : -residual;
+      force_rate.col(c++) = linearised_force_balance_shape_derivative(
+          workspace.contacts, *centre_hessians, Eigen::VectorXd::Unit(r.size(), j),
+          Twist::from_vector(connection.col(j)),
+          solution.linearisation[static_cast<std::size_t>(j)], axis);
+    }
+  } else {
+    ShapeMotion motion;
+    Eigen::Vector3d residual;
+    for (int side = 0; side < 2; ++side) {
+      Eigen::VectorXd shifted = r;
+      shifted(axis) += side == 0 ? h : -h;
+      evaluate_contacts(model, shifted, std::nullopt, workspace);
+      int c = 0;
+      for (const int j : columns) {
+        shape_motion(workspace.contacts, Eigen::VectorXd::Unit(r.size(), j), motion);
+        linearised_force_balance(workspace.contacts, motion, Twist::from_vector(connection.col(j)),
+                                 model.solver.regulariser,
+                                 solution.linearisation[static_cast<std::size_t>(j)], residual);
+        force_rate.col(c++) += (side == 0 ? 0.5 : -0.5) / h * residual;
+      }
     }
   }
   Eigen::Matrix3Xd out(3, count);
   int c = 0;
   for (const int j : columns) {
-    out.col(c) = -solution.stiffness[static_cast<std::size_t>(j)].partialPivLu().solve(
-        residual_difference.col(c) / (2.0 * h));
+    out.col(c) =
+        -solution.stiffness[static_cast<std::size_t>(j)].partialPivLu().solve(force_rate.col(c));
     ++c;
   }
   return out;
@@ -222,15 +241,22 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
                     .vector();
   const double h = options.derivative_step;
   // ∂A_column/∂r_axis: implicit differentiation where the force balance is smooth and odd (then
-  // ∂A₁/∂r₁ too, at the cost of one linearised balance at r ± h e₁), central differences of
-  // solved columns otherwise (linear laws with legs: exact linear solves).
+  // ∂A₁/∂r₁ too), central differences of solved columns otherwise (linear laws with legs: exact
+  // linear solves).
   if (!model.is_linear() && model.is_odd() && model.is_smooth()) {
     const MechanicsWorkspace::ColumnSolutions& solution =
         column_state(model, r, connection_at_r, workspace);
-    out.derivative_r1 =
-        implicit_derivatives(model, r, 0, {0, 1}, connection_at_r, solution, h, workspace);
+    Eigen::MatrixXd centre_hessians;
+    const bool exact = has_exact_shape_derivative(model);
+    if (exact) {
+      if (!holds_shape(workspace, r)) evaluate_contacts(model, r, std::nullopt, workspace);
+      model.body.segment_centre_hessians(workspace.body, centre_hessians);
+    }
+    const Eigen::MatrixXd* hessians = exact ? &centre_hessians : nullptr;
+    out.derivative_r1 = implicit_derivatives(model, r, 0, {0, 1}, connection_at_r, solution,
+                                             hessians, h, workspace);
     const Eigen::Matrix3Xd along_r2 =
-        implicit_derivatives(model, r, 1, {0}, connection_at_r, solution, h, workspace);
+        implicit_derivatives(model, r, 1, {0}, connection_at_r, solution, hessians, h, workspace);
     out.exterior_derivative = out.derivative_r1.col(1) - along_r2.col(0);
   } else {
     auto derivative = [&](int column, int axis) -> Eigen::Vector3d {

@@ -264,11 +264,12 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
     }
     trunk.weight = trunk.segment_length * load;
     trunk.law_tangent.resize(2, 3 * n);
+    trunk.bisected_nodes = body.smooth && n > 1;
     for (int k = 0; k < n; ++k) {
       const Eigen::Vector2d t = trunk.tangent.col(k);
       // The node's tangent toward `neighbour`; an end node reflects the one neighbour about t.
       auto node = [&](int neighbour, bool end) {
-        if (!body.smooth || n == 1) return t;
+        if (!trunk.bisected_nodes) return t;
         Eigen::Vector2d other = trunk.tangent.col(neighbour);
         if (end) other = 2.0 * t.dot(other) * t - other;
         return Eigen::Vector2d((t + other).normalized());
@@ -291,6 +292,7 @@ void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const Body
     trunk.heading_jacobian = body.heading_jacobian;
     trunk.segment_length.resize(0);
     trunk.segment_maps.clear();
+    trunk.bisected_nodes = false;
   }
   if (count == 1) return;
 

@@ -122,6 +122,9 @@ struct ContactGroup {
   /// its two segments' (the end nodes extrapolate), so the frame is continuous along the body;
   /// on a link chain all three are the link's.
   Eigen::Matrix2Xd law_tangent;
+  /// Segments only: whether a node's law_tangent bisects its two segments' tangents (the end
+  /// nodes reflect the one neighbour's about their own) or is its segment's own.
+  bool bisected_nodes = false;
   /// Segments only: each one's SegmentMaps.
   std::vector<SegmentMaps> segment_maps;
 

@@ -399,6 +399,99 @@ void linearised_force_balance(const ContactState& contacts, const ShapeMotion& m
   }
 }
 
+Eigen::Vector3d linearised_force_balance_shape_derivative(const ContactState& contacts,
+                                                          const Eigen::MatrixXd& centre_hessians,
+                                                          const Eigen::VectorXd& shape_velocity,
+                                                          const Twist& xi,
+                                                          const ForceLinearisation& linearisation,
+                                                          int axis) {
+  if (contacts.groups.size() != 1 || !contacts.groups[0].is_segments()) {
+    throw std::invalid_argument(
+        "linearised_force_balance_shape_derivative: needs a body of segments alone (one contact "
+        "group, no legs)");
+  }
+  const ContactGroup& group = contacts.groups[0];
+  const int n = group.size();
+  const auto m = group.heading_jacobian.cols();
+  if (linearisation.groups.size() != 1 ||
+      linearisation.groups[0].moments.size() != static_cast<std::size_t>(n) ||
+      linearisation.groups[0].wrench_jacobian.size() != static_cast<std::size_t>(n) ||
+      centre_hessians.rows() != 2 * n || centre_hessians.cols() != m * m ||
+      shape_velocity.size() != m || axis < 0 || axis >= m) {
+    throw std::invalid_argument(
+        "linearised_force_balance_shape_derivative: the linearisation, centre Hessians, shape "
+        "velocity or axis do not match this body");
+  }
+  const ForceLinearisation::Group& recorded = linearisation.groups[0];
+  auto turn = [](const Eigen::Vector2d& v) { return Eigen::Vector2d(-v.y(), v.x()); };
+  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  };
+  const double spin = xi.theta;
+  Eigen::Vector3d derivative = Eigen::Vector3d::Zero();
+  for (int q = 0; q < n; ++q) {
+    const Eigen::Vector2d p = group.position.col(q);
+    const Eigen::Vector2d t = group.tangent.col(q);
+    const auto p_jacobian = group.position_jacobian.middleRows(2 * q, 2);
+    const Eigen::Vector2d dp = p_jacobian.col(axis);
+    const double rate = group.heading_jacobian(q, axis);
+    // The nodes' tangents turn at their angles' rates: the bisector of θ_q and θ_nb turns at the
+    // mean rate, an end node's (at (3θ_q − θ_nb)/2) at its own.
+    auto node_rate = [&](int neighbour, bool end) {
+      if (!group.bisected_nodes) return rate;
+      const double other = group.heading_jacobian(neighbour, axis);
+      return end ? 0.5 * (3.0 * rate - other) : 0.5 * (rate + other);
+    };
+    const double head_rate = q == 0 ? node_rate(1, true) : node_rate(q - 1, false);
+    const double tail_rate = q + 1 == n ? node_rate(q - 1, true) : node_rate(q + 1, false);
+    const Eigen::Vector2d head = group.law_tangent.col(3 * q);
+    const Eigen::Vector2d tail = group.law_tangent.col(3 * q + 2);
+    const Eigen::Vector2d d_head = head_rate * turn(head);
+    const Eigen::Vector2d d_tail = tail_rate * turn(tail);
+    const double length = group.segment_length(q);
+    const double half = 0.5 * length;
+
+    // T f⁰ = density (F, p × F − t × M) with F = t_m f₀ + Δt f₁ + J(t_m f₃ + Δt f₄), M the same
+    // on f₁, f₂, f₄, f₅ (contact.cpp, segment_maps).
+    const SegmentForce& f = recorded.moments[static_cast<std::size_t>(q)];
+    const Eigen::Vector2d mid = 0.5 * (head + tail), slope = (tail - head) / length;
+    const Eigen::Vector2d d_mid = 0.5 * (d_head + d_tail), d_slope = (d_tail - d_head) / length;
+    auto mix = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, int k) -> Eigen::Vector2d {
+      return a * f(k) + b * f(k + 1) + turn(a * f(k + 3) + b * f(k + 4));
+    };
+    const Eigen::Vector2d force = mix(mid, slope, 0), moment = mix(mid, slope, 1);
+    const Eigen::Vector2d d_force = mix(d_mid, d_slope, 0), d_moment = mix(d_mid, d_slope, 1);
+    const double density = group.weight(q) / length;
+    derivative.head<2>() += density * d_force;
+    derivative.z() += density * (cross(dp, force) + cross(p, d_force) -
+                                 cross(rate * turn(t), moment) - cross(t, d_moment));
+
+    // W⁰ ∂a: a = (mean, slope of the nodes' α = τ·V and ζ = Jτ·V), the nodes moving at
+    // V = v_c ± (L/2) ω n, v_c = G(p) ξ + ∂p/∂r ṙ, ω = ξ_θ + ∂θ/∂r ṙ, n = J t.
+    Eigen::Vector2d dv = spin * turn(dp);
+    for (Eigen::Index j = 0; j < m; ++j) {
+      dv += shape_velocity(j) * centre_hessians.block<2, 1>(2 * q, axis * m + j);
+    }
+    const Eigen::Vector2d v_centre =
+        Eigen::Vector2d(xi.x - p.y() * spin, xi.y + p.x() * spin) + p_jacobian * shape_velocity;
+    const double omega = spin + group.heading_jacobian.row(q).dot(shape_velocity);
+    const Eigen::Vector2d normal = turn(t), d_normal = -rate * t;
+    const Eigen::Vector2d v_head = v_centre + half * omega * normal;
+    const Eigen::Vector2d v_tail = v_centre - half * omega * normal;
+    const Eigen::Vector2d dv_head = dv + half * omega * d_normal;
+    const Eigen::Vector2d dv_tail = dv - half * omega * d_normal;
+    const double d_alpha_head = d_head.dot(v_head) + head.dot(dv_head);
+    const double d_alpha_tail = d_tail.dot(v_tail) + tail.dot(dv_tail);
+    const double d_zeta_head = -head_rate * head.dot(v_head) + turn(head).dot(dv_head);
+    const double d_zeta_tail = -tail_rate * tail.dot(v_tail) + turn(tail).dot(dv_tail);
+    const Eigen::Vector4d d_a(
+        0.5 * (d_alpha_head + d_alpha_tail), (d_alpha_tail - d_alpha_head) / length,
+        0.5 * (d_zeta_head + d_zeta_tail), (d_zeta_tail - d_zeta_head) / length);
+    derivative.noalias() += recorded.wrench_jacobian[static_cast<std::size_t>(q)] * d_a;
+  }
+  return derivative;
+}
+
 Eigen::Matrix3Xd linear_connection(const ContactState& contacts) {
   UNDULATE_ASSERT(contacts.is_linear(), "the exact linear connection needs linear laws");
   Eigen::Matrix3d stiffness;
