@@ -95,63 +95,76 @@ TEST(Body, PositionJacobianMatchesFiniteDifferences) {
                                              Eigen::Vector2d(0.4, -0.9));
 }
 
-// Each segment centre's ∂²p/∂r_i∂r_j against central differences of its ∂p/∂r.
-void expect_centre_hessians_match_finite_differences(const Body& body, const Eigen::VectorXd& r) {
+// Each segment centre's and material point's ∂²p/∂r_i∂r_j against central differences of its
+// ∂p/∂r.
+void expect_position_hessians_match_finite_differences(const Body& body, const Eigen::VectorXd& r) {
+  const std::vector<MaterialPoint> points = {body.material_point(0.0), body.material_point(0.37),
+                                             body.material_point(1.0)};
   BodyState state, plus, minus;
-  body.evaluate(r, state, {}, true);
-  Eigen::MatrixXd hessians;
-  body.segment_centre_hessians(state, hessians);
+  body.evaluate(r, state, points, true);
+  Eigen::MatrixXd segments, material;
+  body.position_hessians(state, points, segments, material);
   const auto m = r.size();
-  ASSERT_EQ(hessians.rows(), 2 * body.segment_count());
-  ASSERT_EQ(hessians.cols(), m * m);
+  ASSERT_EQ(segments.rows(), 2 * body.segment_count());
+  ASSERT_EQ(material.rows(), 2 * static_cast<Eigen::Index>(points.size()));
+  ASSERT_EQ(segments.cols(), m * m);
   const double h = 1e-5;
   double scale = 0.0, worst = 0.0;
+  auto compare = [&](const Eigen::MatrixXd& exact, int index, const MaterialFrame& p,
+                     const MaterialFrame& q, int i) {
+    const Eigen::Matrix2Xd fd = (p.position_jacobian - q.position_jacobian) / (2 * h);
+    for (int j = 0; j < m; ++j) {
+      const Eigen::Vector2d e = exact.block<2, 1>(2 * index, i * m + j);
+      scale = std::max(scale, e.cwiseAbs().maxCoeff());
+      worst = std::max(worst, (e - fd.col(j)).cwiseAbs().maxCoeff());
+    }
+  };
   for (int i = 0; i < m; ++i) {
     Eigen::VectorXd rp = r, rm = r;
     rp(i) += h;
     rm(i) -= h;
-    body.evaluate(rp, plus, {}, true);
-    body.evaluate(rm, minus, {}, true);
+    body.evaluate(rp, plus, points, true);
+    body.evaluate(rm, minus, points, true);
     for (int k = 0; k < body.segment_count(); ++k) {
       const auto index = static_cast<std::size_t>(k);
-      const Eigen::Matrix2Xd fd =
-          (plus.segments[index].position_jacobian - minus.segments[index].position_jacobian) /
-          (2 * h);
-      for (int j = 0; j < m; ++j) {
-        const Eigen::Vector2d exact = hessians.block<2, 1>(2 * k, i * m + j);
-        scale = std::max(scale, exact.cwiseAbs().maxCoeff());
-        worst = std::max(worst, (exact - fd.col(j)).cwiseAbs().maxCoeff());
-      }
+      compare(segments, k, plus.segments[index], minus.segments[index], i);
+    }
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      compare(material, static_cast<int>(k), plus.material[k], minus.material[k], i);
     }
   }
   EXPECT_GT(scale, 1e-3);
   EXPECT_LT(worst, 1e-8 * scale) << "scale " << scale;
 }
 
-TEST(Body, SegmentCentreHessiansMatchFiniteDifferences) {
-  expect_centre_hessians_match_finite_differences(
+TEST(Body, PositionHessiansMatchFiniteDifferences) {
+  expect_position_hessians_match_finite_differences(
       Body::curvature_backbone(serpenoid_modes(0.65), 32, {}, 2), Eigen::Vector2d(4.2, -2.5));
-  expect_centre_hessians_match_finite_differences(
+  expect_position_hessians_match_finite_differences(
       Body::curvature_backbone(serpenoid_modes(1.0), 16, {BodyFrame::Kind::material_point, 0.3, {}},
                                1),
       Eigen::Vector2d(-3.0, 5.5));
   Eigen::MatrixXd basis(3, 2);
   basis << 1.0, 0.0, 0.5, 0.5, 0.0, 1.0;
-  expect_centre_hessians_match_finite_differences(
+  expect_position_hessians_match_finite_differences(
       Body::link_chain({1.0, 2.0, 1.0, 1.5}, basis, {BodyFrame::Kind::material_point, 0.5, {}}, 3),
       Eigen::Vector2d(0.4, -0.9));
   Eigen::MatrixXd three(3, 3);
   three << 1.0, 0.0, 0.2, 0.5, 0.5, 0.0, 0.0, 1.0, -0.7;
-  expect_centre_hessians_match_finite_differences(
+  expect_position_hessians_match_finite_differences(
       Body::link_chain({1.0, 2.0, 1.0, 1.5}, three, {}, 1), Eigen::Vector3d(0.4, -0.9, 1.1));
 }
 
-TEST(Body, SegmentCentreHessiansNeedTheSegmentFrames) {
+TEST(Body, PositionHessiansNeedTheFramesTheyDifferentiate) {
   const Body body = Body::curvature_backbone(serpenoid_modes(1.0), 8, {}, 1);
   BodyState state;
+  Eigen::MatrixXd segments, material;
   body.evaluate(Eigen::Vector2d(1.0, 2.0), state);
-  Eigen::MatrixXd hessians;
-  EXPECT_THROW(body.segment_centre_hessians(state, hessians), std::invalid_argument);
+  EXPECT_THROW(body.position_hessians(state, {}, segments, material), std::invalid_argument);
+  body.evaluate(Eigen::Vector2d(1.0, 2.0), state, {}, true);
+  EXPECT_NO_THROW(body.position_hessians(state, {}, segments, material));
+  EXPECT_THROW(body.position_hessians(state, {body.material_point(0.5)}, segments, material),
+               std::invalid_argument);
 }
 
 TEST(Body, PurcellChainHasItsFrameOnTheMiddleLink) {

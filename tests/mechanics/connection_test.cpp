@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -201,11 +203,19 @@ TEST(Connection, ImplicitDifferentiationDifferencesTheGeometryNotTheLaw) {
 
 TEST(Connection, ImplicitDifferentiationGivesBothColumnsAlongR1) {
   // ∂A/∂r₁ in full (a row's starts extrapolate with it) against a 4-point stencil of solved
-  // connections; only where the differentiation is implicit.
-  for (const char* name : {"serpenoid-granular", "lizard-kadwa"}) {
-    const Model model = resolve_quadrature(preset(name), Model::TrunkQuadrature::split_segments);
+  // connections; only where the differentiation is implicit: with ∂F/∂r exact (a body of segments,
+  // with and without legs) and differenced (a frame with an offset).
+  const std::vector<std::pair<const char*, std::vector<std::string>>> models = {
+      {"serpenoid-granular", {}},
+      {"lizard-kadwa", {}},
+      {"serpenoid-granular", {"body.frame=\"minimum-perturbation\"", "body.frame_points=9"}}};
+  for (const auto& [name, overrides] : models) {
+    const Model model =
+        resolve_quadrature(preset(name, overrides), Model::TrunkQuadrature::split_segments);
+    ASSERT_EQ(model.body.has_position_hessians(), overrides.empty()) << name;
     MechanicsWorkspace ws;
-    const Eigen::Vector2d r(2.0, 3.0);
+    // Inside a cell of the frame's interpolated offset (its knots 2 apart), where it is smooth.
+    const Eigen::Vector2d r(2.7, 3.3);
     const Eigen::Matrix3Xd a = local_connection(model, r, ws);
     const HeightFunction h = height_function(model, r, a, {}, ws);
     ASSERT_EQ(h.derivative_r1.cols(), 2) << name;

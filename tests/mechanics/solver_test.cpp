@@ -139,25 +139,30 @@ TEST(Solver, ALinearisationOfAnotherBodyOrWithoutItsJacobianIsRefused) {
                std::invalid_argument);
 }
 
+ContactRates rates_at(const Model& model, const MechanicsWorkspace& ws) {
+  ContactRates rates;
+  contact_rates(model.law, model.limbs, model.body, ws.body, ws.contact, rates);
+  return rates;
+}
+
 // linearised_force_balance_shape_derivative against central differences of
-// linearised_force_balance across r ± h e_i, the law recorded at r.
+// linearised_force_balance across r ± h e_i, the segments' laws recorded at r.
 void expect_shape_derivative_matches_finite_differences(const Model& model,
                                                         const Eigen::Vector2d& r) {
   MechanicsWorkspace ws;
   evaluate_contacts(model, r, std::nullopt, ws);
-  Eigen::MatrixXd hessians;
-  model.body.segment_centre_hessians(ws.body, hessians);
+  const ContactRates rates = rates_at(model, ws);
   const Eigen::Vector2d r_dot(0.6, -0.8);
   const Twist xi{0.05, -0.02, 0.3};
+  const double eps = model.solver.regulariser;
   Eigen::Vector3d f;
   Eigen::Matrix3d k;
   ForceLinearisation recorded;
-  force_balance(ws.contacts, motion_of(ws.contacts, r_dot), xi, model.solver.regulariser, f, &k,
-                &recorded);
+  force_balance(ws.contacts, motion_of(ws.contacts, r_dot), xi, eps, f, &k, &recorded);
   Eigen::Matrix<double, 3, 2> exact;
   for (int i = 0; i < 2; ++i) {
     exact.col(i) =
-        linearised_force_balance_shape_derivative(ws.contacts, hessians, r_dot, xi, recorded, i);
+        linearised_force_balance_shape_derivative(ws.contacts, rates, r_dot, xi, eps, recorded, i);
   }
   const double h = 1e-5;
   Eigen::Matrix<double, 3, 2> fd;
@@ -168,8 +173,8 @@ void expect_shape_derivative_matches_finite_differences(const Model& model,
       Eigen::Vector2d rs = r;
       rs(i) += side == 0 ? h : -h;
       evaluate_contacts(model, rs, std::nullopt, shifted);
-      linearised_force_balance(shifted.contacts, motion_of(shifted.contacts, r_dot), xi,
-                               model.solver.regulariser, recorded, sides[side]);
+      linearised_force_balance(shifted.contacts, motion_of(shifted.contacts, r_dot), xi, eps,
+                               recorded, sides[side]);
     }
     fd.col(i) = (sides[0] - sides[1]) / (2 * h);
   }
@@ -182,7 +187,9 @@ void expect_shape_derivative_matches_finite_differences(const Model& model,
 
 TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceMatchesFiniteDifferences) {
   const std::vector<std::string> split = {"body.contact_quadrature=\"split-segments\""};
-  // A backbone (nodes bisecting their segments) in two frames, and a link chain.
+  // A backbone (nodes bisecting their segments) in two frames, a link chain, and legs whose
+  // shares of the weight change with the shape (lizard shapes where feet are switching; the
+  // robot's half-plane rule).
   expect_shape_derivative_matches_finite_differences(preset("serpenoid-granular", split),
                                                      Eigen::Vector2d(4.0, 1.0));
   expect_shape_derivative_matches_finite_differences(preset("serpenoid-granular", split),
@@ -196,37 +203,42 @@ TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceMatchesFiniteDifferences) {
   chain.emplace_back("substrate.law=\"granular\"");
   expect_shape_derivative_matches_finite_differences(preset("purcell-viscous", chain),
                                                      Eigen::Vector2d(0.7, -1.1));
+  for (const Eigen::Vector2d& r : {Eigen::Vector2d(0.4, 0.3), Eigen::Vector2d(-3.0, 5.0)}) {
+    expect_shape_derivative_matches_finite_differences(preset("lizard-kadwa", split), r);
+  }
+  expect_shape_derivative_matches_finite_differences(preset("robot-belly", split),
+                                                     Eigen::Vector2d(0.2, -0.1));
 }
 
-TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceRefusesLegsAndMismatches) {
-  const Model lizard = preset("lizard-kadwa");
+TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceRefusesMismatches) {
+  const Model model = preset("lizard-kadwa", {"body.contact_quadrature=\"split-segments\""});
   MechanicsWorkspace ws;
-  evaluate_contacts(lizard, Eigen::Vector2d(4.0, 1.0), std::nullopt, ws);
-  const Eigen::MatrixXd hessians = Eigen::MatrixXd::Zero(2 * ws.contacts.groups[0].size(), 4);
-  EXPECT_THROW(
-      linearised_force_balance_shape_derivative(ws.contacts, hessians, Eigen::Vector2d(1.0, 0.0),
-                                                Twist{}, ForceLinearisation{}, 0),
-      std::invalid_argument);
-  const Model model = preset("serpenoid-granular", {"body.contact_quadrature=\"split-segments\""});
-  evaluate_contacts(model, Eigen::Vector2d(4.0, 1.0), std::nullopt, ws);
-  Eigen::MatrixXd own;
-  model.body.segment_centre_hessians(ws.body, own);
+  evaluate_contacts(model, Eigen::Vector2d(0.4, 0.3), std::nullopt, ws);
+  const ContactRates rates = rates_at(model, ws);
   Eigen::Vector3d f;
   Eigen::Matrix3d k;
   ForceLinearisation recorded;
   const Eigen::Vector2d r_dot(1.0, 0.0);
   force_balance(ws.contacts, motion_of(ws.contacts, r_dot), Twist{}, 1e-3, f, &k, &recorded);
-  EXPECT_NO_THROW(
-      linearised_force_balance_shape_derivative(ws.contacts, own, r_dot, Twist{}, recorded, 1));
+  auto derivative = [&](const ContactRates& with, const ForceLinearisation& of, int axis) {
+    return linearised_force_balance_shape_derivative(ws.contacts, with, r_dot, Twist{}, 1e-3, of,
+                                                     axis);
+  };
+  EXPECT_NO_THROW(derivative(rates, recorded, 1));
+  EXPECT_THROW(derivative(rates, recorded, 2), std::invalid_argument);
+  EXPECT_THROW(derivative(ContactRates{}, recorded, 0), std::invalid_argument);
+  ContactRates fewer = rates;
+  fewer.position_hessian[1] = fewer.position_hessian[1].topRows(2);
+  EXPECT_THROW(derivative(fewer, recorded, 0), std::invalid_argument);
+  ForceLinearisation shorter = recorded;
+  shorter.groups.front().moments.pop_back();
+  EXPECT_THROW(derivative(rates, shorter, 0), std::invalid_argument);
+  // A schedule's contact depends on the gait's phase, not on the shape.
+  const Model scheduled = preset(
+      "lizard-kadwa", {"limbs.contact=\"schedule\"", "body.contact_quadrature=\"split-segments\""});
+  ContactRates none;
   EXPECT_THROW(
-      linearised_force_balance_shape_derivative(ws.contacts, own, r_dot, Twist{}, recorded, 2),
-      std::invalid_argument);
-  EXPECT_THROW(linearised_force_balance_shape_derivative(ws.contacts, own.topRows(4), r_dot,
-                                                         Twist{}, recorded, 0),
-               std::invalid_argument);
-  recorded.groups.front().moments.pop_back();
-  EXPECT_THROW(
-      linearised_force_balance_shape_derivative(ws.contacts, own, r_dot, Twist{}, recorded, 0),
+      contact_rates(scheduled.law, scheduled.limbs, scheduled.body, ws.body, ws.contact, none),
       std::invalid_argument);
 }
 

@@ -328,29 +328,33 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
   }
 }
 
-void Body::segment_centre_hessians(const BodyState& state, Eigen::MatrixXd& hessians) const {
+void Body::position_hessians(const BodyState& state,
+                             const std::vector<MaterialPoint>& material_points,
+                             Eigen::MatrixXd& segments, Eigen::MatrixXd& material) const {
   const int n = segment_count();
   const int m = shape_dim();
   if (state.segments.size() != static_cast<std::size_t>(n) ||
-      state.tangent.cols() != point_count()) {
+      state.material.size() != material_points.size() || state.tangent.cols() != point_count()) {
     throw std::invalid_argument(
-        "segment_centre_hessians: the state was not evaluated with this body's segment frames");
+        "position_hessians: the state was not evaluated with this body's segment frames and these "
+        "material points");
   }
-  if (!has_centre_hessians()) {
+  if (!has_position_hessians()) {
     throw std::invalid_argument(
-        "segment_centre_hessians: the body frame has an offset, whose second derivatives in r are "
-        "not known");
+        "position_hessians: the body frame has an offset, whose second derivatives in r are not "
+        "known");
   }
   const auto q_count = static_cast<int>(node_.size());
   // ∂φ/∂r of the frame's heading: each segment's heading Jacobian in the body frame is D_k − ∂φ/∂r.
   const Eigen::RowVectorXd frame_rate = heading_map_.row(0) - state.segments[0].heading_jacobian;
-  // In the chain's raw frame a centre is x_k = −Σ_{l<k} L_l u_l − (L_k/2) u_k, u_l the unit
-  // heading, so ∂²x_k/∂r_i∂r_j = Σ_{l<k} L_l D_li D_lj u_l + (L_k/2) D_ki D_kj u_k; R(−φ) u_l is
-  // the body-frame tangent t_l. `head` is that sum to the head end of segment k, `origin` the frame
-  // origin's, both turned into the body frame.
-  Eigen::MatrixXd head = Eigen::MatrixXd::Zero(2, m * m);
-  Eigen::MatrixXd origin = Eigen::MatrixXd::Zero(2, m * m);
-  hessians.resize(2 * n, m * m);
+  // In the chain's raw frame a point `offset` behind segment k's head end is x = −Σ_{l<k} L_l u_l
+  // − offset u_k, u_l the unit heading, so ∂²x/∂r_i∂r_j = Σ_{l<k} L_l D_li D_lj u_l + offset D_ki
+  // D_kj u_k; R(−φ) u_l is the body-frame tangent t_l. `head` is that sum to segment k's head end
+  // and `origin` the frame origin's, both turned into the body frame.
+  Eigen::Matrix2Xd head = Eigen::Matrix2Xd::Zero(2, m * m);
+  Eigen::Matrix2Xd origin = Eigen::Matrix2Xd::Zero(2, m * m);
+  segments.resize(2 * n, m * m);
+  material.resize(2 * static_cast<Eigen::Index>(material_points.size()), m * m);
   const double total_length = segment_length_.sum();
   bool frame_found = frame_.kind == BodyFrame::Kind::com_mean;
   double arc = 0.0;
@@ -358,18 +362,24 @@ void Body::segment_centre_hessians(const BodyState& state, Eigen::MatrixXd& hess
     const Eigen::Vector2d t = state.tangent.col(k * q_count);
     const double length = segment_length_(k);
     const bool frame_here = !frame_found && (frame_.s <= arc + length || k == n - 1);
-    for (int i = 0; i < m; ++i) {
-      for (int j = 0; j < m; ++j) {
-        const int c = i * m + j;
-        const Eigen::Vector2d turn = heading_map_(k, i) * heading_map_(k, j) * t;
-        hessians.block<2, 1>(2 * k, c) = head.col(c) + 0.5 * length * turn;
-        if (frame_.kind == BodyFrame::Kind::com_mean) {
-          origin.col(c) += (length / total_length) * hessians.block<2, 1>(2 * k, c);
-        } else if (frame_here) {
-          origin.col(c) = head.col(c) + (frame_.s - arc) * turn;
+    for (int c = 0; c < m * m; ++c) {
+      const Eigen::Vector2d turn = heading_map_(k, c / m) * heading_map_(k, c % m) * t;
+      auto behind_head = [&](double offset) -> Eigen::Vector2d {
+        return head.col(c) + offset * turn;
+      };
+      segments.block<2, 1>(2 * k, c) = behind_head(0.5 * length);
+      for (std::size_t i = 0; i < material_points.size(); ++i) {
+        const MaterialPoint& point = material_points[i];
+        if (point.segment == k) {
+          material.block<2, 1>(2 * static_cast<Eigen::Index>(i), c) = behind_head(point.offset);
         }
-        head.col(c) += length * turn;
       }
+      if (frame_.kind == BodyFrame::Kind::com_mean) {
+        origin.col(c) += (length / total_length) * segments.block<2, 1>(2 * k, c);
+      } else if (frame_here) {
+        origin.col(c) = behind_head(frame_.s - arc);
+      }
+      head.col(c) += length * turn;
     }
     frame_found = frame_found || frame_here;
     arc += length;
@@ -377,17 +387,20 @@ void Body::segment_centre_hessians(const BodyState& state, Eigen::MatrixXd& hess
   // p = R(−φ)(x − o): ∂²p/∂r_i∂r_j = R(−φ)(∂²x − ∂²o) − φ_j J ∂p/∂r_i − φ_i J ∂p/∂r_j + φ_i φ_j p,
   // J the quarter turn, with φ linear in r.
   auto quarter_turn = [](const Eigen::Vector2d& v) { return Eigen::Vector2d(-v.y(), v.x()); };
-  for (int k = 0; k < n; ++k) {
-    const MaterialFrame& frame = state.segments[static_cast<std::size_t>(k)];
+  auto to_body = [&](const MaterialFrame& frame, Eigen::MatrixXd& hessians, Eigen::Index row) {
     for (int i = 0; i < m; ++i) {
       for (int j = 0; j < m; ++j) {
         const int c = i * m + j;
-        hessians.block<2, 1>(2 * k, c) +=
+        hessians.block<2, 1>(row, c) +=
             -origin.col(c) - frame_rate(j) * quarter_turn(frame.position_jacobian.col(i)) -
             frame_rate(i) * quarter_turn(frame.position_jacobian.col(j)) +
             frame_rate(i) * frame_rate(j) * frame.position;
       }
     }
+  };
+  for (int k = 0; k < n; ++k) to_body(state.segments[static_cast<std::size_t>(k)], segments, 2 * k);
+  for (std::size_t i = 0; i < material_points.size(); ++i) {
+    to_body(state.material[i], material, 2 * static_cast<Eigen::Index>(i));
   }
 }
 

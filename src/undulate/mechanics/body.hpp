@@ -129,14 +129,16 @@ class Body {
                 const std::vector<MaterialPoint>& material_points = {},
                 bool segment_frames = false) const;
 
-  /// Whether segment_centre_hessians is known: the frame has no offset (an offset's second
-  /// derivatives in r are not).
-  bool has_centre_hessians() const { return !frame_.offset; }
-  /// ∂²p_k/∂r_i∂r_j of each segment's centre in the body frame at the shape `state` holds
-  /// (evaluated with segment frames): rows 2k, 2k + 1, column i·m + j. Exact, as the headings are
+  /// Whether position_hessians is known: the frame has no offset (an offset's second derivatives
+  /// in r are not).
+  bool has_position_hessians() const { return !frame_.offset; }
+  /// ∂²p/∂r_i∂r_j in the body frame at the shape `state` holds (evaluated with segment frames and
+  /// the frames of `material_points`) of each segment's centre (`segments`, rows 2k, 2k + 1) and of
+  /// each material point (`material`, rows 2i, 2i + 1), column i·m + j. Exact, as the headings are
   /// linear in r (docs/mechanics.md "Connection, height function, linearity").
-  /// std::invalid_argument without segment frames or where has_centre_hessians() is false.
-  void segment_centre_hessians(const BodyState& state, Eigen::MatrixXd& hessians) const;
+  /// std::invalid_argument if `state` lacks those frames or has_position_hessians() is false.
+  void position_hessians(const BodyState& state, const std::vector<MaterialPoint>& material_points,
+                         Eigen::MatrixXd& segments, Eigen::MatrixXd& material) const;
 
  private:
   Body(Eigen::MatrixXd heading_map, Eigen::VectorXd segment_length, BodyFrame frame,

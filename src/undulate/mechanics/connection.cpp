@@ -125,33 +125,34 @@ const MechanicsWorkspace::ColumnSolutions& column_state(const Model& model,
   return cached;
 }
 
-// Whether linearised_force_balance_shape_derivative gives ∂F/∂r of this model: a limbless body
-// of segments in a frame whose second derivatives are known.
+// Whether linearised_force_balance_shape_derivative gives ∂F/∂r of this model: a body of
+// segments in a frame whose second derivatives are known, its legs' contact set by the shape.
 bool has_exact_shape_derivative(const Model& model) {
-  return model.limbs.empty() && model.splits_segments() && model.body.has_centre_hessians();
+  return model.splits_segments() && model.body.has_position_hessians() &&
+         !model.limbs.depends_on_phase();
 }
 
 // ∂A_j/∂r_axis of a smooth odd model for the columns j in `columns`, by implicit differentiation
 // of F(ξ, r) = 0 at ξ = A_j(r): dξ/dr = −(∂F/∂ξ)⁻¹ ∂F/∂r, with ∂F/∂ξ at the solution (the
 // column's stiffness) and ∂F/∂r at fixed ξ from the force balance with the segments' laws
-// linearised at the solution: exact where has_exact_shape_derivative (`centre_hessians` of the
-// state at r, which the workspace must hold), else the central difference across r ± h
+// linearised at the solution: exact where has_exact_shape_derivative (`rates` of the state at
+// r, which the workspace must hold), else the central difference across r ± h
 // (linearised_force_balance), exact to O(h²) as the residual's own, the columns sharing the
 // body's evaluation at r ± h.
 Eigen::Matrix3Xd implicit_derivatives(const Model& model, const Eigen::VectorXd& r, int axis,
                                       std::initializer_list<int> columns,
                                       const Eigen::Matrix3Xd& connection,
                                       const MechanicsWorkspace::ColumnSolutions& solution,
-                                      const Eigen::MatrixXd* centre_hessians, double h,
+                                      const ContactRates* rates, double h,
                                       MechanicsWorkspace& workspace) {
   const auto count = static_cast<int>(columns.size());
   Eigen::Matrix3Xd force_rate = Eigen::Matrix3Xd::Zero(3, count);
-  if (centre_hessians != nullptr) {
+  if (rates != nullptr) {
     int c = 0;
     for (const int j : columns) {
       force_rate.col(c++) = linearised_force_balance_shape_derivative(
-          workspace.contacts, *centre_hessians, Eigen::VectorXd::Unit(r.size(), j),
-          Twist::from_vector(connection.col(j)),
+          workspace.contacts, *rates, Eigen::VectorXd::Unit(r.size(), j),
+          Twist::from_vector(connection.col(j)), model.solver.regulariser,
           solution.linearisation[static_cast<std::size_t>(j)], axis);
     }
   } else {
@@ -246,17 +247,17 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
   if (!model.is_linear() && model.is_odd() && model.is_smooth()) {
     const MechanicsWorkspace::ColumnSolutions& solution =
         column_state(model, r, connection_at_r, workspace);
-    Eigen::MatrixXd centre_hessians;
+    ContactRates rates;
     const bool exact = has_exact_shape_derivative(model);
     if (exact) {
       if (!holds_shape(workspace, r)) evaluate_contacts(model, r, std::nullopt, workspace);
-      model.body.segment_centre_hessians(workspace.body, centre_hessians);
+      contact_rates(model.law, model.limbs, model.body, workspace.body, workspace.contact, rates);
     }
-    const Eigen::MatrixXd* hessians = exact ? &centre_hessians : nullptr;
+    const ContactRates* shape_rates = exact ? &rates : nullptr;
     out.derivative_r1 = implicit_derivatives(model, r, 0, {0, 1}, connection_at_r, solution,
-                                             hessians, h, workspace);
-    const Eigen::Matrix3Xd along_r2 =
-        implicit_derivatives(model, r, 1, {0}, connection_at_r, solution, hessians, h, workspace);
+                                             shape_rates, h, workspace);
+    const Eigen::Matrix3Xd along_r2 = implicit_derivatives(model, r, 1, {0}, connection_at_r,
+                                                           solution, shape_rates, h, workspace);
     out.exterior_derivative = out.derivative_r1.col(1) - along_r2.col(0);
   } else {
     auto derivative = [&](int column, int axis) -> Eigen::Vector3d {

@@ -13,9 +13,9 @@ namespace undulate::mechanics {
 /// Options for the connection, its derivatives and the linearity diagnostic.
 struct ConnectionOptions {
   /// Step h of the central differences used for dA (shape units): of the (linearised) force
-  /// balance at fixed ξ for nonlinear odd smooth models with legs or points (implicit
-  /// differentiation), of A(r ± h e_i) for the others; unused by limbless linear models and
-  /// limbless segment bodies under smooth odd laws, whose ∂F/∂r is exact.
+  /// balance at fixed ξ for nonlinear odd smooth models on points or in a frame with an offset
+  /// (implicit differentiation), of A(r ± h e_i) for the others; unused by limbless linear
+  /// models and by segment bodies under smooth odd laws, whose ∂F/∂r is exact.
   double derivative_step = 1e-4;
   /// Directions sampled by the linearity diagnostic (0 turns it off).
   int linearity_directions = 4;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "undulate/core/error.hpp"
 
@@ -218,6 +219,63 @@ LoadShare load_share(const Limbs& limbs, const Eigen::VectorXd& contact) {
   share.feet = contact * (feet / total);
   share.trunk = 1.0 - feet;
   return share;
+}
+
+void contact_rates(const ForceLaw& trunk_law, const Limbs& limbs, const Body& body,
+                   const BodyState& state, const Eigen::VectorXd& contact, ContactRates& rates) {
+  const auto legs = static_cast<Eigen::Index>(limbs.legs.size());
+  const Eigen::Index m = body.shape_dim();
+  if (contact.size() != legs) {
+    throw std::invalid_argument("contact_rates: one contact value per leg is needed");
+  }
+  Eigen::MatrixXd girdles;
+  rates.position_hessian.resize(limbs.empty() ? 1 : 2);
+  rates.weight_jacobian.resize(limbs.empty() ? 1 : 2);
+  body.position_hessians(state, limbs.girdles, rates.position_hessian[0], girdles);
+  // ∂c_i/∂r, then the shares' (load_share): γ_eff = γ min(1, Σc) split by c_i.
+  Eigen::MatrixXd contact_rate(legs, m);
+  for (Eigen::Index i = 0; i < legs; ++i) {
+    const auto* shape = std::get_if<ShapeSwitch>(&limbs.legs[static_cast<std::size_t>(i)].contact);
+    if (shape == nullptr) {
+      throw std::invalid_argument(
+          "contact_rates: a leg's contact follows a schedule, which depends on the gait's phase, "
+          "not on the shape");
+    }
+    contact_rate.row(i) = 2.0 * contact(i) * (1.0 - contact(i)) / limbs.contact_width * shape->row;
+  }
+  Eigen::MatrixXd feet_rate = Eigen::MatrixXd::Zero(legs, m);
+  Eigen::RowVectorXd trunk_rate = Eigen::RowVectorXd::Zero(m);
+  const double total = contact.sum();
+  if (legs > 0 && total > 0.0) {
+    const Eigen::RowVectorXd total_rate = contact_rate.colwise().sum();
+    if (total < 1.0) {
+      feet_rate = limbs.weight_share * contact_rate;
+      trunk_rate = -limbs.weight_share * total_rate;
+    } else {
+      feet_rate = limbs.weight_share / total * (contact_rate - contact * total_rate / total);
+    }
+  }
+  const int n = body.segment_count();
+  Eigen::MatrixXd& trunk_weight = rates.weight_jacobian[0];
+  trunk_weight = Eigen::MatrixXd::Zero(n, m);
+  if (is_load_proportional(trunk_law)) {
+    trunk_weight = body.segment_lengths() * trunk_rate;
+  }
+  if (limbs.empty()) return;
+  // A foot at p_g + reach n(θ_g): ∂²/∂r_i∂r_j adds −reach n ∂_iθ_g ∂_jθ_g.
+  Eigen::MatrixXd& feet = rates.position_hessian[1];
+  feet.resize(2 * legs, m * m);
+  for (Eigen::Index i = 0; i < legs; ++i) {
+    const Leg& leg = limbs.legs[static_cast<std::size_t>(i)];
+    const MaterialFrame& girdle = state.material[static_cast<std::size_t>(leg.girdle)];
+    const Eigen::Vector2d normal(-std::sin(girdle.heading), std::cos(girdle.heading));
+    for (Eigen::Index c = 0; c < m * m; ++c) {
+      feet.block<2, 1>(2 * i, c) = girdles.block<2, 1>(2 * leg.girdle, c) -
+                                   leg.side * leg.length * normal * girdle.heading_jacobian(c / m) *
+                                       girdle.heading_jacobian(c % m);
+    }
+  }
+  rates.weight_jacobian[1] = feet_rate;
 }
 
 double ContactState::total_weight() const {

@@ -151,6 +151,23 @@ ContactState single_group(const ForceLaw& law, const BodyState& body);
 void assemble_contacts(const ForceLaw& trunk_law, const Limbs& limbs, const BodyState& body,
                        const LoadShare& share, bool split_segments, ContactState& contacts);
 
+/// How a contact state built by assemble_contacts changes with the shape to second order, for an
+/// exact ∂F/∂r (linearised_force_balance_shape_derivative): per group, ∂²p_q/∂r_i∂r_j of each
+/// point (a segment's centre, a foot; rows 2q, 2q + 1, column i·m + j) and ∂w_q/∂r of its weight
+/// (row q), the feet's and the trunk's shares moving with the contact values c_i.
+struct ContactRates {
+  std::vector<Eigen::MatrixXd> position_hessian;
+  std::vector<Eigen::MatrixXd> weight_jacobian;
+};
+
+/// ContactRates of assemble_contacts(trunk_law, limbs, state, load_share(limbs, contact), true, ·)
+/// at the shape `state` holds, evaluated by `body` with segment frames and the girdles' frames,
+/// and the legs' contact values `contact` there (Body::position_hessians; the contact values'
+/// ∂c_i/∂r = 2c_i(1 − c_i)/width · row_i). std::invalid_argument where a leg's contact follows a
+/// schedule (it depends on the gait's phase) or the body's Hessians are not known.
+void contact_rates(const ForceLaw& trunk_law, const Limbs& limbs, const Body& body,
+                   const BodyState& state, const Eigen::VectorXd& contact, ContactRates& rates);
+
 /// Tip-over (science.md §2.4): true when no loads ≥ 0 on the stance feet (c ≥ ½) summing to γ,
 /// together with 1 − γ anywhere on the belly's footprint (the midline strip of width b), put the
 /// centre of pressure on the centre of mass. Exact: the test is whether the centre of mass lies

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -399,44 +401,46 @@ void linearised_force_balance(const ContactState& contacts, const ShapeMotion& m
   }
 }
 
-Eigen::Vector3d linearised_force_balance_shape_derivative(const ContactState& contacts,
-                                                          const Eigen::MatrixXd& centre_hessians,
-                                                          const Eigen::VectorXd& shape_velocity,
-                                                          const Twist& xi,
-                                                          const ForceLinearisation& linearisation,
-                                                          int axis) {
-  if (contacts.groups.size() != 1 || !contacts.groups[0].is_segments()) {
-    throw std::invalid_argument(
-        "linearised_force_balance_shape_derivative: needs a body of segments alone (one contact "
-        "group, no legs)");
+namespace {
+
+Eigen::Vector2d quarter_turn(const Eigen::Vector2d& v) {
+  return {-v.y(), v.x()};
+}
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+// The velocity v = G(p) ξ + ∂p/∂r ṙ of point q of a group and ∂v/∂r_axis at fixed ξ, ṙ.
+void point_velocity(const ContactGroup& group, const Eigen::MatrixXd& hessian, int q,
+                    const Eigen::VectorXd& shape_velocity, const Twist& xi, int axis,
+                    Eigen::Vector2d& v, Eigen::Vector2d& dv) {
+  const auto m = shape_velocity.size();
+  const Eigen::Vector2d p = group.position.col(q);
+  const auto p_jacobian = group.position_jacobian.middleRows(2 * q, 2);
+  v = Eigen::Vector2d(xi.x - p.y() * xi.theta, xi.y + p.x() * xi.theta) +
+      p_jacobian * shape_velocity;
+  dv = xi.theta * quarter_turn(p_jacobian.col(axis));
+  for (Eigen::Index j = 0; j < m; ++j) {
+    dv += shape_velocity(j) * hessian.block<2, 1>(2 * q, axis * m + j);
   }
-  const ContactGroup& group = contacts.groups[0];
+}
+
+// Σ_q ∂/∂r_axis [T_q f_q⁰ + W_q⁰ a_q] of a group of segments.
+Eigen::Vector3d segments_shape_derivative(const ContactGroup& group,
+                                          const ForceLinearisation::Group& recorded,
+                                          const Eigen::MatrixXd& hessian,
+                                          const Eigen::MatrixXd& weight_jacobian,
+                                          const Eigen::VectorXd& shape_velocity, const Twist& xi,
+                                          int axis) {
   const int n = group.size();
-  const auto m = group.heading_jacobian.cols();
-  if (linearisation.groups.size() != 1 ||
-      linearisation.groups[0].moments.size() != static_cast<std::size_t>(n) ||
-      linearisation.groups[0].wrench_jacobian.size() != static_cast<std::size_t>(n) ||
-      centre_hessians.rows() != 2 * n || centre_hessians.cols() != m * m ||
-      shape_velocity.size() != m || axis < 0 || axis >= m) {
-    throw std::invalid_argument(
-        "linearised_force_balance_shape_derivative: the linearisation, centre Hessians, shape "
-        "velocity or axis do not match this body");
-  }
-  const ForceLinearisation::Group& recorded = linearisation.groups[0];
-  auto turn = [](const Eigen::Vector2d& v) { return Eigen::Vector2d(-v.y(), v.x()); };
-  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() * b.y() - a.y() * b.x();
-  };
-  const double spin = xi.theta;
   Eigen::Vector3d derivative = Eigen::Vector3d::Zero();
   for (int q = 0; q < n; ++q) {
     const Eigen::Vector2d p = group.position.col(q);
     const Eigen::Vector2d t = group.tangent.col(q);
-    const auto p_jacobian = group.position_jacobian.middleRows(2 * q, 2);
-    const Eigen::Vector2d dp = p_jacobian.col(axis);
+    const Eigen::Vector2d dp = group.position_jacobian.block<2, 1>(2 * q, axis);
     const double rate = group.heading_jacobian(q, axis);
     // The nodes' tangents turn at their angles' rates: the bisector of θ_q and θ_nb turns at the
-    // mean rate, an end node's (at (3θ_q − θ_nb)/2) at its own.
+    // mean rate, an end node's (at (3θ_q − θ_nb)/2) at (3∂θ_q − ∂θ_nb)/2.
     auto node_rate = [&](int neighbour, bool end) {
       if (!group.bisected_nodes) return rate;
       const double other = group.heading_jacobian(neighbour, axis);
@@ -446,10 +450,9 @@ Eigen::Vector3d linearised_force_balance_shape_derivative(const ContactState& co
     const double tail_rate = q + 1 == n ? node_rate(q - 1, true) : node_rate(q + 1, false);
     const Eigen::Vector2d head = group.law_tangent.col(3 * q);
     const Eigen::Vector2d tail = group.law_tangent.col(3 * q + 2);
-    const Eigen::Vector2d d_head = head_rate * turn(head);
-    const Eigen::Vector2d d_tail = tail_rate * turn(tail);
+    const Eigen::Vector2d d_head = head_rate * quarter_turn(head);
+    const Eigen::Vector2d d_tail = tail_rate * quarter_turn(tail);
     const double length = group.segment_length(q);
-    const double half = 0.5 * length;
 
     // T f⁰ = density (F, p × F − t × M) with F = t_m f₀ + Δt f₁ + J(t_m f₃ + Δt f₄), M the same
     // on f₁, f₂, f₄, f₅ (contact.cpp, segment_maps).
@@ -457,37 +460,112 @@ Eigen::Vector3d linearised_force_balance_shape_derivative(const ContactState& co
     const Eigen::Vector2d mid = 0.5 * (head + tail), slope = (tail - head) / length;
     const Eigen::Vector2d d_mid = 0.5 * (d_head + d_tail), d_slope = (d_tail - d_head) / length;
     auto mix = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, int k) -> Eigen::Vector2d {
-      return a * f(k) + b * f(k + 1) + turn(a * f(k + 3) + b * f(k + 4));
+      return a * f(k) + b * f(k + 1) + quarter_turn(a * f(k + 3) + b * f(k + 4));
     };
     const Eigen::Vector2d force = mix(mid, slope, 0), moment = mix(mid, slope, 1);
     const Eigen::Vector2d d_force = mix(d_mid, d_slope, 0), d_moment = mix(d_mid, d_slope, 1);
     const double density = group.weight(q) / length;
-    derivative.head<2>() += density * d_force;
+    const double d_density = weight_jacobian(q, axis) / length;
+    derivative.head<2>() += density * d_force + d_density * force;
     derivative.z() += density * (cross(dp, force) + cross(p, d_force) -
-                                 cross(rate * turn(t), moment) - cross(t, d_moment));
+                                 cross(rate * quarter_turn(t), moment) - cross(t, d_moment)) +
+                      d_density * (cross(p, force) - cross(t, moment));
 
     // W⁰ ∂a: a = (mean, slope of the nodes' α = τ·V and ζ = Jτ·V), the nodes moving at
     // V = v_c ± (L/2) ω n, v_c = G(p) ξ + ∂p/∂r ṙ, ω = ξ_θ + ∂θ/∂r ṙ, n = J t.
-    Eigen::Vector2d dv = spin * turn(dp);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      dv += shape_velocity(j) * centre_hessians.block<2, 1>(2 * q, axis * m + j);
-    }
-    const Eigen::Vector2d v_centre =
-        Eigen::Vector2d(xi.x - p.y() * spin, xi.y + p.x() * spin) + p_jacobian * shape_velocity;
-    const double omega = spin + group.heading_jacobian.row(q).dot(shape_velocity);
-    const Eigen::Vector2d normal = turn(t), d_normal = -rate * t;
+    Eigen::Vector2d v_centre, dv;
+    point_velocity(group, hessian, q, shape_velocity, xi, axis, v_centre, dv);
+    const double omega = xi.theta + group.heading_jacobian.row(q).dot(shape_velocity);
+    const double half = 0.5 * length;
+    const Eigen::Vector2d normal = quarter_turn(t), d_normal = -rate * t;
     const Eigen::Vector2d v_head = v_centre + half * omega * normal;
     const Eigen::Vector2d v_tail = v_centre - half * omega * normal;
     const Eigen::Vector2d dv_head = dv + half * omega * d_normal;
     const Eigen::Vector2d dv_tail = dv - half * omega * d_normal;
     const double d_alpha_head = d_head.dot(v_head) + head.dot(dv_head);
     const double d_alpha_tail = d_tail.dot(v_tail) + tail.dot(dv_tail);
-    const double d_zeta_head = -head_rate * head.dot(v_head) + turn(head).dot(dv_head);
-    const double d_zeta_tail = -tail_rate * tail.dot(v_tail) + turn(tail).dot(dv_tail);
+    const double d_zeta_head = -head_rate * head.dot(v_head) + quarter_turn(head).dot(dv_head);
+    const double d_zeta_tail = -tail_rate * tail.dot(v_tail) + quarter_turn(tail).dot(dv_tail);
     const Eigen::Vector4d d_a(
         0.5 * (d_alpha_head + d_alpha_tail), (d_alpha_tail - d_alpha_head) / length,
         0.5 * (d_zeta_head + d_zeta_tail), (d_zeta_tail - d_zeta_head) / length);
     derivative.noalias() += recorded.wrench_jacobian[static_cast<std::size_t>(q)] * d_a;
+  }
+  return derivative;
+}
+
+// Σ_q ∂/∂r_axis (f_q, p_q × f_q) of a group of points, f = w R(θ) g(R(−θ) v): every law turns with
+// its tangent and scales with its weight, so ∂f = ∂w f₁ + w [∂f₁/∂v ∂v + (J f₁ − ∂f₁/∂v J v) ∂θ]
+// with f₁ the law at unit weight.
+template <class Law>
+Eigen::Vector3d points_shape_derivative(const Law& law, const ContactGroup& group,
+                                        const Eigen::MatrixXd& hessian,
+                                        const Eigen::MatrixXd& weight_jacobian,
+                                        const Eigen::VectorXd& shape_velocity, const Twist& xi,
+                                        double epsilon, int axis) {
+  Eigen::Vector3d derivative = Eigen::Vector3d::Zero();
+  for (int q = 0; q < group.size(); ++q) {
+    Eigen::Vector2d v, dv;
+    point_velocity(group, hessian, q, shape_velocity, xi, axis, v, dv);
+    const ElementForce unit = law.evaluate(v, group.tangent.col(q), 1.0, epsilon);
+    const double w = group.weight(q);
+    const Eigen::Vector2d force = w * unit.force;
+    const Eigen::Vector2d d_force =
+        weight_jacobian(q, axis) * unit.force +
+        w * (unit.jacobian * dv + group.heading_jacobian(q, axis) *
+                                      (quarter_turn(unit.force) - unit.jacobian * quarter_turn(v)));
+    derivative.head<2>() += d_force;
+    derivative.z() += cross(group.position_jacobian.block<2, 1>(2 * q, axis), force) +
+                      cross(group.position.col(q), d_force);
+  }
+  return derivative;
+}
+
+}  // namespace
+
+Eigen::Vector3d linearised_force_balance_shape_derivative(
+    const ContactState& contacts, const ContactRates& rates, const Eigen::VectorXd& shape_velocity,
+    const Twist& xi, double epsilon, const ForceLinearisation& linearisation, int axis) {
+  const std::size_t count = contacts.groups.size();
+  const auto mismatch = [](const char* what) {
+    return std::invalid_argument(std::string("linearised_force_balance_shape_derivative: ") + what +
+                                 " do not match this contact state");
+  };
+  if (linearisation.groups.size() != count) throw mismatch("the linearisation's groups");
+  if (rates.position_hessian.size() != count || rates.weight_jacobian.size() != count) {
+    throw mismatch("the contact rates' groups");
+  }
+  Eigen::Vector3d derivative = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < count; ++k) {
+    const ContactGroup& group = contacts.groups[k];
+    const auto n = static_cast<Eigen::Index>(group.size());
+    const auto m = group.position_jacobian.cols();
+    const Eigen::MatrixXd& hessian = rates.position_hessian[k];
+    const Eigen::MatrixXd& weight_jacobian = rates.weight_jacobian[k];
+    if (hessian.rows() != 2 * n || hessian.cols() != m * m || weight_jacobian.rows() != n ||
+        weight_jacobian.cols() != m) {
+      throw mismatch("the contact rates' sizes");
+    }
+    if (shape_velocity.size() != m || axis < 0 || axis >= m) {
+      throw mismatch("the shape velocity or axis");
+    }
+    const ForceLinearisation::Group& recorded = linearisation.groups[k];
+    if (recorded.moments.empty()) {
+      if (group.is_segments() && n > 0) throw mismatch("the linearisation's segments");
+      std::visit(
+          [&](const auto& law) {
+            derivative += points_shape_derivative(law, group, hessian, weight_jacobian,
+                                                  shape_velocity, xi, epsilon, axis);
+          },
+          *group.law);
+      continue;
+    }
+    if (recorded.moments.size() != static_cast<std::size_t>(n) ||
+        recorded.wrench_jacobian.size() != static_cast<std::size_t>(n)) {
+      throw mismatch("the linearisation's segments");
+    }
+    derivative += segments_shape_derivative(group, recorded, hessian, weight_jacobian,
+                                            shape_velocity, xi, axis);
   }
   return derivative;
 }

@@ -113,16 +113,13 @@ void linearised_force_balance(const ContactState& contacts, const ShapeMotion& m
 /// ∂F/∂r_axis of linearised_force_balance at the state its linearisation was recorded at (this
 /// state, shape velocity ṙ, twist ξ), which is the force balance's own ∂F/∂r at fixed ξ, exactly:
 /// the segments' moments f_q⁰ and W_q⁰ held, their maps and velocities differentiated through the
-/// segment centres' positions (∂p/∂r and `centre_hessians`, Body::segment_centre_hessians), the
-/// headings and the nodes' law tangents (docs/mechanics.md "Connection, height function,
-/// linearity"). A body of segments alone (one group, limbless: its weights do not depend on r);
-/// std::invalid_argument otherwise, or if the linearisation or Hessians are not this state's size.
-Eigen::Vector3d linearised_force_balance_shape_derivative(const ContactState& contacts,
-                                                          const Eigen::MatrixXd& centre_hessians,
-                                                          const Eigen::VectorXd& shape_velocity,
-                                                          const Twist& xi,
-                                                          const ForceLinearisation& linearisation,
-                                                          int axis);
+/// centres' positions (∂p/∂r and `rates`' Hessians), headings, the nodes' law tangents and the
+/// weights; point groups' laws (feet) differentiated in their velocity, heading and weight, at
+/// regulariser `epsilon` (docs/mechanics.md "Connection, height function, linearity").
+/// std::invalid_argument if the linearisation or rates do not match this state.
+Eigen::Vector3d linearised_force_balance_shape_derivative(
+    const ContactState& contacts, const ContactRates& rates, const Eigen::VectorXd& shape_velocity,
+    const Twist& xi, double epsilon, const ForceLinearisation& linearisation, int axis);
 
 /// Body velocity ξ(r, ṙ) with zero net force and torque (science.md §4) for the contact groups
 /// of one shape. Linear laws: one linear solve. Otherwise: Newton with the analytic Jacobian and
