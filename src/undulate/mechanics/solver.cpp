@@ -416,11 +416,11 @@ void point_velocity(const ContactGroup& group, const Eigen::MatrixXd& hessian, i
                     Eigen::Vector2d& v, Eigen::Vector2d& dv) {
   const auto m = shape_velocity.size();
   const Eigen::Vector2d p = group.position.col(q);
-  const auto p_jacobian = group.position_jacobian.middleRows(2 * q, 2);
-  v = Eigen::Vector2d(xi.x - p.y() * xi.theta, xi.y + p.x() * xi.theta) +
-      p_jacobian * shape_velocity;
-  dv = xi.theta * quarter_turn(p_jacobian.col(axis));
+  // Written out: a dynamic-size product of these 2 × m blocks calls Eigen's general kernel.
+  v = Eigen::Vector2d(xi.x - p.y() * xi.theta, xi.y + p.x() * xi.theta);
+  dv = xi.theta * quarter_turn(group.position_jacobian.block<2, 1>(2 * q, axis));
   for (Eigen::Index j = 0; j < m; ++j) {
+    v += shape_velocity(j) * group.position_jacobian.block<2, 1>(2 * q, j);
     dv += shape_velocity(j) * hessian.block<2, 1>(2 * q, axis * m + j);
   }
 }
