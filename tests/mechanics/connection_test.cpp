@@ -185,20 +185,26 @@ TEST(Connection, HeightFunctionMatchesAnIndependentFiniteDifference) {
   }
 }
 
-TEST(Connection, ImplicitDifferentiationDifferencesTheGeometryNotTheLaw) {
-  // ∂F/∂r by central differences of the force balance with each segment's law linearised at the
-  // solution: the law's curvature (1/ε near a stopping point) never enters the O(h²) error. At
-  // this shape of the robot with belly plates, differencing the full residual at h = 1e-4 was off
-  // by 1.3e-7 in dA_y (2.6e-6 of it); a 4-point stencil of solved columns at 1e-3 (truncation
-  // ~1e-10; measured 1.5e-10 from the linearised difference) is the reference.
-  const Model model = preset("robot-belly");
-  const Eigen::Vector2d r(-1.09956, 1.09956);
-  MechanicsWorkspace ws;
-  const Eigen::Matrix3Xd a = local_connection(model, r, ws);
-  const HeightFunction h = height_function(model, r, a, {}, ws);
-  const Eigen::Vector3d da = stencil_exterior_derivative(model, r, 1e-3, ws, &a);
-  ASSERT_GT(da.norm(), 0.05);
-  EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 1e-8);
+TEST(Connection, ImplicitDifferentiationNeverDifferencesTheSegmentsLaw) {
+  // ∂F/∂r of the force balance with each segment's law linearised at the solution, exact (the
+  // robot's own frame) or by central differences (a frame with an offset): the law's curvature
+  // (1/ε near a stopping point) enters neither. At this shape of the robot with belly plates,
+  // differencing the full residual at h = 1e-4 was off by 1.3e-7 in dA_y (2.6e-6 of it); a
+  // 4-point stencil of solved columns at 1e-3 (truncation ~1e-10; measured 1.5e-10 from the
+  // linearised difference, 1.8e-10 from the exact one) is the reference.
+  const Eigen::Vector2d r(-1.09956, 1.09956);  // inside a cell of the offset's 9-point grid
+  for (const std::vector<std::string>& frame :
+       {std::vector<std::string>{},
+        std::vector<std::string>{"body.frame=\"minimum-perturbation\"", "body.frame_points=9"}}) {
+    const Model model = preset("robot-belly", frame);
+    ASSERT_EQ(model.body.has_position_hessians(), frame.empty());
+    MechanicsWorkspace ws;
+    const Eigen::Matrix3Xd a = local_connection(model, r, ws);
+    const HeightFunction h = height_function(model, r, a, {}, ws);
+    const Eigen::Vector3d da = stencil_exterior_derivative(model, r, 1e-3, ws, &a);
+    ASSERT_GT(da.norm(), 0.02);
+    EXPECT_LT((h.exterior_derivative - da).cwiseAbs().maxCoeff(), 1e-8) << frame.size();
+  }
 }
 
 TEST(Connection, ImplicitDifferentiationGivesBothColumnsAlongR1) {

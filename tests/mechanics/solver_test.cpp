@@ -187,9 +187,8 @@ void expect_shape_derivative_matches_finite_differences(const Model& model,
 
 TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceMatchesFiniteDifferences) {
   const std::vector<std::string> split = {"body.contact_quadrature=\"split-segments\""};
-  // A backbone (nodes bisecting their segments) in two frames, a link chain, and legs whose
-  // shares of the weight change with the shape (lizard shapes where feet are switching; the
-  // robot's half-plane rule).
+  // A backbone (nodes bisecting their segments) in two frames, a link chain, and legs (lizard
+  // shapes where feet are switching; the robot's half-plane rule).
   expect_shape_derivative_matches_finite_differences(preset("serpenoid-granular", split),
                                                      Eigen::Vector2d(4.0, 1.0));
   expect_shape_derivative_matches_finite_differences(preset("serpenoid-granular", split),
@@ -205,6 +204,19 @@ TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceMatchesFiniteDifferences) {
                                                      Eigen::Vector2d(0.7, -1.1));
   for (const Eigen::Vector2d& r : {Eigen::Vector2d(0.4, 0.3), Eigen::Vector2d(-3.0, 5.0)}) {
     expect_shape_derivative_matches_finite_differences(preset("lizard-kadwa", split), r);
+  }
+  // The presets' legs come in left-right pairs, whose c sum to 1, so their total never moves:
+  // one leg (Σc < 1, the trunk's share moving with it), and three (Σc > 1, moving).
+  Model one_leg = preset("lizard-kadwa", split);
+  one_leg.limbs.legs.resize(1);
+  Model three_legs = preset("lizard-kadwa", split);
+  three_legs.limbs.legs.resize(3);
+  for (const Model* model : {&one_leg, &three_legs}) {
+    MechanicsWorkspace ws;
+    evaluate_contacts(*model, Eigen::Vector2d(0.4, 0.3), std::nullopt, ws);
+    const double total = ws.contact.sum();
+    EXPECT_TRUE(model == &one_leg ? total < 1.0 : total > 1.0) << total;
+    expect_shape_derivative_matches_finite_differences(*model, Eigen::Vector2d(0.4, 0.3));
   }
   expect_shape_derivative_matches_finite_differences(preset("robot-belly", split),
                                                      Eigen::Vector2d(0.2, -0.1));
@@ -228,7 +240,7 @@ TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceRefusesMismatches) {
   EXPECT_THROW(derivative(rates, recorded, 2), std::invalid_argument);
   EXPECT_THROW(derivative(ContactRates{}, recorded, 0), std::invalid_argument);
   ContactRates fewer = rates;
-  fewer.position_hessian[1] = fewer.position_hessian[1].topRows(2);
+  fewer.position_hessian[1] = rates.position_hessian[1].topRows(2);
   EXPECT_THROW(derivative(fewer, recorded, 0), std::invalid_argument);
   ForceLinearisation shorter = recorded;
   shorter.groups.front().moments.pop_back();
@@ -240,6 +252,13 @@ TEST(Solver, ShapeDerivativeOfTheLinearisedBalanceRefusesMismatches) {
   EXPECT_THROW(
       contact_rates(scheduled.law, scheduled.limbs, scheduled.body, ws.body, ws.contact, none),
       std::invalid_argument);
+  Limbs stray = model.limbs;
+  stray.legs.front().girdle = 7;
+  EXPECT_THROW(contact_rates(model.law, stray, model.body, ws.body, ws.contact, none),
+               std::invalid_argument);
+  const Eigen::VectorXd two_legs = ws.contact.head(2);
+  EXPECT_THROW(contact_rates(model.law, model.limbs, model.body, ws.body, two_legs, none),
+               std::invalid_argument);
 }
 
 TEST(Solver, ReportsAFailureInsteadOfReturningSilently) {

@@ -334,7 +334,8 @@ void Body::position_hessians(const BodyState& state,
   const int n = segment_count();
   const int m = shape_dim();
   if (state.segments.size() != static_cast<std::size_t>(n) ||
-      state.material.size() != material_points.size() || state.tangent.cols() != point_count()) {
+      state.material.size() != material_points.size() || state.tangent.cols() != point_count() ||
+      state.segments[0].position_jacobian.cols() != m) {
     throw std::invalid_argument(
         "position_hessians: the state was not evaluated with this body's segment frames and these "
         "material points");

@@ -15,7 +15,8 @@ struct ConnectionOptions {
   /// Step h of the central differences used for dA (shape units): of the (linearised) force
   /// balance at fixed ξ for nonlinear odd smooth models on points or in a frame with an offset
   /// (implicit differentiation), of A(r ± h e_i) for the others; unused by limbless linear
-  /// models and by segment bodies under smooth odd laws, whose ∂F/∂r is exact.
+  /// models and by segment bodies in a frame without offset under smooth odd laws, whose ∂F/∂r
+  /// is exact.
   double derivative_step = 1e-4;
   /// Directions sampled by the linearity diagnostic (0 turns it off).
   int linearity_directions = 4;
@@ -39,16 +40,17 @@ Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
 /// Height function (constraint curvature) at a 2-D shape, science.md §1:
 /// H = dA + [A₁, A₂], dA = ∂A₂/∂r₁ − ∂A₁/∂r₂, differentiated at r (not across a grid): exact
 /// for a limbless linear model (linear_exterior_derivative); for a nonlinear odd smooth one
-/// dξ = −(∂F/∂ξ)⁻¹ ∂F/∂r at each solution, ∂F/∂r by central differences at fixed ξ of the force
-/// balance with the segments' laws linearised at the solution (linearised_force_balance);
-/// central differences of A otherwise (docs/mechanics.md).
+/// dξ = −(∂F/∂ξ)⁻¹ ∂F/∂r at each solution, ∂F/∂r at fixed ξ of the force balance with the
+/// segments' laws linearised at the solution, exact on segment bodies in a frame without offset
+/// (linearised_force_balance_shape_derivative), else by central differences
+/// (linearised_force_balance); central differences of A otherwise (docs/mechanics.md).
 struct HeightFunction {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   Eigen::Vector3d exterior_derivative = Eigen::Vector3d::Zero();
   Eigen::Vector3d bracket = Eigen::Vector3d::Zero();
   /// ∂A/∂r₁ (3 × 2) where the implicit differentiation gives it at no extra solve (nonlinear odd
-  /// smooth models; a grid row's solves extrapolate their starts with it), for one more
-  /// linearised force balance at r ± h e₁ than dA alone needs; empty otherwise.
+  /// smooth models; a grid row's solves extrapolate their starts with it), for one more ∂F/∂r₁
+  /// than dA alone needs; empty otherwise.
   Eigen::Matrix3Xd derivative_r1;
 };
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "undulate/core/error.hpp"
 
@@ -235,7 +236,12 @@ void contact_rates(const ForceLaw& trunk_law, const Limbs& limbs, const Body& bo
   // ∂c_i/∂r, then the shares' (load_share): γ_eff = γ min(1, Σc) split by c_i.
   Eigen::MatrixXd contact_rate(legs, m);
   for (Eigen::Index i = 0; i < legs; ++i) {
-    const auto* shape = std::get_if<ShapeSwitch>(&limbs.legs[static_cast<std::size_t>(i)].contact);
+    const Leg& leg = limbs.legs[static_cast<std::size_t>(i)];
+    if (leg.girdle < 0 || static_cast<std::size_t>(leg.girdle) >= limbs.girdles.size()) {
+      throw std::invalid_argument("contact_rates: leg " + leg.name + " has no girdle " +
+                                  std::to_string(leg.girdle));
+    }
+    const auto* shape = std::get_if<ShapeSwitch>(&leg.contact);
     if (shape == nullptr) {
       throw std::invalid_argument(
           "contact_rates: a leg's contact follows a schedule, which depends on the gait's phase, "

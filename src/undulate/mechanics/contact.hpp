@@ -163,8 +163,10 @@ struct ContactRates {
 /// ContactRates of assemble_contacts(trunk_law, limbs, state, load_share(limbs, contact), true, ·)
 /// at the shape `state` holds, evaluated by `body` with segment frames and the girdles' frames,
 /// and the legs' contact values `contact` there (Body::position_hessians; the contact values'
-/// ∂c_i/∂r = 2c_i(1 − c_i)/width · row_i). std::invalid_argument where a leg's contact follows a
-/// schedule (it depends on the gait's phase) or the body's Hessians are not known.
+/// ∂c_i/∂r = 2c_i(1 − c_i)/width · row_i). Where Σc = 1 exactly the shares have a kink
+/// (γ min(1, Σc)); there the rate is the side Σc ≥ 1's. std::invalid_argument where a leg's
+/// contact follows a schedule (it depends on the gait's phase), a leg's girdle or the contact
+/// values do not match `limbs`, or the body's Hessians are not known.
 void contact_rates(const ForceLaw& trunk_law, const Limbs& limbs, const Body& body,
                    const BodyState& state, const Eigen::VectorXd& contact, ContactRates& rates);
 
