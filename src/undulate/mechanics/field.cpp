@@ -12,7 +12,7 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
 
 #include "undulate/core/error.hpp"
 
@@ -29,8 +29,12 @@ bool well_conditioned(const MechanicsWorkspace& workspace) {
   const auto& stiffness = workspace.column_solutions.stiffness;
   return !stiffness.empty() &&
          std::all_of(stiffness.begin(), stiffness.end(), [](const Eigen::Matrix3d& k) {
-           const Eigen::Vector3d sigma = Eigen::JacobiSVD<Eigen::Matrix3d>(k).singularValues();
-           return sigma(2) > 0.0 && sigma(0) <= 1e3 * sigma(2);
+           // σ² are the eigenvalues of KᵀK, in closed form (a 3 × 3 SVD's iterations cost more
+           // than the rest of the test); κ ≤ 1e3 is κ² ≤ 1e6, well within their precision.
+           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+           solver.computeDirect(k.transpose() * k, Eigen::EigenvaluesOnly);
+           const Eigen::Vector3d sigma2 = solver.eigenvalues();  // ascending
+           return sigma2(0) > 0.0 && sigma2(2) <= 1e6 * sigma2(0);
          });
 }
 

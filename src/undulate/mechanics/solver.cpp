@@ -332,12 +332,25 @@ void shape_motion(const ContactState& contacts, const Eigen::VectorXd& shape_vel
   motion.resize(contacts.groups.size());
   for (std::size_t k = 0; k < contacts.groups.size(); ++k) {
     const ContactGroup& group = contacts.groups[k];
-    motion[k].linear = (group.position_jacobian * shape_velocity).reshaped(2, group.size());
+    // Written out, into the kept arrays: as products of these dynamic matrices they call Eigen's
+    // general matrix-vector kernel and allocate their results.
+    const Eigen::Index m = shape_velocity.size();
+    motion[k].linear.resize(2, group.size());
+    for (int q = 0; q < group.size(); ++q) {
+      Eigen::Vector2d v = Eigen::Vector2d::Zero();
+      for (Eigen::Index j = 0; j < m; ++j) {
+        v += shape_velocity(j) * group.position_jacobian.block<2, 1>(2 * q, j);
+      }
+      motion[k].linear.col(q) = v;
+    }
     if (!group.is_segments() || is_linear(*group.law)) {
       motion[k].segment_offset.resize(4, 0);
       continue;
     }
-    motion[k].angular = group.heading_jacobian * shape_velocity;
+    motion[k].angular.resize(group.size());
+    for (int q = 0; q < group.size(); ++q) {
+      motion[k].angular(q) = group.heading_jacobian.row(q).dot(shape_velocity);
+    }
     motion[k].segment_offset.resize(4, group.size());
     for (int q = 0; q < group.size(); ++q) {
       motion[k].segment_offset.col(q) =
@@ -634,7 +647,7 @@ Twist solve_body_velocity(const ContactState& contacts, const Eigen::VectorXd& s
     return {};
   }
   const double weight = contacts.total_weight();
-  ShapeMotion motion;
+  thread_local ShapeMotion motion;  // its arrays kept from solve to solve
   if (contacts.is_linear()) {
     shape_motion(contacts, shape_velocity, motion);
     const Twist xi = linear_solve(contacts, motion);
