@@ -126,10 +126,10 @@ const MechanicsWorkspace::ColumnSolutions& column_state(const Model& model,
 }
 
 // Whether linearised_force_balance_shape_derivative gives ∂F/∂r of this model: a body of
-// segments in a frame whose second derivatives are known, its legs' contact set by the shape.
+// segments in a frame whose second derivatives are known (a schedule's contact, which depends on
+// the phase, never reaches the height function: its state cannot be evaluated without one).
 bool has_exact_shape_derivative(const Model& model) {
-  return model.splits_segments() && model.body.has_position_hessians() &&
-         !model.limbs.depends_on_phase();
+  return model.splits_segments() && model.body.has_position_hessians();
 }
 
 // ∂A_j/∂r_axis of a smooth odd model for the columns j in `columns`, by implicit differentiation

@@ -29,8 +29,8 @@ bool well_conditioned(const MechanicsWorkspace& workspace) {
   const auto& stiffness = workspace.column_solutions.stiffness;
   return !stiffness.empty() &&
          std::all_of(stiffness.begin(), stiffness.end(), [](const Eigen::Matrix3d& k) {
-           // σ² are the eigenvalues of KᵀK, in closed form (a 3 × 3 SVD's iterations cost more
-           // than the rest of the test); κ ≤ 1e3 is κ² ≤ 1e6, well within their precision.
+           // σ² are the eigenvalues of KᵀK, in closed form rather than by a 3 × 3 SVD's
+           // iterations; κ ≤ 1e3 is κ² ≤ 1e6, well within their precision.
            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
            solver.computeDirect(k.transpose() * k, Eigen::EigenvaluesOnly);
            const Eigen::Vector3d sigma2 = solver.eigenvalues();  // ascending

@@ -20,6 +20,14 @@ double max_norm(const Eigen::Vector3d& v) {
   return v.cwiseAbs().maxCoeff();
 }
 
+// J v, J the quarter turn.
+Eigen::Vector2d quarter_turn(const Eigen::Vector2d& v) {
+  return {-v.y(), v.x()};
+}
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
 // G_q = [[1, 0, −p_y], [0, 1, p_x]]: element velocity per unit body twist.
 Eigen::Matrix<double, 2, 3> twist_to_point(const Eigen::Vector2d& p) {
   Eigen::Matrix<double, 2, 3> g;
@@ -30,7 +38,7 @@ Eigen::Matrix<double, 2, 3> twist_to_point(const Eigen::Vector2d& p) {
 // K += Gᵀ W G at point p, written out: G = [I | J p], so Gᵀ W G = [[W, W J p], [(J p)ᵀ W,
 // (J p)ᵀ W J p]] with J p = (−p_y, p_x).
 void add_point_stiffness(const Eigen::Matrix2d& w, const Eigen::Vector2d& p, Eigen::Matrix3d& k) {
-  const Eigen::Vector2d jp(-p.y(), p.x());
+  const Eigen::Vector2d jp = quarter_turn(p);
   const Eigen::Vector2d turn = w * jp;
   k.topLeftCorner<2, 2>() += w;
   k.topRightCorner<2, 1>() += turn;
@@ -40,7 +48,7 @@ void add_point_stiffness(const Eigen::Matrix2d& w, const Eigen::Vector2d& p, Eig
 
 // Gᵀ f = (f, (J p) · f): the wrench of force f at point p.
 Eigen::Vector3d point_wrench(const Eigen::Vector2d& f, const Eigen::Vector2d& p) {
-  return {f.x(), f.y(), p.x() * f.y() - p.y() * f.x()};
+  return {f.x(), f.y(), cross(p, f)};
 }
 
 template <class Law>
@@ -416,13 +424,6 @@ void linearised_force_balance(const ContactState& contacts, const ShapeMotion& m
 
 namespace {
 
-Eigen::Vector2d quarter_turn(const Eigen::Vector2d& v) {
-  return {-v.y(), v.x()};
-}
-double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
-
 // The velocity v = G(p) ξ + ∂p/∂r ṙ of point q of a group and ∂v/∂r_axis at fixed ξ, ṙ.
 void point_velocity(const ContactGroup& group, const Eigen::MatrixXd& hessian, int q,
                     const Eigen::VectorXd& shape_velocity, const Twist& xi, int axis,
@@ -597,11 +598,8 @@ Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
                   "the exact exterior derivative needs a limbless body under a linear law and a "
                   "2-D shape");
   const Eigen::Vector3d a1 = connection.col(0), a2 = connection.col(1);
-  auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() * b.y() - a.y() * b.x();
-  };
-  Eigen::Matrix2d quarter_turn;
-  quarter_turn << 0.0, -1.0, 1.0, 0.0;
+  Eigen::Matrix2d quarter;  // J, the quarter turn
+  quarter << 0.0, -1.0, 1.0, 0.0;
   Eigen::Matrix3d stiffness = Eigen::Matrix3d::Zero();
   Eigen::Vector3d curl = Eigen::Vector3d::Zero();  // Σ ε_ij ∂_i(K A + C)_j at fixed A
   for (const ContactGroup& group : contacts.groups) {
@@ -622,8 +620,8 @@ Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
             const Eigen::Vector2d turn =
                 group.heading_jacobian(q, 0) * v2 - group.heading_jacobian(q, 1) * v1;
             const Eigen::Vector2d force =
-                (quarter_turn * drag - drag * quarter_turn) * turn +
-                drag * (quarter_turn * (a2.z() * dp.col(0) - a1.z() * dp.col(1)));
+                (quarter * drag - drag * quarter) * turn +
+                drag * (quarter * (a2.z() * dp.col(0) - a1.z() * dp.col(1)));
             curl += point_wrench(force, p);
             curl.z() += cross(dp.col(0), f2) - cross(dp.col(1), f1);
           }
