@@ -33,7 +33,7 @@ undulate_test_executable(optimize_test mechanics/optimize_test.cpp)
 add_test(NAME optimize_test COMMAND optimize_test)
 set_tests_properties(optimize_test PROPERTIES TIMEOUT 1500)
 undulate_test(mechanics_io_test mechanics_io/model_file_test.cpp mechanics_io/sweep_test.cpp
-              mechanics_io/claims_test.cpp)
+              mechanics_io/claims_test.cpp mechanics_io/field_tasks_test.cpp)
 
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/cli_work)

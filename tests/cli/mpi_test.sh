@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `undulate sweep` and `undulate batch` under mpirun (docs/parallel.md): the files of 2 and 3 ranks
+# `undulate sweep`, `batch` and `field` under mpirun (docs/parallel.md): the files of 2 and 3 ranks
 # equal a serial run's byte for byte; a failed point is a failed row; a rank-0 error ends the
 # job with one line; a killed MPI sweep resumes from its journal to the serial bytes.
 # Usage: mpi_test.sh PATH/TO/undulate WORKDIR DATA_DIR PATH/TO/parallel_job_test
@@ -81,6 +81,23 @@ run rank0-error 2 np2 mpi 2 1 "$undulate" -q sweep purcell-viscous --gait circle
 # A bad argument: every rank finds it; one line, exit 2.
 run bad-vary 2 np2 mpi 2 1 "$undulate" sweep purcell-viscous --gait circle:r=0.5 --vary nope
 [ "$(grep -c '^undulate: error: --vary nope' np2/err.txt)" = 1 ] && ok || { fail "bad-vary: not one error line"; cat np2/err.txt; }
+# field: the grid's rows over the ranks (limbs: contact and tip-over columns); the files equal the
+# serial run's. A point that fails fails the job with the serial run's line and leaves no folder.
+field=(-q field lizard-kadwa --set body.elements=16 --grid 9 --out f)
+run field-serial 0 serial "$undulate" "${field[@]}"
+run field-np2 0 np2 mpi 2 1 "$undulate" "${field[@]}"
+same field-np2 serial/f np2/f field.csv field.json
+run field-np3 0 np3 mpi 3 2 "$undulate" "${field[@]}"
+same field-np3 serial/f np3/f field.csv field.json
+bad_field=(-q field lizard-kadwa --set body.elements=16 --set solver.max_iterations=1 --grid 5
+           --out bf)
+run bad-field-serial 1 serial "$undulate" "${bad_field[@]}"
+run bad-field-np2 1 np2 mpi 2 1 "$undulate" "${bad_field[@]}"
+[ ! -e np2/bf ] && [ "$(grep -c '^undulate: computation failed: force balance did not converge' \
+  np2/err.txt)" = 1 ] && ok || { fail "bad-field-np2: a folder or not one error line"; cat np2/err.txt; }
+grep "^undulate:" serial/err.txt | cmp -s - <(grep "^undulate:" np2/err.txt) && ok ||
+  fail "bad-field-np2: not the serial run's error line"
+
 # Other commands run on the first rank alone; --help prints once.
 run gait-np2 0 np2 mpi 2 1 "$undulate" -q gait purcell-viscous --gait circle:r=0.5 --steps 40 --out g
 run gait-serial 0 serial "$undulate" -q gait purcell-viscous --gait circle:r=0.5 --steps 40 --out g

@@ -16,7 +16,7 @@ struct GlobalOptions {
   bool quiet = false;
   /// The command line as typed, recorded in results.
   std::string command_line;
-  /// Where sweeps and batches run their points and trials.
+  /// Where sweeps, batches and fields run their points, trials and grid rows.
   const io::TaskRunner* tasks = &io::local_tasks();
   /// Whether this process reports: prints, writes the results (false on an MPI job's other ranks).
   bool root = true;
@@ -35,7 +35,8 @@ struct Command {
   std::string name;
   std::string description;
   std::function<std::function<void()>(CLI::App& app, const GlobalOptions& global)> attach;
-  /// Whether every rank of an MPI job takes part (sweep, batch); other commands run on the first.
+  /// Whether every rank of an MPI job takes part (sweep, batch, field); other commands run on the
+  /// first.
   bool distributed = false;
 };
 

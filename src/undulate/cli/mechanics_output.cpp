@@ -6,6 +6,7 @@
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
 #include "undulate/io/progress.hpp"
+#include "undulate/mechanics_io/field_tasks.hpp"
 #include "undulate/mechanics_io/report.hpp"
 
 namespace undulate::cli {
@@ -30,8 +31,10 @@ mechanics::Field run_field(const mechanics::Model& model,
   io::ensure_folder(out);
   io::Progress progress("field " + model.name, static_cast<std::size_t>(grid.size()),
                         !global.quiet);
-  const mechanics::Field field = mechanics::compute_field(
-      model, grid, mechanics::ConnectionOptions{}, [&progress] { progress.advance(); });
+  // Its rows over this process's threads, or over the ranks of an MPI job (docs/parallel.md).
+  const mechanics::Field field =
+      mechanics_io::compute_field(model, grid, mechanics::ConnectionOptions{}, *global.tasks,
+                                  [&progress] { progress.advance(); });
   progress.finish();
   nlohmann::json document = io::provenance(run);
   document.update(mechanics_io::field_summary(model, field));

@@ -116,10 +116,12 @@ Eigen::Vector2d FieldGrid::shape(int index) const {
   return {coordinate(r1, i, points1), coordinate(r2, j, points2)};
 }
 
-Field compute_field(const Model& described, const FieldGrid& grid, const ConnectionOptions& options,
-                    const std::function<void()>& on_point) {
+namespace {
+
+// The model a field is computed with, once the model and grid pass compute_field's checks.
+Model field_model(const Model& described, const FieldGrid& grid) {
   // Maps are differentiated: they get the smooth quadrature unless the model chose one.
-  const Model model = resolve_quadrature(described, Model::TrunkQuadrature::split_segments);
+  Model model = resolve_quadrature(described, Model::TrunkQuadrature::split_segments);
   if (model.body.shape_dim() != 2) {
     throw InputError(model.name + ": a field needs a 2-D shape space, the model has " +
                      std::to_string(model.body.shape_dim()) + " shape coordinates");
@@ -138,72 +140,125 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
         std::isfinite(grid.r2[1]) && grid.r1[0] < grid.r1[1] && grid.r2[0] < grid.r2[1])) {
     throw std::invalid_argument("a field grid needs finite ranges with lower < upper");
   }
+  return model;
+}
+
+// Row `row` of the field of field_model's model.
+FieldRow field_row(const Model& model, const FieldGrid& grid, int row,
+                   const ConnectionOptions& options, MechanicsWorkspace& workspace,
+                   const std::function<void()>& on_point) {
   const bool exact_height = model.is_linear() && model.limbs.empty();
   const double row_step = (grid.r1[1] - grid.r1[0]) / (grid.points1 - 1);
-  Field field;
-  field.grid = grid;
-  field.points.resize(static_cast<std::size_t>(grid.size()));
-  std::mutex mutex;
-  int failed_index = std::numeric_limits<int>::max();
-  std::string failure;
+  FieldRow out;
+  out.points.resize(static_cast<std::size_t>(grid.points1));
+  workspace.stats = SolverStats{};
+  // Each point's solves warm-started from its predecessors' (A as row_connection says, the
+  // linearity diagnostic's directions as LinearityWarmStart says).
+  ConnectionStart start;
+  LinearityWarmStart directions;
+  for (int i = 0; i < grid.points1; ++i) {
+    FieldPoint& point = out.points[static_cast<std::size_t>(i)];
+    point.shape = grid.shape(row * grid.points1 + i);
+    try {
+      const Eigen::Matrix3Xd a = row_connection(model, point.shape, workspace, start);
+      point.connection = a;
+      point.contact = workspace.contact;
+      point.tipover = tips_over(model, workspace);
+      point.collision = self_collides(workspace.body);
+      // The diagnostic, and a limbless linear model's H, need only the contact state
+      // local_connection left.
+      point.linearity_error =
+          linearity_error_at_state(model, point.shape, a, options, workspace, &directions);
+      point.height = exact_height ? linear_height_function(workspace.contacts, a)
+                                  : height_function(model, point.shape, a, options, workspace);
+      if (point.height.derivative_r1.size() != 0) {
+        start.slope[0] = row_step * point.height.derivative_r1;
+      }
+    } catch (const ComputationError& error) {
+      if (out.failed_point < 0) {
+        out.failed_point = i;
+        out.failure = error.what();
+      }
+      start.clear();
+      directions.clear();
+    }
+    if (on_point) on_point();
+  }
+  out.stats = workspace.stats;
+  return out;
+}
+
+}  // namespace
+
+Field compute_field(const Model& described, const FieldGrid& grid, const ConnectionOptions& options,
+                    const std::function<void()>& on_point) {
+  const Model model = field_model(described, grid);
+  std::vector<FieldRow> rows(static_cast<std::size_t>(grid.points2));
   // An exception thrown by `on_point` (a caller's cancellation) stops the field: the remaining
   // points are skipped and it is rethrown once the threads have joined.
+  std::mutex mutex;
   std::exception_ptr stopped;
   std::atomic<bool> stopping = false;
-
-  // One row of r1 per task, each point's solves warm-started from its predecessors' (A as
-  // row_connection says, the linearity diagnostic's directions as LinearityWarmStart says): the
-  // result does not depend on how rows are shared among threads.
+  struct Stopping {};
+  const std::function<void()> point_done = [&] {
+    if (stopping.load(std::memory_order_relaxed)) throw Stopping{};
+    if (on_point) on_point();
+  };
 #pragma omp parallel
   {
     MechanicsWorkspace workspace;
 #pragma omp for schedule(dynamic, 1)
     for (int row = 0; row < grid.points2; ++row) {
-      ConnectionStart start;
-      LinearityWarmStart directions;
-      for (int k = row * grid.points1; k < (row + 1) * grid.points1; ++k) {
-        if (stopping.load(std::memory_order_relaxed)) break;
-        FieldPoint& point = field.points[static_cast<std::size_t>(k)];
-        point.shape = grid.shape(k);
-        try {
-          const Eigen::Matrix3Xd a = row_connection(model, point.shape, workspace, start);
-          point.connection = a;
-          point.contact = workspace.contact;
-          point.tipover = tips_over(model, workspace);
-          point.collision = self_collides(workspace.body);
-          // The diagnostic, and a limbless linear model's H, need only the contact state
-          // local_connection left.
-          point.linearity_error =
-              linearity_error_at_state(model, point.shape, a, options, workspace, &directions);
-          point.height = exact_height ? linear_height_function(workspace.contacts, a)
-                                      : height_function(model, point.shape, a, options, workspace);
-          if (point.height.derivative_r1.size() != 0) {
-            start.slope[0] = row_step * point.height.derivative_r1;
-          }
-        } catch (const ComputationError& error) {
-          std::lock_guard lock(mutex);
-          if (k < failed_index) {
-            failed_index = k;
-            failure = error.what();
-          }
-          start.clear();
-          directions.clear();
-        }
-        if (!on_point) continue;
-        try {
-          on_point();
-        } catch (...) {
-          std::lock_guard lock(mutex);
-          if (!stopped) stopped = std::current_exception();
-          stopping = true;
-        }
+      if (stopping.load(std::memory_order_relaxed)) continue;
+      try {
+        rows[static_cast<std::size_t>(row)] =
+            field_row(model, grid, row, options, workspace, point_done);
+      } catch (const Stopping&) {
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!stopped) stopped = std::current_exception();
+        stopping = true;
       }
     }
-    std::lock_guard lock(mutex);
-    field.stats.merge(workspace.stats);
   }
   if (stopped) std::rethrow_exception(stopped);
-  if (!failure.empty()) throw ComputationError(failure);
+  return assemble_field(model, grid, std::move(rows));
+}
+
+void check_field(const Model& model, const FieldGrid& grid) {
+  field_model(model, grid);
+}
+
+FieldRow compute_field_row(const Model& described, const FieldGrid& grid, int row,
+                           const ConnectionOptions& options, MechanicsWorkspace& workspace,
+                           const std::function<void()>& on_point) {
+  const Model model = field_model(described, grid);
+  if (row < 0 || row >= grid.points2) {
+    throw std::invalid_argument("compute_field_row: row " + std::to_string(row) +
+                                " is outside the grid's " + std::to_string(grid.points2) + " rows");
+  }
+  return field_row(model, grid, row, options, workspace, on_point);
+}
+
+Field assemble_field(const Model& model, const FieldGrid& grid, std::vector<FieldRow> rows) {
+  if (grid.points1 < 1 || rows.size() != static_cast<std::size_t>(grid.points2) ||
+      std::any_of(rows.begin(), rows.end(), [&](const FieldRow& row) {
+        return row.points.size() != static_cast<std::size_t>(grid.points1);
+      })) {
+    throw std::invalid_argument("assemble_field: the rows do not make up the " +
+                                std::to_string(grid.points1) + " x " +
+                                std::to_string(grid.points2) + " grid");
+  }
+  for (const FieldRow& row : rows) {
+    if (row.failed_point >= 0) throw ComputationError(row.failure);
+  }
+  Field field;
+  field.grid = grid;
+  field.points.reserve(static_cast<std::size_t>(grid.size()));
+  for (FieldRow& row : rows) {
+    field.stats.merge(row.stats);
+    for (FieldPoint& point : row.points) field.points.push_back(std::move(point));
+  }
   for (const auto& point : field.points) {
     if (!point.connection.allFinite() || !point.height.total.allFinite()) {
       throw ComputationError(model.name +

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -45,14 +46,42 @@ struct Field {
 };
 
 /// A(r), H(r) (with its dA and bracket parts) and the linearity diagnostic on every grid point, in
-/// parallel on all cores; deterministic (each point is computed independently). `on_point` is
-/// called once per finished point from any thread (progress). A failed solve throws
-/// ComputationError naming the shape (the first failing point in grid order); InputError for a
-/// model whose contact follows the gait's phase (a schedule); std::invalid_argument for a grid
-/// with fewer than 2 points per axis or an empty range. An exception thrown by `on_point` (e.g.
-/// a cancellation) stops the field early and is rethrown.
+/// parallel on all cores, one row of the grid (fixed r₂) to a thread at a time; deterministic
+/// (each row is computed as compute_field_row computes it alone). `on_point` is called once per
+/// finished point from any thread (progress). A failed solve throws ComputationError naming the
+/// shape (the first failing point in grid order); InputError for a model whose contact follows
+/// the gait's phase (a schedule); std::invalid_argument for a grid with fewer than 2 points per
+/// axis or an empty range. An exception thrown by `on_point` (e.g. a cancellation) stops the
+/// field early and is rethrown.
 Field compute_field(const Model& model, const FieldGrid& grid, const ConnectionOptions& options,
                     const std::function<void()>& on_point = {});
+
+/// The checks of compute_field on the model and grid (the same exceptions), without computing.
+void check_field(const Model& model, const FieldGrid& grid);
+
+/// One row of a field's grid, r₂ = grid.shape(row · points1)₂ and r₁ ascending: its points, the
+/// statistics of its solves, and its first failed point (its index in the row, −1 if none) with
+/// the ComputationError's message (the failed point's values are left unset).
+struct FieldRow {
+  std::vector<FieldPoint> points;
+  SolverStats stats;
+  int failed_point = -1;
+  std::string failure;
+};
+
+/// Row `row` (0 ≤ row < grid.points2) of compute_field, alone: each point's solves start from
+/// the row's previous points, so that a row is the same bit for bit wherever and beside whichever
+/// other rows it is computed (the tasks of an MPI job: mechanics_io/field_tasks.hpp).
+/// `workspace` is scratch; `on_point` as compute_field's (its exceptions are passed on). Throws
+/// as compute_field for the model and grid, std::invalid_argument for a row outside the grid.
+FieldRow compute_field_row(const Model& model, const FieldGrid& grid, int row,
+                           const ConnectionOptions& options, MechanicsWorkspace& workspace,
+                           const std::function<void()>& on_point = {});
+
+/// The field of `rows`, row j of `grid` at index j, as compute_field returns it: ComputationError
+/// for the first failed point in grid order, or a point whose A or H is not finite;
+/// std::invalid_argument if the rows do not make up the grid.
+Field assemble_field(const Model& model, const FieldGrid& grid, std::vector<FieldRow> rows);
 
 /// The discretisation error of a field's maps (docs/mechanics.md "Convergence diagnostic"): A and
 /// H on a `points_per_axis`² subgrid spanning the field's window, computed with `model` and with
