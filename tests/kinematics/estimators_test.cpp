@@ -1,6 +1,8 @@
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -117,6 +119,30 @@ TEST(SmoothingSpline, FirstDerivativeOnASortedGridIsThePointwiseOne) {
   const Eigen::VectorXd first = spline.first(grid);
   for (Eigen::Index k = 0; k < grid.size(); ++k) EXPECT_EQ(first(k), spline.first(grid(k)));
   EXPECT_EQ(spline.first(s)(4), spline.first(s(4)));
+}
+
+TEST(SmoothingSpline, RefusesKnotsAndValuesItCannotFit) {
+  const Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(5, 0.0, 1.0);
+  const Eigen::VectorXd y = Eigen::VectorXd::Ones(5);
+  Eigen::VectorXd repeated = s, nan_knot = s, nan_value = y;
+  repeated(3) = repeated(2);
+  nan_knot(1) = std::nan("");
+  nan_value(4) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(SmoothingSpline(repeated, y, 1e-3), std::invalid_argument);
+  EXPECT_THROW(SmoothingSpline(s.reverse(), y, 1e-3), std::invalid_argument);
+  EXPECT_THROW(SmoothingSpline(nan_knot, y, 1e-3), std::invalid_argument);
+  EXPECT_THROW(SmoothingSpline(s, nan_value, 1e-3), std::invalid_argument);
+  EXPECT_THROW(SmoothingSpline(s, y.head(4), 1e-3), std::invalid_argument);
+  EXPECT_THROW(SmoothingSpline(s, y, -1.0), std::invalid_argument);
+  EXPECT_THROW(SmoothingSpline(s.head(1), y.head(1), 1e-3), std::invalid_argument);
+}
+
+TEST(Midline, ALengthBeyondTheSquaresRangeIsStillMeasured) {
+  Eigen::Matrix2Xd p(2, 3);
+  p << 0.0, 3e200, 3e200, 0.0, 4e200, 5e200;
+  const Midline m = make_midline(p);
+  EXPECT_DOUBLE_EQ(m.chord_length, 6e200);
+  EXPECT_DOUBLE_EQ(m.s(1), 5.0 / 6.0);
 }
 
 TEST(ChordFit, RecoversTheShapeOfAnExactSerpenoid) {

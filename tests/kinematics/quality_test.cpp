@@ -1,5 +1,6 @@
 // Quality warnings, non-finite results and progress of the body-wave analysis (issue #13):
 // results the data cannot carry are flagged, in `warnings` and a `quality` verdict.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -121,6 +122,59 @@ TEST(Quality, OverflowingCurvatureIsAComputationErrorNamingTheValue) {
   } catch (const ComputationError& e) {
     EXPECT_THAT(e.what(), HasSubstr("kappa.csv: "));
     EXPECT_THAT(e.what(), testing::AnyOf(HasSubstr(" is nan"), HasSubstr(" is inf")));
+  }
+}
+
+// A trial's results do not depend on its unit up to the largest coordinate analysed (1e100), and
+// one coordinate beyond it, or a frame whose length overflows, is refused naming frame and part
+// (an overflowing length had made the arc positions NaN and aborted the curvature spline).
+TEST(Quality, HugeCoordinatesGiveTheSameWaveOrAreRefusedByName) {
+  const SyntheticTrial spec = noisy_trial();
+  const io::TrackSet tracks = make_synthetic_trial(spec);
+  const TrialAnalysis reference = analyze_tracks(tracks, config_for(spec));
+  // Its largest coordinate half the bound (dropped points are NaN).
+  double largest = 0.0;
+  for (const Eigen::MatrixXd* m : {&tracks.x, &tracks.y}) {
+    largest = std::max(largest, m->array().isFinite().select(m->array().abs(), 0.0).maxCoeff());
+  }
+  const double scale = 0.5 * kMaxCoordinate / largest;
+  io::TrackSet scaled = tracks;
+  scaled.x *= scale;
+  scaled.y *= scale;
+  const TrialAnalysis large = analyze_tracks(scaled, config_for(spec));
+  EXPECT_NEAR(large.xi, reference.xi, 1e-9 * reference.xi);
+  EXPECT_NEAR(large.loop.sigma, reference.loop.sigma, 1e-6);
+  EXPECT_NEAR(large.body_length, scale * reference.body_length, 1e-9 * large.body_length);
+  EXPECT_EQ(large.quality, reference.quality);
+  for (const double glitch : {1e101, -1e200, 1e308}) {
+    io::TrackSet bad = tracks;
+    bad.y(40, 3) = glitch;
+    try {
+      analyze_tracks(bad, config_for(spec));
+      FAIL() << glitch << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(": frame " + std::to_string(bad.frames[40]) + ": " +
+                                      bad.point_names[3] + ".y = "));
+    }
+  }
+}
+
+// Three body parts tracked at one place in every frame give two chords of no length and two
+// curvature knots at one arc position: a ComputationError naming the frame (it had aborted).
+TEST(Quality, CoincidentBodyPartsAreAComputationErrorNamingTheFrame) {
+  const SyntheticTrial spec = noisy_trial();
+  io::TrackSet tracks = make_synthetic_trial(spec);
+  for (const int p : {4, 6}) {
+    tracks.x.col(p) = tracks.x.col(5);
+    tracks.y.col(p) = tracks.y.col(5);
+    tracks.likelihood.col(p) = tracks.likelihood.col(5);
+  }
+  try {
+    analyze_tracks(tracks, config_for(spec));
+    FAIL() << "coincident body parts were accepted";
+  } catch (const ComputationError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(tracks.source + ": frame "));
+    EXPECT_THAT(e.what(), HasSubstr("strictly increasing knots"));
   }
 }
 

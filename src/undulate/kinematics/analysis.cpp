@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
+#include <string>
 
 #include "undulate/core/error.hpp"
 #include "undulate/io/results.hpp"
@@ -215,6 +217,7 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
   if (!(config.fps > 0.0)) {
     throw InputError(tracks.source + ": frame rate: not given or zero (set tracks.fps)");
   }
+  check_track_coordinates(tracks);
   TrialAnalysis a;
   a.source = tracks.source;
   a.format = tracks.format;
@@ -250,7 +253,7 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
       for (Eigen::Index p = 0; p < n_points; ++p)
         points.col(p) = Eigen::Vector2d(clean.x(t, p), clean.y(t, p));
       const Midline m = make_midline(points);
-      if (!(m.chord_length > 0)) continue;
+      if (!(std::isfinite(m.chord_length) && m.chord_length > 0)) continue;
       for (Eigen::Index p = 0; p < n_points; ++p)
         positions[static_cast<std::size_t>(p)].push_back(m.s(p));
     }
@@ -277,6 +280,8 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
   };
   std::vector<FrameResult> results(candidates.size());
   const auto n_candidates = static_cast<int>(candidates.size());
+  int failed_frame = std::numeric_limits<int>::max();
+  std::string failure;
 #pragma omp parallel for schedule(dynamic, 64)
   for (int i = 0; i < n_candidates; ++i) {
     const int t = candidates[static_cast<std::size_t>(i)];
@@ -291,9 +296,20 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
     }
     Midline m = make_midline(points.leftCols(count));
     m.s = s.head(count);
-    if (!(m.chord_length > 0.0)) continue;
+    // A frame of no length, or one whose points are so far apart that its length overflows.
+    if (!(std::isfinite(m.chord_length) && m.chord_length > 0.0)) continue;
     out.ok = true;
-    a.curvature.row(t) = midline_curvature(m, a.s_grid, config.curvature, &out.length).transpose();
+    try {
+      a.curvature.row(t) =
+          midline_curvature(m, a.s_grid, config.curvature, &out.length).transpose();
+    } catch (const std::exception& error) {  // not to leave the parallel loop
+#pragma omp critical(undulate_frame_failure)
+      if (t < failed_frame) {
+        failed_frame = t;
+        failure = error.what();
+      }
+      continue;
+    }
     // Centre of mass of the polyline (uniform line density).
     out.centre = Eigen::Vector2d::Zero();
     for (Eigen::Index c = 0; c + 1 < m.points.cols(); ++c) {
@@ -301,6 +317,11 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
     }
     out.heading = (m.points.col(0) - m.points.col(m.points.cols() - 1)).normalized();
     out.frame = {m.points, m.s, chord_angles(m)};
+  }
+  if (!failure.empty()) {
+    throw ComputationError(tracks.source + ": frame " +
+                           std::to_string(tracks.frames[static_cast<std::size_t>(failed_frame)]) +
+                           ": curvature: " + failure);
   }
   std::vector<int> chord_frame;
   std::vector<FramePoints> point_frames;

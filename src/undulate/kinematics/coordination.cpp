@@ -143,6 +143,7 @@ std::string hildebrand_class(double limb_phase) {
 
 Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig& config,
                                   const TrialAnalysis& wave, const CoordinationOptions& options) {
+  check_track_coordinates(tracks);
   Coordination c;
   const std::array<std::string, 4> names = {config.feet.fore_left, config.feet.fore_right,
                                             config.feet.hind_left, config.feet.hind_right};

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "undulate/core/error.hpp"
 
@@ -14,7 +16,11 @@ Midline make_midline(const Eigen::Matrix2Xd& points) {
   m.s.resize(points.cols());
   m.s(0) = 0.0;
   for (Eigen::Index i = 1; i < points.cols(); ++i) {
-    m.s(i) = m.s(i - 1) + (points.col(i) - points.col(i - 1)).norm();
+    const Eigen::Vector2d chord = points.col(i) - points.col(i - 1);
+    double length = chord.norm();
+    // Beyond 1e154 the squares overflow: the length itself may still be a double.
+    if (std::isinf(length)) length = std::hypot(chord.x(), chord.y());
+    m.s(i) = m.s(i - 1) + length;
   }
   m.chord_length = m.s(points.cols() - 1);
   if (m.chord_length > 0.0) m.s /= m.chord_length;
@@ -24,7 +30,19 @@ Midline make_midline(const Eigen::Matrix2Xd& points) {
 SmoothingSpline::SmoothingSpline(const Eigen::VectorXd& s, const Eigen::VectorXd& y, double lambda)
     : s_(s), g_(y), m_(Eigen::VectorXd::Zero(s.size())) {
   const auto n = s.size();
-  UNDULATE_ASSERT(n >= 2, "a spline needs two knots");
+  if (n < 2 || y.size() != n || !s.allFinite() || !y.allFinite() || !std::isfinite(lambda) ||
+      lambda < 0.0) {
+    throw std::invalid_argument(
+        "SmoothingSpline needs two or more finite knots with as many finite values and a "
+        "finite smoothing lambda >= 0");
+  }
+  for (Eigen::Index i = 1; i < n; ++i) {
+    if (!(s(i) > s(i - 1))) {
+      throw std::invalid_argument("SmoothingSpline needs strictly increasing knots, got s[" +
+                                  std::to_string(i) + "] = " + std::to_string(s(i)) + " after " +
+                                  std::to_string(s(i - 1)));
+    }
+  }
   if (n < 3) return;
   // Reinsch: (R + λ QᵀQ) γ = Qᵀy, g = y − λQγ; γ are the interior second derivatives. Q (n × n−2)
   // has three entries per column and R is tridiagonal, so the system is pentadiagonal: its

@@ -19,6 +19,8 @@ struct Midline {
 Midline make_midline(const Eigen::Matrix2Xd& points);
 
 /// Natural cubic smoothing spline (Reinsch): minimises Σ(y_i − f(s_i))² + λ∫f''² over s.
+/// std::invalid_argument unless the knots s are finite and strictly increasing (two or more),
+/// y as many finite values and λ finite and ≥ 0.
 class SmoothingSpline {
  public:
   SmoothingSpline(const Eigen::VectorXd& s, const Eigen::VectorXd& y, double lambda);

@@ -1,6 +1,9 @@
 #include "undulate/kinematics/trial.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <utility>
 
 #include "undulate/core/error.hpp"
 
@@ -84,6 +87,21 @@ TrialConfig read_trial_config(io::ConfigDocument& document) {
 }  // namespace undulate::kinematics
 
 namespace undulate::kinematics {
+
+void check_track_coordinates(const io::TrackSet& tracks) {
+  for (int p = 0; p < tracks.point_count(); ++p) {
+    for (int t = 0; t < tracks.frame_count(); ++t) {
+      for (const auto& [axis, value] : {std::pair{"x", tracks.x(t, p)}, {"y", tracks.y(t, p)}}) {
+        if (!(std::abs(value) > kMaxCoordinate) || std::isinf(value)) continue;
+        std::ostringstream message;
+        message << tracks.source << ": frame " << tracks.frames[static_cast<std::size_t>(t)] << ": "
+                << tracks.point_names[static_cast<std::size_t>(p)] << "." << axis << " = " << value
+                << " is beyond +-" << kMaxCoordinate << ", the largest coordinate analysed";
+        throw InputError(message.str());
+      }
+    }
+  }
+}
 
 void check_track_names(const io::TrackSet& tracks, const TrialConfig& config) {
   const auto check = [&](const std::string& key, const std::string& name) {

@@ -67,6 +67,14 @@ struct TrialConfig {
 /// InputError naming the config key, the data file and the parts it has.
 void check_track_names(const io::TrackSet& tracks, const TrialConfig& config);
 
+/// The largest |coordinate| analysed (any unit): with it squared distances and their sums over a
+/// trial stay far from overflowing a double, so that results do not depend on the unit.
+constexpr double kMaxCoordinate = 1e100;
+
+/// Checks every finite coordinate of the tracks against ±kMaxCoordinate (NaN and ±inf are
+/// missing points); InputError naming the file, the frame, the body part and the coordinate.
+void check_track_coordinates(const io::TrackSet& tracks);
+
 /// Upper bound of analysis.xi_max (waves per body length): bounds the ξ search's work.
 constexpr double kMaxXi = 20.0;
 
