@@ -119,6 +119,41 @@ TEST(Sweep, ResumesFromItsJournalWithIdenticalRows) {
   std::filesystem::remove_all(folder);
 }
 
+// A journal line edited or damaged since it was written (a result cell made nan or 1e300, an axis
+// value changed) fails its digest: the point is computed again, not resumed with those numbers.
+TEST(Sweep, EditedJournalLinesAreComputedAgain) {
+  const Sweep spec = small_sweep();
+  const auto folder = std::filesystem::temp_directory_path() / "undulate_sweep_edit_test";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  const auto journal = folder / "journal";
+  const auto full = run_sweep(spec, "spec", journal, {}).rows;
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(journal);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  ASSERT_EQ(lines.size(), 5u);
+  auto replace_cell = [](std::string line, std::size_t cell, const std::string& text) {
+    std::size_t begin = 0;
+    for (std::size_t k = 0; k < cell; ++k) begin = line.find('\t', begin) + 1;
+    const std::size_t end = line.find('\t', begin);
+    return line.replace(begin, end - begin, text);
+  };
+  {
+    std::ofstream out(journal, std::ios::trunc);
+    out << lines[0] << '\n'
+        << replace_cell(lines[1], 4, "nan") << '\n'
+        << replace_cell(lines[2], 3, "1e300") << '\n'
+        << replace_cell(lines[3], 2, "0.9") << '\n'
+        << lines[4] << '\n';
+  }
+  const auto resumed = run_sweep(spec, "spec", journal, {}).rows;
+  ASSERT_EQ(resumed.size(), full.size());
+  for (std::size_t i = 0; i < full.size(); ++i) EXPECT_EQ(resumed[i].cells, full[i].cells) << i;
+  std::filesystem::remove_all(folder);
+}
+
 TEST(Sweep, BadKeysAreTheCallersErrorButFailedSolvesAreRows) {
   Sweep spec = small_sweep();
   spec.axes = {parse_sweep_axis("limbs.gamma_typo=0,0.5")};

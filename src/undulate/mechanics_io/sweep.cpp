@@ -52,12 +52,14 @@ std::string one_line(std::string text) {
   return text;
 }
 
+// index, ok|failed, the cells, and the digest of all that: a line edited or damaged since it was
+// written is not resumed but computed again.
 std::string journal_line(std::size_t index, const SweepRow& row) {
   std::ostringstream line;
   line << index << '\t' << (row.ok ? "ok" : "failed");
   for (const auto& cell : row.cells) line << '\t' << cell;
-  line << '\n';
-  return line.str();
+  const std::string text = line.str();
+  return text + '\t' + digest(text) + '\n';
 }
 
 struct Evaluation {
@@ -105,8 +107,13 @@ std::map<std::size_t, SweepRow> read_journal(const std::filesystem::path& path,
   if (!in || !std::getline(in, line) || line != journal_header(fingerprint)) return rows;
   while (std::getline(in, line)) {
     if (in.eof()) break;  // a last line without its newline was cut off mid-write
+    const auto last_tab = line.rfind('\t');
+    if (last_tab == std::string::npos ||
+        line.substr(last_tab + 1) != digest(line.substr(0, last_tab))) {
+      continue;
+    }
     std::vector<std::string> cells;
-    std::istringstream fields(line);
+    std::istringstream fields(line.substr(0, last_tab));
     for (std::string cell; std::getline(fields, cell, '\t');) cells.push_back(cell);
     double index = 0.0;
     if (cells.size() != columns + 2 || !io::parse_double(cells[0], index) || index < 0 ||
