@@ -1,5 +1,7 @@
 // Arguments a caller (the Python binding, another program) can pass wrongly: each of these was an
 // UNDULATE_ASSERT that aborted the process; now std::invalid_argument names what was expected.
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -7,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "test_models.hpp"
+#include "undulate/core/error.hpp"
 #include "undulate/mechanics/connection.hpp"
 #include "undulate/mechanics/field.hpp"
 #include "undulate/mechanics/gait.hpp"
@@ -48,6 +51,27 @@ TEST(EntryPoints, ShapeOfTheWrongDimension) {
   EXPECT_THAT(
       invalid_argument_of([&] { model.body.evaluate(Eigen::VectorXd::Zero(1), state, {}); }),
       HasSubstr("shape r has 1 coordinates"));
+}
+
+// A NaN shape, shape velocity or connection from a caller: refused, not answered with NaN.
+TEST(EntryPoints, ShapesVelocitiesAndConnectionsMustBeFinite) {
+  const Model model = preset("purcell-viscous");
+  MechanicsWorkspace ws;
+  const Eigen::Vector2d nan_shape(std::nan(""), 0.0), zero = Eigen::Vector2d::Zero();
+  EXPECT_THAT(invalid_argument_of([&] { local_connection(model, nan_shape, ws); }),
+              HasSubstr("shape r is not finite"));
+  EXPECT_THAT(invalid_argument_of([&] { body_velocity(model, zero, nan_shape, ws); }),
+              HasSubstr("the shape velocity needs 2 finite coordinates, got 2 not all finite"));
+  EXPECT_THAT(invalid_argument_of([&] { body_velocity(model, zero, Eigen::Vector3d::Ones(), ws); }),
+              HasSubstr("got 3"));
+  Eigen::Matrix3Xd connection = local_connection(model, zero, ws);
+  connection(1, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_THAT(invalid_argument_of([&] { height_function(model, zero, connection, {}, ws); }),
+              HasSubstr("needs a finite connection"));
+  Eigen::MatrixXd loop(2, 40);
+  for (int k = 0; k < 40; ++k) loop.col(k) << std::cos(0.3 * k), std::sin(0.3 * k);
+  loop(0, 7) = std::nan("");
+  EXPECT_THROW(fit_measured_loop(loop, 2, "loop"), InputError);
 }
 
 TEST(EntryPoints, BodiesAndGaitsCheckTheirArguments) {

@@ -174,6 +174,7 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
     throw std::invalid_argument("shape r has " + std::to_string(r.size()) +
                                 " coordinates, the body has " + std::to_string(shape_dim()));
   }
+  if (!r.allFinite()) throw std::invalid_argument("shape r is not finite");
   const int n = segment_count();
   const int q_count = static_cast<int>(node_.size());
   const int m = shape_dim();

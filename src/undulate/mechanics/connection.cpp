@@ -204,6 +204,11 @@ Eigen::Vector3d solved_column_derivative(const Model& model, const Eigen::Vector
 Twist body_velocity(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
                     MechanicsWorkspace& workspace, const Twist* initial_guess,
                     std::optional<double> phase) {
+  if (r_dot.size() != r.size() || !r_dot.allFinite()) {
+    throw std::invalid_argument("the shape velocity needs " + std::to_string(r.size()) +
+                                " finite coordinates, got " + std::to_string(r_dot.size()) +
+                                (r_dot.allFinite() ? "" : " not all finite"));
+  }
   evaluate_contacts(model, r, phase, workspace);
   return solve_at_state(model, r, r_dot, workspace, initial_guess);
 }
@@ -231,6 +236,9 @@ HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
                                 std::to_string(model.body.shape_dim()) +
                                 " shape coordinates and the connection " +
                                 std::to_string(connection_at_r.cols()) + " columns");
+  }
+  if (!connection_at_r.allFinite()) {
+    throw std::invalid_argument(model.name + ": the height function needs a finite connection");
   }
   if (model.is_linear() && model.limbs.empty()) {
     evaluate_contacts(model, r, std::nullopt, workspace);

@@ -133,6 +133,11 @@ FourierGait fit_measured_loop(const Eigen::MatrixXd& samples, int harmonics,
     throw InputError(description + ": " + std::to_string(count) + " frames are too few to fit " +
                      std::to_string(harmonics) + " harmonics");
   }
+  for (int k = 0; k < count; ++k) {
+    if (!samples.col(k).allFinite()) {
+      throw InputError(description + ": shape " + std::to_string(k) + " of the loop is not finite");
+    }
+  }
   // First phase estimate: the angle about the centre after scaling the principal axes to unit
   // variance (a rotation, never a reflection, so the direction is kept).
   const Eigen::Vector2d centre = samples.rowwise().mean();
