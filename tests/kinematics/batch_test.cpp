@@ -1,5 +1,6 @@
 #include "undulate/kinematics/batch.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -57,6 +58,13 @@ TEST(Batch, TablesGroupTestsAndACorruptTrialThatDoesNotStopTheBatch) {
   EXPECT_LT(comparisons[0].student.p, 1e-4);
   EXPECT_LT(comparisons[0].welch.p, 1e-3);
   EXPECT_NEAR(comparisons[0].a.mean, 0.8, 0.03);  // "aerated" sorts first
+  // One trial a group: no test, and nothing of it reads as a number.
+  for (const GroupComparison& single : compare_groups(manifest, rows, "sigma", "speed")) {
+    EXPECT_EQ(single.a.n, 1);
+    for (const stats::TestResult& test : {single.student, single.welch}) {
+      EXPECT_TRUE(std::isnan(test.statistic) && std::isnan(test.df) && std::isnan(test.p));
+    }
+  }
   const auto summaries = group_summaries(manifest, rows);
   EXPECT_FALSE(summaries.empty());
   const stats::Correlation c = correlate(manifest, rows, "speed", "sigma");

@@ -1,5 +1,7 @@
 #include "undulate/stats/hypothesis.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "undulate/core/error.hpp"
@@ -31,6 +33,16 @@ TEST(TTests, StudentAndWelchAgainstHandComputedValues) {
   EXPECT_NEAR(w.df, 8.834852, 1e-5);
   EXPECT_NEAR(w.p, 0.0042399, 1e-6);
   EXPECT_THROW(student_t_test({1.0}, kB), InputError);
+}
+
+TEST(Summary, NoValuesHaveNoMeanAndOneHasNoSpread) {
+  const Summary none = summarize({std::nan("")});
+  EXPECT_EQ(none.n, 0);
+  EXPECT_TRUE(std::isnan(none.mean) && std::isnan(none.sd));
+  const Summary one = summarize({std::nan(""), 2.5});
+  EXPECT_EQ(one.n, 1);
+  EXPECT_EQ(one.mean, 2.5);
+  EXPECT_TRUE(std::isnan(one.sd));
 }
 
 TEST(Pearson, PerfectAndTextbookCorrelations) {

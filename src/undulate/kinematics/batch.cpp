@@ -199,8 +199,9 @@ std::vector<GroupComparison> compare_groups(const Manifest& manifest,
       if (c.a.n >= 2 && c.b.n >= 2) {
         c.student = stats::student_t_test(a->second, b->second);
         c.welch = stats::welch_t_test(a->second, b->second);
-      } else {
-        c.student.p = c.welch.p = std::numeric_limits<double>::quiet_NaN();
+      } else {  // no test: every number of it undefined, none a 0 that reads as a result
+        constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+        c.student = c.welch = stats::TestResult{kNaN, kNaN, kNaN};
       }
       out.push_back(c);
     }

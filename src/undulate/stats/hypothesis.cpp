@@ -24,7 +24,10 @@ Summary summarize(const std::vector<double>& values) {
   const auto v = finite(values);
   Summary s;
   s.n = static_cast<int>(v.size());
-  if (v.empty()) return s;
+  if (v.empty()) {  // no mean and no spread, rather than a mean of 0
+    s.mean = s.sd = std::numeric_limits<double>::quiet_NaN();
+    return s;
+  }
   for (double x : v) s.mean += x;
   s.mean /= s.n;
   double ss = 0.0;

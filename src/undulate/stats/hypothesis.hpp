@@ -5,7 +5,8 @@
 
 namespace undulate::stats {
 
-/// Mean, sample standard deviation (n − 1) and count of the finite values.
+/// Mean, sample standard deviation (n − 1) and count of the finite values; the mean is NaN for
+/// none, the standard deviation for fewer than two.
 struct Summary {
   int n = 0;
   double mean = 0.0;
