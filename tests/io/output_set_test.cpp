@@ -194,6 +194,20 @@ TEST(OutputSet, TargetThatIsAFileIsAnInputError) {
   EXPECT_THROW(OutputSet(root / "out" / "below"), InputError);
 }
 
+// `--out /` had merged a run's files into the filesystem root.
+TEST(OutputSet, TheFilesystemRootIsRefused) {
+  for (const char* root : {"/", "//", "/.", "/.."}) {
+    try {
+      OutputSet set{fs::path(root)};
+      FAIL() << root << " was accepted";
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find("the filesystem root cannot be an output folder"),
+                std::string::npos)
+          << error.what();
+    }
+  }
+}
+
 TEST(OutputSet, KeepOnlyDropsPartialExtras) {
   const fs::path out = fresh_root("keep") / "out";
   OutputSet set(out);

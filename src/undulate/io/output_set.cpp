@@ -78,6 +78,9 @@ OutputSet::OutputSet(fs::path target) : target_(std::move(target)) {
   if (target_.filename() == "." || target_.filename() == "..") target_ = fs::absolute(target_);
   target_ = target_.lexically_normal();
   if (target_.filename().empty()) target_ = target_.parent_path();
+  if (target_.filename().empty()) {  // "/", or ".." from the root's child
+    throw InputError(target_.string() + ": the filesystem root cannot be an output folder");
+  }
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   ensure_folder(parent);
   std::error_code error;
