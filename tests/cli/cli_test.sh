@@ -159,6 +159,8 @@ expect_file analyze-strides af/strides.csv "^start_frame,end_frame,duration_s,le
 expect_file analyze-phases af/phases.csv "^frame,time_s,phase_fore_girdle,phase_hind_girdle"
 # the measured loop feeds the mechanics
 check gait-from-analysis 0 "\"exact\"" -- "$undulate" -q gait serpenoid-viscous --gait file:a/shape.csv --steps 100 --out ga
+check gait-file-missing 2 "^undulate: error: --gait file:nope/shape.csv: nope/shape.csv: cannot open" -- \
+  "$undulate" -q gait serpenoid-viscous --gait file:nope/shape.csv --out gm
 printf 'path,config,fps,species\n%s,feet.toml,150,A\n%s,,150,A\nwrong_header.csv,,150,B\n%s,,150,B\n' \
   "$trial" "$trial" "$trial" >manifest.csv
 check batch 0 "" -- "$undulate" -q batch manifest.csv --out b --compare sigma:species

@@ -15,7 +15,9 @@ mechanics::FourierGait parse_gait_flag(const std::string& spec) {
   try {
     return mechanics_io::parse_gait(spec);
   } catch (const InputError& error) {
-    throw InputError(std::string("--") + error.what());
+    // The library names a SPEC "gait SPEC"; a file: loop's errors name the file alone.
+    const std::string what = error.what();
+    throw InputError(what.rfind("gait ", 0) == 0 ? "--" + what : "--gait " + spec + ": " + what);
   }
 }
 
