@@ -214,7 +214,7 @@ check kappa-overflow 1 "computation failed: overflow_kappa.csv: .* is (nan|inf)"
 "$undulate" -q analyze $trial --fps 150 --config feet.toml --out set >/dev/null
 check analyze-replaces-set 0 "" -- "$undulate" -q analyze $trial --fps 150 --out set
 [ -e set/strides.csv ] && { echo "FAIL analyze-replaces-set kept strides.csv"; failed=$((failed + 1)); }
-expect_file analyze-set-manifest set/.undulate-output "^summary.json$"
+expect_file analyze-set-manifest set/.undulate-output "^summary.json[[:space:]][0-9a-f]{16}$"
 [ -z "$(ls -A . | grep -E '^\.(set|a|b|demo)\.(staging|lock)')" ] || { echo "FAIL staging left: $(ls -A | grep staging)"; failed=$((failed + 1)); }
 # A second writer to a locked folder is refused, naming the folder.
 flock .locked.lock sleep 3 &

@@ -44,6 +44,11 @@ if [ "$mode" = full ]; then
   done
   kill -s INT $pid; wait $pid 2>/dev/null
   result paper-interrupted $([ ! -e paper ] && [ -d .paper.paper-journal/kinematics ]; echo $?)
+  # A finished command's file edited in the journal: that command runs again (else the edited
+  # file would reach the results and differ from the reference below).
+  edited=$(find .paper.paper-journal/kinematics -name '*.csv' | sort | head -1)
+  [ -n "$edited" ] && printf 'edited\n' >>"$edited"
+  result paper-journal-edited $([ -n "$edited" ]; echo $?) "no CSV in the journal's kinematics"
   "$undulate" -q paper --quick --out paper 2>err.txt >/dev/null
   result paper-resumed $? "$(tail -3 err.txt)"
   diff -r -q reference paper >diff.txt 2>&1

@@ -15,6 +15,7 @@
 #include "test_folder.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
+#include "undulate/io/bytes.hpp"
 
 namespace undulate::io {
 namespace {
@@ -66,7 +67,8 @@ TEST(OutputSet, NewFolderAppearsOnlyOnCommit) {
     set.commit();
   }
   EXPECT_EQ(read(out / "a.csv"), "1\n");
-  EXPECT_EQ(read(out / OutputSet::kManifest), "a.csv\nb.json\n");
+  EXPECT_EQ(read(out / OutputSet::kManifest),
+            "a.csv\t" + digest("1\n") + "\nb.json\t" + digest("{}\n") + "\n");
   EXPECT_TRUE(hidden_entries(root).empty());  // no staging folder, no lock file left
 }
 
@@ -206,6 +208,30 @@ TEST(OutputSet, TheFilesystemRootIsRefused) {
           << error.what();
     }
   }
+}
+
+// What a journal resumes from: the set as committed, every listed entry there with its bytes.
+TEST(OutputSet, IntactOnlyAsCommitted) {
+  const fs::path root = fresh_root("intact");
+  const fs::path out = root / "out";
+  EXPECT_FALSE(output_set_intact(out));
+  {
+    OutputSet set(out);
+    write_file_atomically(set.folder() / "a.csv", "1,2\n");
+    fs::create_directory(set.folder() / "figures");
+    write_file_atomically(set.folder() / "figures" / "f.png", "png");
+    set.commit();
+  }
+  EXPECT_TRUE(output_set_intact(out));
+  write_file_atomically(out / "a.csv", "1,nan\n");  // edited
+  EXPECT_FALSE(output_set_intact(out));
+  write_file_atomically(out / "a.csv", "1,2\n");
+  EXPECT_TRUE(output_set_intact(out));
+  fs::remove_all(out / "figures");
+  EXPECT_FALSE(output_set_intact(out));
+  fs::create_directory(out / "figures");
+  fs::remove(out / OutputSet::kManifest);
+  EXPECT_FALSE(output_set_intact(out));
 }
 
 TEST(OutputSet, KeepOnlyDropsPartialExtras) {

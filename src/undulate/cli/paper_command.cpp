@@ -259,7 +259,10 @@ Command paper_command() {
                   std::vector<std::string> arguments = job.arguments;
                   arguments.push_back("--out");
                   arguments.push_back((journal / stage.name / job.name).string());
-                  if (!fs::exists(journal / stage.name / job.name)) {
+                  // A finished command is kept only as it was committed (not edited or
+                  // damaged since); otherwise it runs again.
+                  if (!io::output_set_intact(journal / stage.name / job.name)) {
+                    fs::remove_all(journal / stage.name / job.name);
                     if (job.prepare) job.prepare();
                     std::vector<std::string> command = arguments;
                     if (global.quiet) command.insert(command.begin(), "--quiet");

@@ -1,10 +1,22 @@
 #include "undulate/io/bytes.hpp"
 
+#include <cstdio>
 #include <cstring>
 
 #include "undulate/core/error.hpp"
 
 namespace undulate::io {
+
+std::string digest(std::string_view bytes) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const unsigned char c : bytes) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
 
 void ByteWriter::number(double value) {
   char raw[sizeof value];

@@ -11,10 +11,13 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
 
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
+#include "undulate/io/bytes.hpp"
 
 namespace undulate::io {
 namespace fs = std::filesystem;
@@ -34,14 +37,30 @@ long pid_suffix(const std::string& name, const std::string& prefix) {
   return std::stol(digits);
 }
 
-std::set<std::string> read_manifest(const fs::path& folder) {
-  std::set<std::string> names;
+// The manifest's entries: each name, and for a file the digest of what was committed.
+std::map<std::string, std::string> read_manifest_entries(const fs::path& folder) {
+  std::map<std::string, std::string> entries;
   std::ifstream in(folder / OutputSet::kManifest);
   std::string line;
   while (std::getline(in, line)) {
-    if (!line.empty()) names.insert(line);
+    if (line.empty()) continue;
+    const auto tab = line.find('\t');
+    entries[line.substr(0, tab)] = tab == std::string::npos ? "" : line.substr(tab + 1);
   }
+  return entries;
+}
+
+std::set<std::string> read_manifest(const fs::path& folder) {
+  std::set<std::string> names;
+  for (const auto& [name, digest] : read_manifest_entries(folder)) names.insert(name);
   return names;
+}
+
+std::string file_digest(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return digest(bytes.str());
 }
 
 std::vector<std::string> list(const fs::path& folder) {
@@ -160,6 +179,19 @@ void OutputSet::remove_stale() const {
   }
 }
 
+bool output_set_intact(const fs::path& folder) {
+  std::error_code error;
+  if (!fs::is_regular_file(folder / OutputSet::kManifest, error)) return false;
+  for (const auto& [name, digest] : read_manifest_entries(folder)) {
+    const fs::path entry = folder / name;
+    if (!fs::exists(entry, error)) return false;
+    if (!digest.empty() && (!fs::is_regular_file(entry, error) || file_digest(entry) != digest)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 std::vector<std::string> OutputSet::entries() const {
   std::vector<std::string> names = list(staging_);
   names.erase(std::remove(names.begin(), names.end(), kManifest), names.end());
@@ -180,7 +212,14 @@ void OutputSet::commit() {
   const std::vector<std::string> fresh = entries();
   {
     std::string manifest;
-    for (const auto& name : fresh) manifest += name + "\n";
+    std::error_code ignored;
+    for (const auto& name : fresh) {
+      manifest += name;
+      if (fs::is_regular_file(staging_ / name, ignored)) {
+        manifest += '\t' + file_digest(staging_ / name);
+      }
+      manifest += '\n';
+    }
     write_file_atomically(staging_ / kManifest, manifest);
   }
   std::error_code error;

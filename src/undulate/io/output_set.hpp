@@ -18,7 +18,8 @@ namespace undulate::io {
 ///   blocks the next one.
 /// - Stale files: with the lock held, staging folders of other (dead) processes for the same
 ///   target, and `.FILE.tmp-PID` temporaries of dead processes in the target, are removed.
-/// - commit(): the set's names are recorded in `.undulate-output` inside the folder. A target
+/// - commit(): the set's names, and each file's digest (io::digest of its bytes), are recorded in
+///   `.undulate-output` inside the folder (output_set_intact checks them). A target
 ///   that does not exist is created by one rename; one that holds only the previous run's set (as
 ///   listed in its `.undulate-output`) is swapped with the staging folder in one atomic exchange
 ///   (renameat2 RENAME_EXCHANGE), so readers see the old set or the new one, never a mix. A
@@ -56,5 +57,10 @@ class OutputSet {
   int lock_fd_ = -1;
   bool committed_ = false;
 };
+
+/// Whether `folder` holds a committed output set as it was committed: its `.undulate-output`
+/// exists and every entry it lists is there, each file with the bytes it had (a journal's
+/// finished commands are resumed only if so).
+bool output_set_intact(const std::filesystem::path& folder);
 
 }  // namespace undulate::io

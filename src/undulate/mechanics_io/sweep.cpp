@@ -29,20 +29,9 @@ double parse_number(const std::string& text, const std::string& label, const cha
 constexpr const char* kRange = "KEY=START:STOP:COUNT";
 constexpr const char* kList = "KEY=v1,v2,...";
 
-// FNV-1a: a stable digest of the spec, so a journal is only resumed by the same sweep.
-std::string digest(const std::string& text) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (const unsigned char c : text) {
-    hash ^= c;
-    hash *= 1099511628211ull;
-  }
-  std::ostringstream out;
-  out << std::hex << hash;
-  return out.str();
-}
-
 std::string journal_header(const std::string& fingerprint) {
-  return "# undulate sweep journal " + digest(fingerprint);
+  // The spec's digest: a journal is only resumed by the same sweep.
+  return "# undulate sweep journal " + io::digest(fingerprint);
 }
 
 std::string one_line(std::string text) {
@@ -59,7 +48,7 @@ std::string journal_line(std::size_t index, const SweepRow& row) {
   line << index << '\t' << (row.ok ? "ok" : "failed");
   for (const auto& cell : row.cells) line << '\t' << cell;
   const std::string text = line.str();
-  return text + '\t' + digest(text) + '\n';
+  return text + '\t' + io::digest(text) + '\n';
 }
 
 struct Evaluation {
@@ -109,7 +98,7 @@ std::map<std::size_t, SweepRow> read_journal(const std::filesystem::path& path,
     if (in.eof()) break;  // a last line without its newline was cut off mid-write
     const auto last_tab = line.rfind('\t');
     if (last_tab == std::string::npos ||
-        line.substr(last_tab + 1) != digest(line.substr(0, last_tab))) {
+        line.substr(last_tab + 1) != io::digest(line.substr(0, last_tab))) {
       continue;
     }
     std::vector<std::string> cells;
