@@ -4,6 +4,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -29,6 +30,23 @@ TEST(Bytes, RoundTripNumbersBitForBitAndText) {
   ByteReader short_record(std::string_view(record).substr(0, 12));
   short_record.number();
   EXPECT_THROW(short_record.number(), ComputationError);
+}
+
+// Any one byte changed, anywhere (the 32-byte blocks, the tail), or one byte more, changes the
+// digest; the same bytes give the same one.
+TEST(Bytes, DigestChangesWithEveryByte) {
+  std::string text;
+  for (int i = 0; i < 203; ++i) text += static_cast<char>('a' + (i * 7) % 26);
+  const std::string original = digest(text);
+  EXPECT_EQ(digest(std::string(text)), original);
+  EXPECT_EQ(original.size(), 16u);
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    std::string edited = text;
+    edited[i] = static_cast<char>(edited[i] ^ 1);
+    EXPECT_NE(digest(edited), original) << i;
+  }
+  EXPECT_NE(digest(text + '\0'), original);
+  EXPECT_NE(digest(""), digest(std::string(1, '\0')));
 }
 
 TEST(LocalTasks, DeliversEveryTaskNotSkippedOnce) {

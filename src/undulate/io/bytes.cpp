@@ -8,11 +8,29 @@
 namespace undulate::io {
 
 std::string digest(std::string_view bytes) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (const unsigned char c : bytes) {
-    hash ^= c;
+  // Four independent multiply–xorshift chains over 8-byte words (no chain waits on another's
+  // multiplications: a few tenths of a nanosecond a byte), then the tail bytes FNV-1a style.
+  constexpr std::uint64_t kMultiplier = 0x9E3779B97F4A7C15ull;
+  auto mix = [](std::uint64_t h, std::uint64_t word) {
+    h = (h ^ word) * kMultiplier;
+    return h ^ (h >> 29);
+  };
+  std::uint64_t chains[4] = {14695981039346656037ull ^ bytes.size(), 1, 2, 3};
+  std::size_t i = 0;
+  for (; i + 32 <= bytes.size(); i += 32) {
+    for (int k = 0; k < 4; ++k) {
+      std::uint64_t word;
+      std::memcpy(&word, bytes.data() + i + 8 * k, sizeof word);
+      chains[k] = mix(chains[k], word);
+    }
+  }
+  std::uint64_t hash = chains[0];
+  for (int k = 1; k < 4; ++k) hash = mix(hash, chains[k]);
+  for (; i < bytes.size(); ++i) {
+    hash ^= static_cast<unsigned char>(bytes[i]);
     hash *= 1099511628211ull;
   }
+  hash = mix(hash, hash >> 32);
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
   return text;

@@ -6,8 +6,8 @@
 
 namespace undulate::io {
 
-/// A stable digest of `bytes` (64-bit FNV-1a, in hex): what a journal line or an output file
-/// held when it was written, to tell it from one edited or damaged since.
+/// A stable 64-bit digest of `bytes`, in hex (not cryptographic): what a journal line or an
+/// output file held when it was written, to tell it from one edited or damaged since.
 std::string digest(std::string_view bytes);
 
 /// A flat byte record of a result that may cross processes (the tasks of io/task_runner.hpp):
