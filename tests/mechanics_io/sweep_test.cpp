@@ -151,6 +151,14 @@ TEST(Sweep, EditedJournalLinesAreComputedAgain) {
   const auto resumed = run_sweep(spec, "spec", journal, {}).rows;
   ASSERT_EQ(resumed.size(), full.size());
   for (std::size_t i = 0; i < full.size(); ++i) EXPECT_EQ(resumed[i].cells, full[i].cells) << i;
+  // A journal path that names some other file (a typo): refused, the file left as it was.
+  const auto notes = folder / "notes.txt";
+  std::ofstream(notes) << "my notes\n";
+  EXPECT_THROW(run_sweep(spec, "spec", notes, {}), InputError);
+  std::ifstream kept(notes);
+  std::string line;
+  std::getline(kept, line);
+  EXPECT_EQ(line, "my notes");
   std::filesystem::remove_all(folder);
 }
 

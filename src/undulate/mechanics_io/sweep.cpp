@@ -29,9 +29,11 @@ double parse_number(const std::string& text, const std::string& label, const cha
 constexpr const char* kRange = "KEY=START:STOP:COUNT";
 constexpr const char* kList = "KEY=v1,v2,...";
 
+constexpr const char* kJournalPrefix = "# undulate sweep journal ";
+
 std::string journal_header(const std::string& fingerprint) {
   // The spec's digest: a journal is only resumed by the same sweep.
-  return "# undulate sweep journal " + io::digest(fingerprint);
+  return kJournalPrefix + io::digest(fingerprint);
 }
 
 std::string one_line(std::string text) {
@@ -298,6 +300,15 @@ SweepResult run_sweep(const Sweep& sweep, const std::string& fingerprint,
   std::vector<bool> done(total, false);
   std::ofstream log;
   if (!journal.empty()) {
+    {  // A journal of another sweep is replaced; a file that is no sweep journal is left alone.
+      std::ifstream existing(journal);
+      std::string first;
+      if (existing && std::getline(existing, first) && first.rfind(kJournalPrefix, 0) != 0) {
+        throw InputError(
+            journal.string() +
+            ": exists and is not a sweep journal (not overwritten; give another path)");
+      }
+    }
     for (auto& [index, row] : read_journal(journal, fingerprint, result.columns.size(), total)) {
       rows[index] = std::move(row);
       done[index] = true;
