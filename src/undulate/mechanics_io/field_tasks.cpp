@@ -32,20 +32,26 @@ void read_matrix(io::ByteReader& in, Matrix& m) {
   for (Eigen::Index k = 0; k < m.size(); ++k) m.data()[k] = in.number();
 }
 
+// A point's matrices in the record's order, for writing and reading alike.
+template <class Point, class Visit>
+void visit_matrices(Point& point, Visit&& visit) {
+  visit(point.shape);
+  visit(point.connection);
+  visit(point.height.total);
+  visit(point.height.exterior_derivative);
+  visit(point.height.bracket);
+  visit(point.height.derivative_r1);
+  visit(point.contact);
+}
+
 }  // namespace
 
 std::string field_row_bytes(const mechanics::FieldRow& row) {
   io::ByteWriter out;
   out.count(row.points.size());
   for (const mechanics::FieldPoint& point : row.points) {
-    write_matrix(out, point.shape);
-    write_matrix(out, point.connection);
-    write_matrix(out, point.height.total);
-    write_matrix(out, point.height.exterior_derivative);
-    write_matrix(out, point.height.bracket);
-    write_matrix(out, point.height.derivative_r1);
+    visit_matrices(point, [&](const auto& m) { write_matrix(out, m); });
     out.number(point.linearity_error);
-    write_matrix(out, point.contact);
     out.count(point.tipover ? 1 : 0);
     out.count(point.collision ? 1 : 0);
   }
@@ -68,14 +74,8 @@ mechanics::FieldRow field_row_from_bytes(const std::string& bytes) {
   if (points > bytes.size() / 8) throw ComputationError("a field row's record is cut short");
   row.points.resize(static_cast<std::size_t>(points));
   for (mechanics::FieldPoint& point : row.points) {
-    read_matrix(in, point.shape);
-    read_matrix(in, point.connection);
-    read_matrix(in, point.height.total);
-    read_matrix(in, point.height.exterior_derivative);
-    read_matrix(in, point.height.bracket);
-    read_matrix(in, point.height.derivative_r1);
+    visit_matrices(point, [&](auto& m) { read_matrix(in, m); });
     point.linearity_error = in.number();
-    read_matrix(in, point.contact);
     point.tipover = in.count() == 1;
     point.collision = in.count() == 1;
   }
