@@ -47,6 +47,12 @@ TEST(Bytes, DigestChangesWithEveryByte) {
   }
   EXPECT_NE(digest(text + '\0'), original);
   EXPECT_NE(digest(""), digest(std::string(1, '\0')));
+  // In pieces of any sizes, the digest of the whole.
+  for (const std::size_t piece : {1, 5, 31, 32, 33, 100}) {
+    Digest pieces;
+    for (std::size_t i = 0; i < text.size(); i += piece) pieces.update(text.substr(i, piece));
+    EXPECT_EQ(pieces.hex(), original) << piece;
+  }
 }
 
 TEST(LocalTasks, DeliversEveryTaskNotSkippedOnce) {

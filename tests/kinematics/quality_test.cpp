@@ -149,6 +149,7 @@ TEST(Quality, HugeCoordinatesGiveTheSameWaveOrAreRefusedByName) {
   for (const double glitch : {1e101, -1e200, 1e308}) {
     io::TrackSet bad = tracks;
     bad.y(40, 3) = glitch;
+    bad.likelihood(40, 3) = 1.0;  // not a dropout, which would be a missing point
     try {
       analyze_tracks(bad, config_for(spec));
       FAIL() << glitch << " was accepted";

@@ -59,7 +59,7 @@ TEST(EntryPoints, ShapesVelocitiesAndConnectionsMustBeFinite) {
   MechanicsWorkspace ws;
   const Eigen::Vector2d nan_shape(std::nan(""), 0.0), zero = Eigen::Vector2d::Zero();
   EXPECT_THAT(invalid_argument_of([&] { local_connection(model, nan_shape, ws); }),
-              HasSubstr("shape r is not finite"));
+              HasSubstr("shape r = (nan, 0) is not finite"));
   EXPECT_THAT(invalid_argument_of([&] { body_velocity(model, zero, nan_shape, ws); }),
               HasSubstr("the shape velocity needs 2 finite coordinates, got 2 not all finite"));
   EXPECT_THAT(invalid_argument_of([&] { body_velocity(model, zero, Eigen::Vector3d::Ones(), ws); }),

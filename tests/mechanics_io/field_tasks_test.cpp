@@ -131,6 +131,22 @@ TEST(FieldTasks, AFailedPointOrABadRowIsRefusedAlike) {
   }
   const FieldGrid flat{{-1.0, 1.0}, {-1.0, 1.0}, 6, 1};
   EXPECT_THROW(compute_field(model, flat, {}, io::local_tasks()), std::invalid_argument);
+  // The first failure in grid order (rows, then points), whichever row arrived first.
+  std::vector<FieldRow> failed(static_cast<std::size_t>(kGrid.points2),
+                               mechanics::compute_field_row(model, kGrid, 0, {}, workspace));
+  failed[3].failed_point = 0;
+  failed[3].failure = "the fourth row's first point";
+  failed[1].failed_point = 4;
+  failed[1].failure = "the second row's fifth point";
+  try {
+    mechanics::assemble_field(model, kGrid, failed);
+    ADD_FAILURE() << "failed rows were assembled";
+  } catch (const ComputationError& error) {
+    EXPECT_STREQ(error.what(), "the second row's fifth point");
+  }
+  // A range whose points cannot be told apart in doubles.
+  EXPECT_THROW(mechanics::compute_field(model, FieldGrid{{-1e308, 1e308}, {-1.0, 1.0}, 5, 5}, {}),
+               std::invalid_argument);
   std::vector<FieldRow> rows{mechanics::compute_field_row(model, kGrid, 0, {}, workspace)};
   EXPECT_THROW(mechanics::assemble_field(model, kGrid, rows), std::invalid_argument);
   rows.resize(static_cast<std::size_t>(kGrid.points2), rows.front());

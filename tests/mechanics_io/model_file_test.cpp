@@ -48,6 +48,13 @@ TEST(Model, BadModelsNameTheKeyAndReason) {
   EXPECT_EQ(error_of("[body]\nkind = \"chain\"\nlinks = 3\nlengths = [1, 1]\n"),
             "m.toml:4: body.lengths: has 2 entries for 3 links");
   EXPECT_THAT(error_of("[substrate]\nlaw = \"mud\"\n"), HasSubstr("substrate.law: unknown value"));
+  // A window whose grid overflows; with the minimum-perturbation frame, computed on the window as
+  // the model is read, it had aborted the process (an exception out of a parallel loop).
+  EXPECT_EQ(error_of("[field]\nr1 = [-1e308, 1e308]\n"),
+            "m.toml:2: field.r1: expected a window within [-1e6, 1e6]");
+  EXPECT_THROW(
+      load_model("purcell-viscous", {"body.frame=minimum-perturbation", "field.r2=[-2e6, 2e6]"}),
+      InputError);
 }
 
 TEST(Model, OpenByPresetNameOrFileAndRecordResolvedParameters) {

@@ -1,5 +1,6 @@
 #include "undulate/io/bytes.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 
@@ -7,33 +8,65 @@
 
 namespace undulate::io {
 
-std::string digest(std::string_view bytes) {
-  // Four independent multiply–xorshift chains over 8-byte words (no chain waits on another's
-  // multiplications: a few tenths of a nanosecond a byte), then the tail bytes FNV-1a style.
-  constexpr std::uint64_t kMultiplier = 0x9E3779B97F4A7C15ull;
-  auto mix = [](std::uint64_t h, std::uint64_t word) {
-    h = (h ^ word) * kMultiplier;
-    return h ^ (h >> 29);
-  };
-  std::uint64_t chains[4] = {14695981039346656037ull ^ bytes.size(), 1, 2, 3};
-  std::size_t i = 0;
-  for (; i + 32 <= bytes.size(); i += 32) {
-    for (int k = 0; k < 4; ++k) {
-      std::uint64_t word;
-      std::memcpy(&word, bytes.data() + i + 8 * k, sizeof word);
-      chains[k] = mix(chains[k], word);
-    }
+namespace {
+
+// Four independent multiply–xorshift chains over little-endian 8-byte words (no chain waits on
+// another's multiplications: a few tenths of a nanosecond a byte). Each step is a bijection of
+// the chain for a fixed word and of the word for a fixed chain.
+constexpr std::uint64_t kMultiplier = 0x9E3779B97F4A7C15ull;
+std::uint64_t mix(std::uint64_t chain, std::uint64_t word) {
+  chain = (chain ^ word) * kMultiplier;
+  return chain ^ (chain >> 29);
+}
+
+std::uint64_t little_endian_word(const unsigned char* bytes) {
+  std::uint64_t word = 0;
+  for (int i = 7; i >= 0; --i) word = (word << 8) | bytes[i];
+  return word;
+}
+
+}  // namespace
+
+void Digest::block(const unsigned char* bytes) {
+  for (int k = 0; k < 4; ++k) chains_[k] = mix(chains_[k], little_endian_word(bytes + 8 * k));
+}
+
+Digest& Digest::update(std::string_view bytes) {
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  std::size_t size = bytes.size();
+  length_ += size;
+  if (pending_size_ > 0) {
+    const std::size_t take = std::min(size, sizeof pending_ - pending_size_);
+    std::memcpy(pending_ + pending_size_, data, take);
+    pending_size_ += take;
+    data += take;
+    size -= take;
+    if (pending_size_ < sizeof pending_) return *this;
+    block(pending_);
+    pending_size_ = 0;
   }
-  std::uint64_t hash = chains[0];
-  for (int k = 1; k < 4; ++k) hash = mix(hash, chains[k]);
-  for (; i < bytes.size(); ++i) {
-    hash ^= static_cast<unsigned char>(bytes[i]);
+  for (; size >= sizeof pending_; data += sizeof pending_, size -= sizeof pending_) block(data);
+  std::memcpy(pending_, data, size);
+  pending_size_ = size;
+  return *this;
+}
+
+std::string Digest::hex() const {
+  std::uint64_t hash = chains_[0];
+  for (int k = 1; k < 4; ++k) hash = mix(hash, chains_[k]);
+  for (std::size_t i = 0; i < pending_size_; ++i) {  // the tail, FNV-1a style
+    hash ^= pending_[i];
     hash *= 1099511628211ull;
   }
+  hash = mix(hash, length_);
   hash = mix(hash, hash >> 32);
   char text[17];
   std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
   return text;
+}
+
+std::string digest(std::string_view bytes) {
+  return Digest().update(bytes).hex();
 }
 
 void ByteWriter::number(double value) {

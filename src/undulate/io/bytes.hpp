@@ -6,8 +6,24 @@
 
 namespace undulate::io {
 
-/// A stable 64-bit digest of `bytes`, in hex (not cryptographic): what a journal line or an
-/// output file held when it was written, to tell it from one edited or damaged since.
+/// A stable 64-bit digest of bytes, in hex (not cryptographic; the same on every machine): what
+/// a journal line or an output file held when it was written, to tell it from one edited or
+/// damaged since. Bytes may come in pieces (a file read in chunks); one byte changed anywhere, or
+/// one more, always changes it.
+class Digest {
+ public:
+  Digest& update(std::string_view bytes);
+  std::string hex() const;
+
+ private:
+  void block(const unsigned char* bytes);
+  std::uint64_t chains_[4] = {14695981039346656037ull, 1, 2, 3};
+  unsigned char pending_[32] = {};
+  std::size_t pending_size_ = 0;
+  std::uint64_t length_ = 0;
+};
+
+/// Digest of `bytes` in one piece.
 std::string digest(std::string_view bytes);
 
 /// A flat byte record of a result that may cross processes (the tasks of io/task_runner.hpp):

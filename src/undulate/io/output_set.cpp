@@ -13,7 +13,8 @@
 #include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
+#include <string_view>
+#include <vector>
 
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
@@ -56,11 +57,16 @@ std::set<std::string> read_manifest(const fs::path& folder) {
   return names;
 }
 
+// Read in chunks: a field of 2001² points is a CSV of a gigabyte or more.
 std::string file_digest(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return digest(bytes.str());
+  std::vector<char> chunk(std::size_t{1} << 20);
+  Digest digest;
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    digest.update(std::string_view(chunk.data(), static_cast<std::size_t>(in.gcount())));
+  }
+  return digest.hex();
 }
 
 std::vector<std::string> list(const fs::path& folder) {

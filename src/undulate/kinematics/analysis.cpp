@@ -217,12 +217,12 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
   if (!(config.fps > 0.0)) {
     throw InputError(tracks.source + ": frame rate: not given or zero (set tracks.fps)");
   }
-  check_track_coordinates(tracks);
   TrialAnalysis a;
   a.source = tracks.source;
   a.format = tracks.format;
   a.fps = config.fps;
   const std::vector<int> columns = midline_columns(tracks, config, a.midline_points);
+  check_track_coordinates(tracks, columns, config.pcutoff);
   const CleanTracks clean =
       clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down);
   a.frames_total = tracks.frame_count();
@@ -318,7 +318,7 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
     out.heading = (m.points.col(0) - m.points.col(m.points.cols() - 1)).normalized();
     out.frame = {m.points, m.s, chord_angles(m)};
   }
-  if (!failure.empty()) {
+  if (failed_frame != std::numeric_limits<int>::max()) {
     throw ComputationError(tracks.source + ": frame " +
                            std::to_string(tracks.frames[static_cast<std::size_t>(failed_frame)]) +
                            ": curvature: " + failure);

@@ -143,7 +143,6 @@ std::string hildebrand_class(double limb_phase) {
 
 Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig& config,
                                   const TrialAnalysis& wave, const CoordinationOptions& options) {
-  check_track_coordinates(tracks);
   Coordination c;
   const std::array<std::string, 4> names = {config.feet.fore_left, config.feet.fore_right,
                                             config.feet.hind_left, config.feet.hind_right};
@@ -158,6 +157,7 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
     foot_column[l] = static_cast<int>(columns.size());
     columns.push_back(tracks.point(names[l]));
   }
+  check_track_coordinates(tracks, columns, config.pcutoff);
   const CleanTracks clean =
       clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down);
   const int n = tracks.frame_count();

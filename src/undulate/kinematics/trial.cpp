@@ -88,9 +88,11 @@ TrialConfig read_trial_config(io::ConfigDocument& document) {
 
 namespace undulate::kinematics {
 
-void check_track_coordinates(const io::TrackSet& tracks) {
-  for (int p = 0; p < tracks.point_count(); ++p) {
-    for (int t = 0; t < tracks.frame_count(); ++t) {
+void check_track_coordinates(const io::TrackSet& tracks, const std::vector<int>& columns,
+                             double pcutoff) {
+  for (int t = 0; t < tracks.frame_count(); ++t) {
+    for (const int p : columns) {
+      if (!(tracks.likelihood(t, p) >= pcutoff)) continue;
       for (const auto& [axis, value] : {std::pair{"x", tracks.x(t, p)}, {"y", tracks.y(t, p)}}) {
         if (!(std::abs(value) > kMaxCoordinate) || std::isinf(value)) continue;
         std::ostringstream message;

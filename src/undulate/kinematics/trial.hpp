@@ -71,9 +71,11 @@ void check_track_names(const io::TrackSet& tracks, const TrialConfig& config);
 /// trial stay far from overflowing a double, so that results do not depend on the unit.
 constexpr double kMaxCoordinate = 1e100;
 
-/// Checks every finite coordinate of the tracks against ±kMaxCoordinate (NaN and ±inf are
-/// missing points); InputError naming the file, the frame, the body part and the coordinate.
-void check_track_coordinates(const io::TrackSet& tracks);
+/// Checks the coordinates of the body parts `columns` that the analysis would use (finite, and
+/// likelihood ≥ `pcutoff`; the others are missing points) against ±kMaxCoordinate; InputError
+/// naming the file, the first such frame, the body part and the coordinate.
+void check_track_coordinates(const io::TrackSet& tracks, const std::vector<int>& columns,
+                             double pcutoff);
 
 /// Upper bound of analysis.xi_max (waves per body length): bounds the ξ search's work.
 constexpr double kMaxXi = 20.0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -168,13 +169,23 @@ void raw_frame(const Eigen::Vector2d& head_end,
 
 }  // namespace
 
+std::string format_shape(const Eigen::VectorXd& r) {
+  std::ostringstream out;
+  out.precision(6);
+  out << '(';
+  for (Eigen::Index i = 0; i < r.size(); ++i) out << (i ? ", " : "") << r(i);
+  out << ')';
+  return out.str();
+}
+
 void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
                     const std::vector<MaterialPoint>& material_points, bool segment_frames) const {
   if (r.size() != shape_dim()) {
     throw std::invalid_argument("shape r has " + std::to_string(r.size()) +
                                 " coordinates, the body has " + std::to_string(shape_dim()));
   }
-  if (!r.allFinite()) throw std::invalid_argument("shape r is not finite");
+  if (!r.allFinite())
+    throw std::invalid_argument("shape r = " + format_shape(r) + " is not finite");
   const int n = segment_count();
   const int q_count = static_cast<int>(node_.size());
   const int m = shape_dim();

@@ -8,6 +8,9 @@
 
 namespace undulate::mechanics {
 
+/// "(r₁, r₂, …)" with six significant digits, for messages that name a shape.
+std::string format_shape(const Eigen::VectorXd& r);
+
 /// One curvature basis function b(s), s ∈ [0, 1] (science.md §2.1), with a closed-form integral.
 struct CurvatureMode {
   enum class Kind { sine, cosine, power };

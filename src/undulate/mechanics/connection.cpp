@@ -15,15 +15,6 @@
 namespace undulate::mechanics {
 namespace {
 
-std::string format_vector(const Eigen::VectorXd& v) {
-  std::ostringstream out;
-  out.precision(6);
-  out << '(';
-  for (int i = 0; i < v.size(); ++i) out << (i ? ", " : "") << v(i);
-  out << ')';
-  return out.str();
-}
-
 // `stiffness` and `linearisation`, if given, receive ∂F/∂ξ and the ForceLinearisation at the
 // solution.
 Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::VectorXd& r_dot,
@@ -40,8 +31,8 @@ Twist solve_at_state(const Model& model, const Eigen::VectorXd& r, const Eigen::
   workspace.stats.add(summary);
   if (!summary.converged) {
     std::ostringstream message;
-    message << "force balance did not converge at shape r = " << format_vector(r)
-            << " with shape velocity " << format_vector(r_dot) << ": " << describe(summary.reason)
+    message << "force balance did not converge at shape r = " << format_shape(r)
+            << " with shape velocity " << format_shape(r_dot) << ": " << describe(summary.reason)
             << " after " << summary.iterations << " iterations (relative residual "
             << summary.residual << ")";
     throw ComputationError(message.str());
@@ -224,6 +215,14 @@ Eigen::Matrix3Xd local_connection(const Model& model, const Eigen::VectorXd& r,
     workspace.column_solutions.stiffness.clear();
   }
   return a;
+}
+
+void require_finite_connection(const Model& model, const Eigen::VectorXd& r,
+                               const Eigen::Matrix3Xd& connection) {
+  if (!connection.allFinite()) {
+    throw ComputationError(model.name +
+                           ": the connection is not finite at shape r = " + format_shape(r));
+  }
 }
 
 HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,

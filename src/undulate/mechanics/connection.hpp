@@ -54,6 +54,10 @@ struct HeightFunction {
   Eigen::Matrix3Xd derivative_r1;
 };
 
+/// ComputationError naming the model and r unless `connection` (A at r, from a solve) is finite.
+void require_finite_connection(const Model& model, const Eigen::VectorXd& r,
+                               const Eigen::Matrix3Xd& connection);
+
 /// H at r given A(r) (m must be 2).
 HeightFunction height_function(const Model& model, const Eigen::Vector2d& r,
                                const Eigen::Matrix3Xd& connection_at_r,

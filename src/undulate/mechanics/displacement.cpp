@@ -136,6 +136,7 @@ StokesEstimate stokes_estimate_parts(const Model& model, const FourierGait& gait
       const Eigen::Matrix3Xd a =
           local_connection(model, r, workspace, hint.size() ? &hint : nullptr);
       hint = a;
+      require_finite_connection(model, r, a);
       const HeightFunction h = height_function(model, r, a, options.connection, workspace);
       const double w = weights[k] * rho * cross * dphi;
       out.exterior_derivative += h.exterior_derivative * w;

@@ -140,6 +140,10 @@ Model field_model(const Model& described, const FieldGrid& grid) {
         std::isfinite(grid.r2[1]) && grid.r1[0] < grid.r1[1] && grid.r2[0] < grid.r2[1])) {
     throw std::invalid_argument("a field grid needs finite ranges with lower < upper");
   }
+  if (!std::isfinite((grid.r1[1] - grid.r1[0]) * (grid.points1 - 1)) ||
+      !std::isfinite((grid.r2[1] - grid.r2[0]) * (grid.points2 - 1))) {
+    throw std::invalid_argument("a field grid's range is too wide to divide into its points");
+  }
   return model;
 }
 
@@ -161,6 +165,7 @@ FieldRow field_row(const Model& model, const FieldGrid& grid, int row,
     point.shape = grid.shape(row * grid.points1 + i);
     try {
       const Eigen::Matrix3Xd a = row_connection(model, point.shape, workspace, start);
+      require_finite_connection(model, point.shape, a);
       point.connection = a;
       point.contact = workspace.contact;
       point.tipover = tips_over(model, workspace);
@@ -174,7 +179,7 @@ FieldRow field_row(const Model& model, const FieldGrid& grid, int row,
       if (point.height.derivative_r1.size() != 0) {
         start.slope[0] = row_step * point.height.derivative_r1;
       }
-    } catch (const ComputationError& error) {
+    } catch (const std::exception& error) {  // any, so that rows fail alike wherever they run
       if (out.failed_point < 0) {
         out.failed_point = i;
         out.failure = error.what();

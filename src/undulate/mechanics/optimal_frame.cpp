@@ -54,7 +54,7 @@ ConnectionRows connection_rows(const Model& described, const FieldGrid& grid) {
           rows[c].u(k) = a(static_cast<Eigen::Index>(c), 0);
           rows[c].v(k) = a(static_cast<Eigen::Index>(c), 1);
         }
-      } catch (const ComputationError& error) {
+      } catch (const std::exception& error) {  // none may leave the parallel loop
         failures[static_cast<std::size_t>(k)] = error.what();
       }
     }

@@ -20,9 +20,9 @@ mechanics::Field compute_field(const mechanics::Model& model, const mechanics::F
                                const io::TaskRunner& tasks,
                                const std::function<void()>& on_point = {});
 
-/// A row as bytes (io/bytes.hpp), every number bit for bit, and back; ComputationError for a
-/// record that is not a row's.
+/// A row as bytes (io/bytes.hpp), every number bit for bit.
 std::string field_row_bytes(const mechanics::FieldRow& row);
+/// The row field_row_bytes wrote; ComputationError for a record that is not a row's.
 mechanics::FieldRow field_row_from_bytes(const std::string& bytes);
 
 }  // namespace undulate::mechanics_io

@@ -12,6 +12,10 @@
 namespace undulate::mechanics_io {
 namespace {
 
+// The widest field window read: shape coordinates are curvature amplitudes (1/BL) or joint angles
+// (rad), for which a million is already no body; a wider window only overflows its grid.
+constexpr double kMaxWindow = 1e6;
+
 using io::Bounds;
 using io::ConfigTable;
 using namespace mechanics;
@@ -246,6 +250,9 @@ std::array<double, 2> read_range(const ConfigTable& table, std::string_view key,
   const auto values = table.numbers(key, {fallback[0], fallback[1]});
   if (values.size() != 2 || !(values[0] < values[1])) {
     table.fail(key, "expected [lower, upper] with lower < upper");
+  }
+  if (!(std::abs(values[0]) <= kMaxWindow && std::abs(values[1]) <= kMaxWindow)) {
+    table.fail(key, "expected a window within [-1e6, 1e6]");
   }
   return {values[0], values[1]};
 }
