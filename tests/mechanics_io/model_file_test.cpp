@@ -55,6 +55,12 @@ TEST(Model, BadModelsNameTheKeyAndReason) {
   EXPECT_THROW(
       load_model("purcell-viscous", {"body.frame=minimum-perturbation", "field.r2=[-2e6, 2e6]"}),
       InputError);
+  try {
+    load_model("/", {});
+    ADD_FAILURE() << "a folder was read as a model";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/: not a regular file"));
+  }
 }
 
 TEST(Model, OpenByPresetNameOrFileAndRecordResolvedParameters) {

@@ -336,6 +336,12 @@ io::ConfigDocument open_model_document(const std::string& name_or_path) {
       return io::ConfigDocument::parse(preset.toml, "preset " + preset.name);
     }
   }
+  std::error_code error;
+  if (std::filesystem::exists(name_or_path, error)) {
+    throw InputError(name_or_path +
+                     ": not a regular file (a folder, device or FIFO); a model is a TOML file "
+                     "or a preset name");
+  }
   std::string names;
   for (const auto& preset : model_presets()) names += (names.empty() ? "" : ", ") + preset.name;
   throw InputError(name_or_path + ": no such model file or preset (presets: " + names + ")");
