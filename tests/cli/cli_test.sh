@@ -170,6 +170,9 @@ expect_file batch-json b/batch.json "\"failed\": 1"
 printf 'file,fps\nx.csv,1\n' >bad_manifest.csv
 check batch-bad-manifest 2 "bad_manifest.csv:1: missing column 'path'" -- "$undulate" batch bad_manifest.csv --out bb
 check batch-bad-compare 2 "no grouping column 'colour'" -- "$undulate" -q batch manifest.csv --out bc --compare sigma:colour
+# Every trial has 300 frames: nothing to correlate, and the message names the pair.
+check batch-constant-correlate 2 "^undulate: error: --correlate sigma:frames_total: a correlation needs values that vary" -- \
+  "$undulate" -q batch manifest.csv --out bk --correlate sigma:frames_total
 
 # Hostile input (issue #13): exit codes, bounds, the blamed source, output sets.
 check_exit() {  # check_exit NAME EXPECTED_STATUS PATTERN FILE -- shell command (stderr to FILE)

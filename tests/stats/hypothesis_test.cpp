@@ -54,6 +54,12 @@ TEST(Pearson, PerfectAndTextbookCorrelations) {
   EXPECT_NEAR(c.rho, 29.0 / 35.0, 1e-12);
   EXPECT_NEAR(c.p, 0.0415627, 1e-6);
   EXPECT_THROW(pearson({1, 1, 1}, {1, 2, 3}), InputError);
+  // Values one unit in the last place apart (one number computed two ways): their rounding is
+  // perfectly anti-correlated here, which had given ρ = −1 and p = 0.
+  const double v = 0.25634877352325475, w = 1.4884144995383175;
+  const double v1 = std::nextafter(v, 1.0), w1 = std::nextafter(w, 0.0);
+  EXPECT_THROW(pearson({v, v1, v}, {w, w1, w}), InputError);
+  EXPECT_THROW(pearson({1, 2, 3}, {w, w1, w}), InputError);
 }
 
 }  // namespace

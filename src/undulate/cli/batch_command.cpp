@@ -133,7 +133,12 @@ Command batch_command() {
                 }
               }
               for (const auto& [a, b] : correlations) {
-                const stats::Correlation c = kinematics::correlate(manifest, rows, a, b);
+                stats::Correlation c;
+                try {  // the library says what the pair lacks; the CLI names the pair
+                  c = kinematics::correlate(manifest, rows, a, b);
+                } catch (const InputError& error) {
+                  throw InputError("--correlate " + a + ":" + b + ": " + error.what());
+                }
                 tests["correlations"].push_back(
                     {{"x", a}, {"y", b}, {"n", c.n}, {"pearson_rho", c.rho}, {"p", c.p}});
               }

@@ -1,5 +1,6 @@
 #include "undulate/stats/hypothesis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -83,7 +84,16 @@ Correlation pearson(const std::vector<double>& x, const std::vector<double>& y) 
     sxx += (a[static_cast<std::size_t>(i)] - sa.mean) * (a[static_cast<std::size_t>(i)] - sa.mean);
     syy += (b[static_cast<std::size_t>(i)] - sb.mean) * (b[static_cast<std::size_t>(i)] - sb.mean);
   }
-  if (sxx == 0.0 || syy == 0.0) throw InputError("a correlation needs values that vary");
+  // Values equal but for rounding (a mean of copies of one value is off by an ulp) do not vary:
+  // their "correlation" would be that of the rounding, ±1.
+  auto varies = [](const std::vector<double>& v, double ss) {
+    const auto [low, high] = std::minmax_element(v.begin(), v.end());
+    const double scale = std::max(std::abs(*low), std::abs(*high));
+    return ss > 0.0 && *high - *low > 1e-12 * scale;
+  };
+  if (!varies(a, sxx) || !varies(b, syy)) {
+    throw InputError("a correlation needs values that vary (beyond 1e-12 of their size)");
+  }
   c.rho = sxy / std::sqrt(sxx * syy);
   const double df = c.n - 2.0;
   c.p = std::abs(c.rho) >= 1.0 ? 0.0
