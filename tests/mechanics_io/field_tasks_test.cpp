@@ -54,6 +54,19 @@ void expect_same_field(const Field& a, const Field& b, const std::string& name) 
 
 const FieldGrid kGrid{{-6.0, 5.0}, {-4.0, 6.0}, 6, 4};
 
+// Tasks run one at a time, last first, their results delivered as the bytes they return: an MPI
+// job's order and traffic without MPI (io::local_tasks() takes mechanics::compute_field's path).
+class ReversedTasks : public io::TaskRunner {
+ public:
+  bool collects() const override { return true; }
+  void run(std::size_t count, const std::vector<bool>& skip, const Evaluate& evaluate,
+           const Deliver& deliver) const override {
+    for (std::size_t k = count; k-- > 0;) {
+      if (skip.empty() || !skip[k]) deliver(k, evaluate(k));
+    }
+  }
+};
+
 // A limbed model (contact values, tip-over) and a limbless linear one (exact dA, no ∂A/∂r₁).
 std::vector<mechanics::Model> models() {
   return {load_model("lizard-kadwa", {"body.elements=16"}),
@@ -73,9 +86,10 @@ TEST(FieldTasks, RowsComputedAloneMakeTheField) {
     EXPECT_GT(rows[0].stats.solves, 0);
     expect_same_field(mechanics::assemble_field(model, kGrid, rows), whole, model.name);
     int points = 0;
-    const Field tasks = compute_field(model, kGrid, {}, io::local_tasks(), [&] { ++points; });
+    const Field tasks = compute_field(model, kGrid, {}, ReversedTasks(), [&] { ++points; });
     expect_same_field(tasks, whole, model.name + " as tasks");
     EXPECT_EQ(points, kGrid.size());
+    expect_same_field(compute_field(model, kGrid, {}, io::local_tasks()), whole, model.name);
   }
 }
 
@@ -116,7 +130,7 @@ TEST(FieldTasks, AFailedPointOrABadRowIsRefusedAlike) {
     serial = error.what();
   }
   try {
-    compute_field(failing, kGrid, {}, io::local_tasks());
+    compute_field(failing, kGrid, {}, ReversedTasks());
   } catch (const ComputationError& error) {
     tasks = error.what();
   }
@@ -130,7 +144,7 @@ TEST(FieldTasks, AFailedPointOrABadRowIsRefusedAlike) {
                  std::invalid_argument);
   }
   const FieldGrid flat{{-1.0, 1.0}, {-1.0, 1.0}, 6, 1};
-  EXPECT_THROW(compute_field(model, flat, {}, io::local_tasks()), std::invalid_argument);
+  EXPECT_THROW(compute_field(model, flat, {}, ReversedTasks()), std::invalid_argument);
   // The first failure in grid order (rows, then points), whichever row arrived first.
   std::vector<FieldRow> failed(static_cast<std::size_t>(kGrid.points2),
                                mechanics::compute_field_row(model, kGrid, 0, {}, workspace));

@@ -1,6 +1,7 @@
 #include "undulate/io/bytes.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstdio>
 #include <cstring>
 
@@ -20,8 +21,9 @@ std::uint64_t mix(std::uint64_t chain, std::uint64_t word) {
 }
 
 std::uint64_t little_endian_word(const unsigned char* bytes) {
-  std::uint64_t word = 0;
-  for (int i = 7; i >= 0; --i) word = (word << 8) | bytes[i];
+  std::uint64_t word;
+  std::memcpy(&word, bytes, sizeof word);
+  if constexpr (std::endian::native == std::endian::big) word = __builtin_bswap64(word);
   return word;
 }
 

@@ -94,6 +94,8 @@ mechanics::FieldRow field_row_from_bytes(const std::string& bytes) {
 mechanics::Field compute_field(const mechanics::Model& model, const mechanics::FieldGrid& grid,
                                const mechanics::ConnectionOptions& options,
                                const io::TaskRunner& tasks, const std::function<void()>& on_point) {
+  // On this process's threads alone the rows need not travel as bytes.
+  if (&tasks == &io::local_tasks()) return mechanics::compute_field(model, grid, options, on_point);
   // A bad model or grid is refused here, by every rank alike, before any task runs.
   mechanics::check_field(model, grid);
   const auto count = static_cast<std::size_t>(grid.points2);
