@@ -14,8 +14,9 @@ namespace undulate::mechanics_io {
 /// `tasks`: each row's result travels as bytes, so the field is the same bit for bit wherever
 /// its rows ran. `on_point` is called for every point of a row when the row arrives, in the
 /// collecting process (on io::local_tasks(), mechanics::compute_field itself, which computes
-/// the same rows: per point, from any thread). Throws as compute_field. Where `tasks` does not collect (an MPI job's
-/// other ranks) it evaluates the rows it is handed and returns an empty Field.
+/// the same rows: per point, from any thread). Throws as compute_field. Where `tasks` does not
+/// collect (an MPI job's other ranks) it evaluates the rows it is handed and returns an empty
+/// Field.
 mechanics::Field compute_field(const mechanics::Model& model, const mechanics::FieldGrid& grid,
                                const mechanics::ConnectionOptions& options,
                                const io::TaskRunner& tasks,
