@@ -8,8 +8,8 @@ namespace undulate::io {
 
 /// A stable 64-bit digest of bytes, in hex (not cryptographic; the same on every machine): what
 /// a journal line or an output file held when it was written, to tell it from one edited or
-/// damaged since. Bytes may come in pieces (a file read in chunks); one byte changed anywhere, or
-/// one more, always changes it.
+/// damaged since. Bytes may come in pieces (a file read in chunks); one byte changed anywhere
+/// always changes it (every step is a bijection), other edits almost surely.
 class Digest {
  public:
   Digest& update(std::string_view bytes);
