@@ -4,6 +4,8 @@
 set -u
 undulate=$1
 work=$2
+# The real tracking files beside the repository (../shared/data/real), when present.
+shared_data=$(cd "$(dirname "$0")/../../.." && pwd)/shared/data/real
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 passed=0
 failed=0
@@ -30,6 +32,14 @@ expect_file() {  # expect_file NAME PATH PATTERN
 check help 0 "field.*height function" -- "$undulate" --help
 for sub in analyze batch demo field gait optimize paper presets sweep; do check "help-$sub" 0 "Usage" -- "$undulate" $sub --help; done
 check version 0 "undulate [0-9]+\.[0-9]+" -- "$undulate" --version
+# HDF5 (and the libraries it depends on) is loaded only when an .h5 file is read.
+if LD_DEBUG=files "$undulate" --version 2>&1 | grep -q "libhdf5"; then
+  echo "FAIL lazy-hdf5: undulate --version loaded HDF5"; failed=$((failed + 1))
+else passed=$((passed + 1)); fi
+sleap_h5=$shared_data/sleap_formats/predictions.analysis.h5
+if [ -f "$sleap_h5" ]; then
+  check sleap-h5 0 '"xi"' -- "$undulate" -q analyze "$sleap_h5" --fps 30 --out sleap-h5
+fi
 check no-subcommand 2 "subcommand" -- "$undulate"
 check unknown-option 2 "" -- "$undulate" field purcell-viscous --bogus
 

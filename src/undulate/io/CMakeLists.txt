@@ -2,5 +2,24 @@ add_library(undulate_io config.cpp atomic_file.cpp results.cpp progress.cpp csv_
                         hdf5_file.cpp tracks.cpp output_set.cpp bytes.cpp task_runner.cpp)
 add_library(undulate::io ALIAS undulate_io)
 target_link_libraries(undulate_io PUBLIC undulate::core tomlplusplus::tomlplusplus
-                                         nlohmann_json::nlohmann_json PRIVATE undulate_options HDF5::HDF5
-                                         OpenMP::OpenMP_CXX)
+                                         nlohmann_json::nlohmann_json PRIVATE undulate_options
+                                         OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+
+# HDF5 is loaded when a tracker's .h5 file is first read (hdf5_file.cpp), not linked: the build
+# compiles against the headers of the HDF5 it found and loads that library by its soname.
+list(GET HDF5_C_LIBRARIES 0 undulate_hdf5_library)
+foreach(library ${HDF5_C_LIBRARIES})
+  if(library MATCHES "libhdf5[^/]*\\.so$")
+    set(undulate_hdf5_library ${library})
+  endif()
+endforeach()
+execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${undulate_hdf5_library} OUTPUT_VARIABLE hdf5_headers
+                RESULT_VARIABLE hdf5_objdump)
+string(REGEX MATCH "SONAME +([^\n ]+)" hdf5_soname "${hdf5_headers}")
+if(NOT hdf5_objdump EQUAL 0 OR NOT CMAKE_MATCH_1)
+  message(FATAL_ERROR "cannot read the soname of ${undulate_hdf5_library}")
+endif()
+message(STATUS "HDF5 is loaded on demand as ${CMAKE_MATCH_1}")
+target_include_directories(undulate_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(undulate_io PRIVATE UNDULATE_HDF5_LIBRARY="${CMAKE_MATCH_1}"
+                                               ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
