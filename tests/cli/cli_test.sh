@@ -112,7 +112,9 @@ check analyze-zero-fps 2 "--fps 0: must be a finite frame rate > 0" -- "$undulat
 check analyze-no-fps 2 "frame rate: not given or zero" -- "$undulate" analyze $trial
 check analyze-all-dropped 2 "only 0 usable frames" -- "$undulate" analyze $trial --fps 150 --pcutoff 1
 check analyze-bad-key 2 "analysis.curvatur: unknown key" -- "$undulate" analyze $trial --fps 150 --set analysis.curvatur=spline
+check analyze-even-outlier-window 2 "--set tracks.outlier_window=4: tracks.outlier_window: must be 0 \(no rejection\) or odd" -- "$undulate" analyze $trial --fps 150 --set tracks.outlier_window=4
 check analyze 0 "\"sigma\"" -- "$undulate" -q analyze $trial --fps 150 --out a
+expect_file analyze-rejected a/summary.json "\"points_rejected\": 0"
 expect_file analyze-summary a/summary.json "\"sigma_variance_ratio\""
 expect_file analyze-shape a/shape.csv "^frame,time_s,w1,w2,usable"
 expect_file analyze-curvature a/curvature.csv "^frame,time_s,kappa_s0.0000"

@@ -110,6 +110,42 @@ TEST(Clean, CutOffGapFillingNeverExtrapolatesAndYIsFlipped) {
   EXPECT_TRUE(std::isnan(strict.x(3, 1)));
 }
 
+TEST(Clean, OutliersInTimeAreDroppedThenFilled) {
+  // One point moving steadily along x (0.5 units a frame: a running median follows it exactly),
+  // with a one-frame and a two-frame jump; the others still.
+  io::TrackSet t;
+  t.point_names = {"a", "b", "c", "d"};
+  const int frames = 30;
+  for (int f = 0; f < frames; ++f) t.frames.push_back(f);
+  t.x = Eigen::MatrixXd::Zero(frames, 4);
+  t.y = Eigen::MatrixXd::Zero(frames, 4);
+  t.likelihood = Eigen::MatrixXd::Ones(frames, 4);
+  for (int f = 0; f < frames; ++f) t.x(f, 1) = 0.5 * f;
+  t.y(10, 1) = 50.0;
+  t.x(20, 1) = -40.0;
+  t.x(21, 1) = -40.0;
+  const CleanTracks off = clean_tracks(t, {0, 1, 2, 3}, 0.6, 2, false);
+  EXPECT_EQ(off.points_rejected, 0);
+  EXPECT_EQ(off.y(10, 1), 50.0);
+  const CleanTracks c = clean_tracks(t, {0, 1, 2, 3}, 0.6, 2, false, {5, 2.0});
+  EXPECT_EQ(c.points_rejected, 3);
+  EXPECT_EQ(c.points_dropped, 0);
+  EXPECT_EQ(c.points_filled, 3);
+  for (int f = 0; f < frames; ++f) {
+    EXPECT_NEAR(c.x(f, 1), 0.5 * f, 1e-12) << f;
+    EXPECT_EQ(c.y(f, 1), 0.0) << f;
+  }
+  EXPECT_THROW(clean_tracks(t, {0, 1, 2, 3}, 0.6, 2, false, {4, 2.0}), std::invalid_argument);
+  EXPECT_THROW(clean_tracks(t, {0, 1, 2, 3}, 0.6, 2, false, {5, 0.0}), std::invalid_argument);
+  EXPECT_NEAR(median_polyline_length(t, {0, 2, 3}, 0.6), 0.0, 1e-12);
+  t.x(5, 3) = 4.0;
+  t.y(6, 3) = 3.0;
+  t.y(7, 3) = 3.0;
+  EXPECT_EQ(median_polyline_length(t, {2, 3}, 0.6), 0.0);
+  t.likelihood.col(3).setZero();
+  EXPECT_TRUE(std::isnan(median_polyline_length(t, {2, 3}, 0.6)));
+}
+
 TEST(SmoothingSpline, FirstDerivativeOnASortedGridIsThePointwiseOne) {
   const Eigen::VectorXd s = Eigen::VectorXd::LinSpaced(9, 0.05, 0.95);
   const Eigen::VectorXd y = (s.array() * 5.0).cos().matrix();

@@ -51,6 +51,33 @@ TEST(Quality, CleanTrialIsGoodAndBothFrequenciesAgree) {
   EXPECT_EQ(analysis_summary(a)["quality"], "good");
 }
 
+TEST(Quality, TrackingGlitchesAreRejectedBeforeTheyMoveXiOrSigma) {
+  // A tracker's glitch: a point, with full likelihood, far from the body for a frame or two.
+  const SyntheticTrial spec = noisy_trial();
+  const io::TrackSet clean = make_synthetic_trial(spec);
+  io::TrackSet glitched = clean;
+  int glitches = 0;
+  for (int t = 20; t + 1 < glitched.frame_count(); t += 40, glitches += 3) {
+    glitched.x(t, 8) = 1e5;                                // one frame, mid-body
+    glitched.y(t + 1, 3) = glitched.y(t + 1, 3) + 4000.0;  // two frames, near the head
+    glitched.y(t + 2, 3) = glitched.y(t + 2, 3) + 4000.0;
+  }
+  const TrialAnalysis reference = analyze_tracks(clean, config_for(spec));
+  const TrialAnalysis a = analyze_tracks(glitched, config_for(spec));
+  EXPECT_EQ(reference.points_rejected, 0);
+  EXPECT_EQ(a.points_rejected, glitches);
+  EXPECT_NEAR(a.xi, reference.xi, 2e-3);
+  EXPECT_NEAR(a.loop.sigma, reference.loop.sigma, 2e-3);
+  EXPECT_EQ(a.quality, "good");
+  EXPECT_EQ(analysis_summary(a)["points_rejected"], glitches);
+  // Without the rejection the same glitches move ξ and σ (this test can fail).
+  TrialConfig unfiltered = config_for(spec);
+  unfiltered.outlier_window = 0;
+  const TrialAnalysis raw = analyze_tracks(glitched, unfiltered);
+  EXPECT_GT(std::abs(raw.xi - reference.xi) + std::abs(raw.loop.sigma - reference.loop.sigma),
+            0.05);
+}
+
 TEST(Quality, XiAtEitherEndOfItsSearchRange) {
   const SyntheticTrial spec = noisy_trial();  // ξ = 0.65
   TrialConfig above = config_for(spec);
@@ -86,7 +113,12 @@ TEST(Quality, BodyWaveAndTailFrequenciesDisagree) {
   for (int t = 0; t < tracks.frame_count(); ++t) {
     tracks.y(t, tail) += 600.0 * std::sin(2 * M_PI * 20.0 * t / spec.fps);
   }
-  const TrialAnalysis a = analyze_tracks(tracks, config_for(spec));
+  // A flick this large and fast reads as glitches to the outlier rejection, which would drop most
+  // of it: off here, so that the warning itself is tested.
+  TrialConfig config = config_for(spec);
+  config.outlier_window = 0;
+  const TrialAnalysis a = analyze_tracks(tracks, config);
+  EXPECT_EQ(a.points_rejected, 0);
   EXPECT_NEAR(a.frequency_hz, 2.0, 0.2);
   EXPECT_NEAR(a.tail_frequency_hz, 20.0, 0.5);
   EXPECT_TRUE(any_warning(a, "frequency estimates disagree: the body wave gives 2"));

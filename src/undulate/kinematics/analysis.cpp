@@ -223,11 +223,18 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
   a.fps = config.fps;
   const std::vector<int> columns = midline_columns(tracks, config, a.midline_points);
   check_track_coordinates(tracks, columns, config.pcutoff);
+  // Outliers are judged against the raw midline's median length, the glitches' own frames aside.
+  const double raw_length = median_polyline_length(tracks, columns, config.pcutoff);
+  OutlierRejection outliers;
+  if (config.outlier_window > 0 && raw_length > 0.0) {
+    outliers = {config.outlier_window, config.outlier_distance * raw_length};
+  }
   const CleanTracks clean =
-      clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down);
+      clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down, outliers);
   a.frames_total = tracks.frame_count();
   a.frames_used = clean.frames_used;
   a.points_dropped = clean.points_dropped;
+  a.points_rejected = clean.points_rejected;
   a.points_filled = clean.points_filled;
   a.usable = clean.usable;
   a.frames = tracks.frames;
@@ -422,6 +429,7 @@ nlohmann::json analysis_summary(const TrialAnalysis& a) {
       {"frames_total", a.frames_total},
       {"frames_used", a.frames_used},
       {"points_dropped", a.points_dropped},
+      {"points_rejected", a.points_rejected},
       {"points_filled", a.points_filled},
       {"xi", value(a.xi, "1/BL")},
       {"xi_curvature_criterion", value(a.xi_curvature, "1/BL")},

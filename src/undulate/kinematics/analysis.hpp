@@ -22,6 +22,8 @@ struct TrialAnalysis {
   int frames_total = 0;
   int frames_used = 0;
   long points_dropped = 0;
+  /// Outliers in time (tracks.outlier_window, outlier_distance), dropped before gaps are filled.
+  long points_rejected = 0;
   long points_filled = 0;
   double fps = 0.0;
   /// Spatial frequency (waves per BL) from the tangent-angle fit, and by the literal curvature

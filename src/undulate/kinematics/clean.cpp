@@ -1,12 +1,121 @@
 #include "undulate/kinematics/clean.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace undulate::kinematics {
+namespace {
+
+constexpr int kMaxOutlierWindow = 101;
+
+// The median of values[0, n), which it reorders (a window's few values by insertion).
+double median(double* values, int n) {
+  if (n <= 16) {
+    for (int i = 1; i < n; ++i) {
+      const double v = values[i];
+      int j = i;
+      for (; j > 0 && values[j - 1] > v; --j) values[j] = values[j - 1];
+      values[j] = v;
+    }
+    return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  }
+  std::nth_element(values, values + n / 2, values + n);
+  const double upper = values[n / 2];
+  if (n % 2 == 1) return upper;
+  return 0.5 * (upper + *std::max_element(values, values + n / 2));
+}
+
+// Marks point p's outliers in time invalid (OutlierRejection), judged on its valid positions as
+// they were before any was marked; returns how many it marked.
+long reject_outliers(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, int p,
+                     const OutlierRejection& outliers, std::vector<bool>& valid) {
+  const int frames = static_cast<int>(x.rows());
+  const int half = outliers.window / 2;
+  const double* px = x.col(p).data();
+  const double* py = y.col(p).data();
+  // The valid frames' indices and positions, in order: a window is a run of them.
+  std::vector<int> index;
+  std::vector<double> vx, vy;
+  index.reserve(static_cast<std::size_t>(frames));
+  vx.reserve(static_cast<std::size_t>(frames));
+  vy.reserve(static_cast<std::size_t>(frames));
+  for (int t = 0; t < frames; ++t) {
+    if (!valid[static_cast<std::size_t>(t)]) continue;
+    index.push_back(t);
+    vx.push_back(px[t]);
+    vy.push_back(py[t]);
+  }
+  const auto n = static_cast<int>(index.size());
+  const double limit = outliers.distance * outliers.distance;
+  std::array<double, kMaxOutlierWindow> xs{}, ys{};
+  long rejected = 0;
+  int first = 0, last = 0;  // the window's valid frames: [first, last)
+  for (int i = 0; i < n; ++i) {
+    const int t = index[static_cast<std::size_t>(i)];
+    while (index[static_cast<std::size_t>(first)] < t - half) ++first;
+    while (last < n && index[static_cast<std::size_t>(last)] <= t + half) ++last;
+    const int count = last - first;
+    if (count < 3) continue;
+    // Where every position in the window is within distance/√2 of this one in x and in y, so are
+    // the medians: not an outlier, and no sort needed (most points, in a clean trial).
+    double spread_x = 0.0, spread_y = 0.0;
+    for (int u = first; u < last; ++u) {
+      spread_x = std::max(
+          spread_x, std::abs(vx[static_cast<std::size_t>(u)] - vx[static_cast<std::size_t>(i)]));
+      spread_y = std::max(
+          spread_y, std::abs(vy[static_cast<std::size_t>(u)] - vy[static_cast<std::size_t>(i)]));
+    }
+    if (spread_x * spread_x + spread_y * spread_y <= limit) continue;
+    std::copy_n(vx.begin() + first, count, xs.begin());
+    std::copy_n(vy.begin() + first, count, ys.begin());
+    const double dx = vx[static_cast<std::size_t>(i)] - median(xs.data(), count);
+    const double dy = vy[static_cast<std::size_t>(i)] - median(ys.data(), count);
+    // Squared: coordinates past ±1e154 overflow to inf, which only makes the point an outlier.
+    if (dx * dx + dy * dy > limit) {
+      valid[static_cast<std::size_t>(t)] = false;
+      ++rejected;
+    }
+  }
+  return rejected;
+}
+
+}  // namespace
+
+double median_polyline_length(const io::TrackSet& tracks, const std::vector<int>& columns,
+                              double pcutoff) {
+  std::vector<double> lengths;
+  for (int t = 0; t < tracks.frame_count(); ++t) {
+    double length = 0.0;
+    bool complete = true;
+    for (std::size_t i = 0; i < columns.size() && complete; ++i) {
+      const int c = columns[i];
+      complete = std::isfinite(tracks.x(t, c)) && std::isfinite(tracks.y(t, c)) &&
+                 tracks.likelihood(t, c) >= pcutoff;
+      if (complete && i > 0) {
+        const int b = columns[i - 1];
+        length += std::hypot(tracks.x(t, c) - tracks.x(t, b), tracks.y(t, c) - tracks.y(t, b));
+      }
+    }
+    if (complete) lengths.push_back(length);
+  }
+  if (lengths.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return median(lengths.data(), static_cast<int>(lengths.size()));
+}
 
 CleanTracks clean_tracks(const io::TrackSet& tracks, const std::vector<int>& columns,
-                         double pcutoff, int max_gap, bool y_down) {
+                         double pcutoff, int max_gap, bool y_down,
+                         const OutlierRejection& outliers) {
+  if (outliers.window != 0 &&
+      (outliers.window < 3 || outliers.window % 2 == 0 || outliers.window > kMaxOutlierWindow ||
+       !(outliers.distance > 0.0) || !std::isfinite(outliers.distance))) {
+    throw std::invalid_argument("clean_tracks: the outlier window must be 0 or odd in [3, " +
+                                std::to_string(kMaxOutlierWindow) +
+                                "] with a positive finite distance");
+  }
   const int frames = tracks.frame_count();
   const auto points = static_cast<int>(columns.size());
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -23,6 +132,14 @@ CleanTracks clean_tracks(const io::TrackSet& tracks, const std::vector<int>& col
       out.x(t, p) = ok ? tracks.x(t, c) : kNaN;
       out.y(t, p) = ok ? (y_down ? -tracks.y(t, c) : tracks.y(t, c)) : kNaN;
       if (!ok) ++out.points_dropped;
+    }
+    if (outliers.window > 0) {
+      out.points_rejected += reject_outliers(out.x, out.y, p, outliers, valid);
+      for (int t = 0; t < frames; ++t) {
+        if (valid[static_cast<std::size_t>(t)]) continue;
+        out.x(t, p) = kNaN;
+        out.y(t, p) = kNaN;
+      }
     }
     int last_valid = -1;
     for (int t = 0; t < frames; ++t) {

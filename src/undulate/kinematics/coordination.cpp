@@ -158,10 +158,14 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
     columns.push_back(tracks.point(names[l]));
   }
   check_track_coordinates(tracks, columns, config.pcutoff);
-  const CleanTracks clean =
-      clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down);
-  const int n = tracks.frame_count();
   const double length = wave.body_length;
+  OutlierRejection outliers;
+  if (config.outlier_window > 0 && length > 0.0) {
+    outliers = {config.outlier_window, config.outlier_distance * length};
+  }
+  const CleanTracks clean =
+      clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down, outliers);
+  const int n = tracks.frame_count();
   c.stance_speed =
       options.stance_speed > 0 ? options.stance_speed : 0.3 * std::abs(wave.speed_bl_per_s);
   if (!(c.stance_speed > 0)) {

@@ -51,6 +51,11 @@ struct TrialConfig {
   bool y_down = true;
   /// Gaps up to this many frames are filled by linear interpolation in time.
   int max_gap = 5;
+  /// Tracking glitches: a point farther than `outlier_distance` (BL, the median length of the
+  /// midline polyline) from the median of its positions over the `outlier_window` frames centred
+  /// on it is dropped before gaps are filled (kinematics::OutlierRejection); window 0 = none.
+  int outlier_window = 5;
+  double outlier_distance = 0.2;
   /// Arc-length samples of κ(s, t) written to curvature.csv.
   int samples = 41;
   CurvatureOptions curvature;
