@@ -333,9 +333,10 @@ void Body::evaluate(const Eigen::VectorXd& r, BodyState& state,
     }
   }
   if (segment_frames) return;
-  for (int k = 0; k < n; ++k) {
-    for (int q = 0; q < q_count; ++q) {
-      state.heading_jacobian.row(k * q_count + q) = heading_map_.row(k) - frame_jacobian.row(2);
+  for (int j = 0; j < m; ++j) {
+    for (int k = 0; k < n; ++k) {
+      const double d = heading_map_(k, j) - frame_jacobian(2, j);
+      for (int q = 0; q < q_count; ++q) state.heading_jacobian(k * q_count + q, j) = d;
     }
   }
 }

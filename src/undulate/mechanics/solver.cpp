@@ -598,8 +598,6 @@ Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
                   "the exact exterior derivative needs a limbless body under a linear law and a "
                   "2-D shape");
   const Eigen::Vector3d a1 = connection.col(0), a2 = connection.col(1);
-  Eigen::Matrix2d quarter;  // J, the quarter turn
-  quarter << 0.0, -1.0, 1.0, 0.0;
   Eigen::Matrix3d stiffness = Eigen::Matrix3d::Zero();
   Eigen::Vector3d curl = Eigen::Vector3d::Zero();  // Σ ε_ij ∂_i(K A + C)_j at fixed A
   for (const ContactGroup& group : contacts.groups) {
@@ -619,9 +617,12 @@ Eigen::Vector3d linear_exterior_derivative(const ContactState& contacts,
             // ∂_i Gᵀ f = (0, 0, ∂_ip × f).
             const Eigen::Vector2d turn =
                 group.heading_jacobian(q, 0) * v2 - group.heading_jacobian(q, 1) * v1;
+            // J W − W J = [[−(W₀₁ + W₁₀), W₀₀ − W₁₁], [W₀₀ − W₁₁, W₀₁ + W₁₀]], J v = (−v_y, v_x).
+            const double twist = drag(0, 1) + drag(1, 0), stretch = drag(0, 0) - drag(1, 1);
+            const Eigen::Vector2d commutator_turn(-twist * turn.x() + stretch * turn.y(),
+                                                  stretch * turn.x() + twist * turn.y());
             const Eigen::Vector2d force =
-                (quarter * drag - drag * quarter) * turn +
-                drag * (quarter * (a2.z() * dp.col(0) - a1.z() * dp.col(1)));
+                commutator_turn + drag * quarter_turn(a2.z() * dp.col(0) - a1.z() * dp.col(1));
             curl += point_wrench(force, p);
             curl.z() += cross(dp.col(0), f2) - cross(dp.col(1), f1);
           }
