@@ -5,6 +5,12 @@
 
 namespace undulate {
 
+std::string format_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
 void assertion_failed(const char* condition, const char* file, int line,
                       const std::string& message) {
   std::fprintf(stderr, "undulate: internal error: %s (%s) at %s:%d\n", message.c_str(), condition,

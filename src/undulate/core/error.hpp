@@ -18,6 +18,10 @@ class ComputationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A number for a message: at most 6 significant digits, compact at any magnitude ("0.25",
+/// "1e+308", "-3.5e-07", "nan", "inf"), never std::to_string's 300 digits of a large double.
+std::string format_number(double value);
+
 [[noreturn]] void assertion_failed(const char* condition, const char* file, int line,
                                    const std::string& message);
 

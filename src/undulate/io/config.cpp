@@ -29,12 +29,6 @@ std::vector<std::string> split_path(std::string_view path) {
   return parts;
 }
 
-std::string format_number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
 const char* type_name(const toml::node& node) {
   switch (node.type()) {
     case toml::node_type::table:

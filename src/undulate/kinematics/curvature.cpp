@@ -39,8 +39,8 @@ SmoothingSpline::SmoothingSpline(const Eigen::VectorXd& s, const Eigen::VectorXd
   for (Eigen::Index i = 1; i < n; ++i) {
     if (!(s(i) > s(i - 1))) {
       throw std::invalid_argument("SmoothingSpline needs strictly increasing knots, got s[" +
-                                  std::to_string(i) + "] = " + std::to_string(s(i)) + " after " +
-                                  std::to_string(s(i - 1)));
+                                  std::to_string(i) + "] = " + format_number(s(i)) + " after " +
+                                  format_number(s(i - 1)));
     }
   }
   if (n < 3) return;

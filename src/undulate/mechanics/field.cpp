@@ -269,8 +269,8 @@ Field assemble_field(const Model& model, const FieldGrid& grid, std::vector<Fiel
       throw ComputationError(model.name +
                              ": the connection or height function is not finite at "
                              "shape r = (" +
-                             std::to_string(point.shape.x()) + ", " +
-                             std::to_string(point.shape.y()) + ")");
+                             format_number(point.shape.x()) + ", " +
+                             format_number(point.shape.y()) + ")");
     }
   }
   for (const auto& point : field.points) {

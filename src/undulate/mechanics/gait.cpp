@@ -156,7 +156,7 @@ FourierGait fit_measured_loop(const Eigen::MatrixXd& samples, int harmonics,
   const double winding = (phase.back() - phase.front()) / (2.0 * std::numbers::pi);
   if (std::abs(winding) < 1.0) {
     throw InputError(description + ": the shape trajectory winds " +
-                     std::to_string(std::abs(winding)) +
+                     format_number(std::abs(winding)) +
                      " times around its centre; at least one full cycle is needed");
   }
   FourierGait fit = fit_series(samples, phase, harmonics, description);

@@ -65,7 +65,7 @@ bool converged_code(nlopt_result code) {
 std::string format_vector(const Eigen::VectorXd& x) {
   std::string out = "(";
   for (Eigen::Index i = 0; i < x.size(); ++i) {
-    out += (i ? ", " : "") + std::to_string(x[i]);
+    out += (i ? ", " : "") + format_number(x[i]);
   }
   return out + ")";
 }
@@ -362,13 +362,13 @@ OptimizeRun run_local(Context& context, const std::string& algorithm, const Eige
     const FourierGait gait = family.gait(x, context.clockwise);
     const double excess = window_excess(gait, options);
     if (excess > window_tolerance) {
-      return "the loop leaves the search window by " + std::to_string(excess);
+      return "the loop leaves the search window by " + format_number(excess);
     }
     if (options.no_tipover) {
       const double share =
           tipover_fraction(*context.model, gait, options.tipover_samples, context.workspace);
       if (share > 0.0) {
-        return "the loop tips over for " + std::to_string(share) + " of the cycle (" +
+        return "the loop tips over for " + format_number(share) + " of the cycle (" +
                std::to_string(options.tipover_samples) + " phases)";
       }
     }
@@ -376,7 +376,7 @@ OptimizeRun run_local(Context& context, const std::string& algorithm, const Eige
       const double share =
           collision_fraction(*context.model, gait, options.tipover_samples, context.workspace);
       if (share > 0.0) {
-        return "the body crosses itself for " + std::to_string(share) + " of the cycle (" +
+        return "the body crosses itself for " + format_number(share) + " of the cycle (" +
                std::to_string(options.tipover_samples) + " phases)";
       }
     }

@@ -1,0 +1,26 @@
+#include "undulate/core/error.hpp"
+
+#include <limits>
+
+#include <gtest/gtest.h>
+
+namespace undulate {
+namespace {
+
+// Numbers in messages are compact at any magnitude: std::to_string(1e308) is 309 digits and
+// ".000000" (an optimize failure had printed one; probe finding), and loses a small number.
+TEST(FormatNumber, CompactAtAnyMagnitude) {
+  EXPECT_EQ(format_number(1e308), "1e+308");
+  EXPECT_EQ(format_number(-1e308), "-1e+308");
+  EXPECT_EQ(format_number(62.711755), "62.7118");
+  EXPECT_EQ(format_number(0.25), "0.25");
+  EXPECT_EQ(format_number(8.0), "8");
+  EXPECT_EQ(format_number(3.5e-7), "3.5e-07");
+  EXPECT_EQ(format_number(0.0), "0");
+  EXPECT_EQ(format_number(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(format_number(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_LE(format_number(-std::numeric_limits<double>::max()).size(), 13u);
+}
+
+}  // namespace
+}  // namespace undulate
