@@ -1,10 +1,13 @@
 #include "undulate/mechanics/optimize.hpp"
 
 #include <cmath>
+#include <functional>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <numbers>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "test_models.hpp"
@@ -347,6 +350,81 @@ TEST(Optimize, ArgumentsAreCheckedAndNamed) {
             std::string::npos)
       << messages.back();
   for (const auto& m : messages) EXPECT_EQ(m.find("--"), std::string::npos) << m;
+}
+
+// Options no loop in the window can satisfy are refused before any field is computed, naming
+// the parameter; numbers print compactly (a fixed cx = 1e308 had run, then printed a 300-digit
+// window excess; `lizard-kadwa --amplitude 100:200` had run, then failed; probe findings).
+TEST(Optimize, OptionsNoLoopInTheWindowSatisfiesAreRefused) {
+  const Model model = preset("serpenoid-viscous");  // window [-8, 8]²
+  const OptimizeOptions defaults = default_optimize_options(model);
+  auto refusal = [&](const std::function<void(OptimizeOptions&)>& change) {
+    OptimizeOptions options = defaults;
+    change(options);
+    try {
+      check_optimize_options(options);
+    } catch (const OptimizeOptionError& e) {
+      EXPECT_EQ(std::string(e.what()), "optimize: " + e.detail());
+      return e.parameter() + ": " + e.detail();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal([](OptimizeOptions&) {}), "accepted");
+  EXPECT_EQ(refusal([](OptimizeOptions& o) { o.fixed[3] = 1e308; }),
+            "fixed.cx: cx = 1e+308 is outside the search window's r1 range [-8, 8]");
+  EXPECT_EQ(refusal([](OptimizeOptions& o) { o.fixed[4] = -8.5; }),
+            "fixed.cy: cy = -8.5 is outside the search window's r2 range [-8, 8]");
+  // Free angle and σ: the largest ellipse is the segment along the diagonal, 8√2 (+ 0.2 %).
+  EXPECT_EQ(refusal([](OptimizeOptions& o) {
+              o.amplitude = {100.0, 200.0};
+            }),
+            "amplitude: the smallest amplitude a = 100 exceeds 11.359, the largest semi-major "
+            "axis of an ellipse inside the search window r1 [-8, 8], r2 [-8, 8] (centre cx = 0, "
+            "cy = 0)");
+  EXPECT_EQ(refusal([](OptimizeOptions& o) { o.amplitude = {11.3, 12.0}; }), "accepted");
+  EXPECT_EQ(refusal([](OptimizeOptions& o) { o.fixed[0] = 12.0; }).substr(0, 25),
+            "fixed.a: a = 12 exceeds 1");
+  // A circle needs room on every side of its centre; a fixed angle along r₁ only along r₁.
+  EXPECT_THAT(refusal([](OptimizeOptions& o) {
+                o.fixed[1] = 1.0;
+                o.amplitude = {8.1, 9.0};
+              }),
+              ::testing::HasSubstr("amplitude: the smallest amplitude a = 8.1 exceeds 8.032, the"));
+  EXPECT_EQ(refusal([](OptimizeOptions& o) {
+              o.fixed[1] = 0.0;
+              o.fixed[2] = 0.0;
+              o.amplitude = {8.0, 9.0};
+            }),
+            "accepted");
+  EXPECT_THAT(refusal([](OptimizeOptions& o) {
+                o.fixed[0] = 2.0;
+                o.fixed[1] = 1.0;
+                o.fixed[3] = 7.0;
+              }),
+              ::testing::HasSubstr("fixed.a: a = 2 exceeds 1.032, the largest semi-major axis of "
+                                   "an ellipse inside the search window r1 [-8, 8], r2 [-8, 8] "
+                                   "(centre cx = 7, cy = 0, sigma = 1)"));
+  EXPECT_EQ(refusal([](OptimizeOptions& o) {
+              o.fixed[3].reset();
+              o.fixed[1] = 1.0;
+              o.amplitude = {8.0, 9.0};
+            }),
+            "accepted");
+  // Fourier loops start as ellipses of a >= the smallest amplitude.
+  EXPECT_THAT(refusal([](OptimizeOptions& o) {
+                o.family = GaitFamily::fourier;
+                o.amplitude = {12.0, 20.0};
+              }),
+              ::testing::HasSubstr("amplitude: the smallest amplitude a = 12 exceeds 11.359,"));
+  EXPECT_THAT(
+      refusal([](OptimizeOptions& o) {
+        o.window_r1 = {-std::numeric_limits<double>::infinity(), 1.0};
+      }),
+      ::testing::HasSubstr("window: the search window r1 [-inf, 1], r2 [-8, 8] is not finite"));
+  // optimize_gait refuses them too, before its field.
+  OptimizeOptions options = defaults;
+  options.fixed[3] = 1e308;
+  EXPECT_THROW(optimize_gait(model, options), OptimizeOptionError);
 }
 
 TEST(Optimize, SpecOfTheOptimumReadsBack) {

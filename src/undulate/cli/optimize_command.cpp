@@ -26,6 +26,35 @@ void parse_flag(const std::function<void()>& parse) {
   }
 }
 
+// The flags as typed that set an OptimizeOptions parameter ("fixed.cx" → `--fix cx=1e308`), for
+// check_optimize_options' errors; empty where the value is the default.
+std::string flags_for(const std::string& parameter, const std::vector<std::string>& fix,
+                      const std::string& amplitude, int starts, int grid, int max_evaluations) {
+  if (parameter.rfind("fixed.", 0) == 0) {
+    const std::string key = parameter.substr(6) + "=";
+    std::string flag;
+    for (const auto& text : fix) {
+      if (text.rfind(key, 0) == 0) flag = "--fix " + text;  // the last one counts
+    }
+    return flag;
+  }
+  if (parameter == "amplitude" && !amplitude.empty()) return "--amplitude " + amplitude;
+  if (parameter == "amplitude") {
+    // The default bounds: what leaves no room for them is the fixed centre, σ or angle.
+    std::string flags;
+    for (const char* key : {"cx", "cy", "sigma", "angle"}) {
+      const std::string flag =
+          flags_for(std::string("fixed.") + key, fix, amplitude, starts, grid, max_evaluations);
+      if (!flag.empty()) flags += (flags.empty() ? "" : " ") + flag;
+    }
+    return flags;
+  }
+  if (parameter == "starts") return "--starts " + std::to_string(starts);
+  if (parameter == "field_points") return "--grid " + std::to_string(grid);
+  if (parameter == "max_evaluations") return "--max-evaluations " + std::to_string(max_evaluations);
+  return "";
+}
+
 }  // namespace
 
 Command optimize_command() {
@@ -119,6 +148,17 @@ Command optimize_command() {
           options.field_points = args->grid;
           options.max_evaluations = args->max_evaluations;
           options.report.integration.steps = args->steps;
+          // Options that cannot work (a centre outside the window, an amplitude no loop in it can
+          // have) are refused before anything is computed, naming the flag.
+          try {
+            mechanics::check_optimize_options(options);
+          } catch (const mechanics::OptimizeOptionError& error) {
+            const std::string flag = flags_for(error.parameter(), args->fix, args->amplitude,
+                                               args->starts, args->grid, args->max_evaluations);
+            const bool window = error.detail().find("search window") != std::string::npos;
+            throw InputError((flag.empty() ? "optimize" : flag) + ": " + error.detail() +
+                             (window ? "; the window is the model's field.r1, field.r2" : ""));
+          }
 
           const std::filesystem::path out = args->model.out;
           io::ensure_folder(out);

@@ -419,33 +419,111 @@ void check_options(const Model& model, const OptimizeOptions& options) {
                      ": the contact schedule depends on the gait's phase, so there is no height "
                      "function for the Stokes objective; use the exact objective");
   }
-  auto require = [](bool ok, const std::string& message) {
-    if (!ok) throw InputError("optimize: " + message);
+  check_optimize_options(options);
+}
+
+std::string range_text(const std::array<double, 2>& range) {
+  return "[" + format_number(range[0]) + ", " + format_number(range[1]) + "]";
+}
+
+// The largest semi-major axis a of an ellipse of flatness σ at `angle` (degrees) whose extent
+// from its centre stays within the half-widths x and y: its extents are a√(σ² + (1 − σ²)cos²θ)
+// along r₁ and a√(1 − (1 − σ²)cos²θ) along r₂. A free angle takes the best θ (then a² (1 + σ²)
+// ≤ x² + y², σa ≤ x and σa ≤ y), a free σ its smallest value, 0.
+double largest_ellipse(double x, double y, std::optional<double> sigma,
+                       std::optional<double> angle) {
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  const double s2 = sigma ? *sigma * *sigma : 0.0;
+  const auto limit = [](double half_width, double scale) {
+    return scale > 0.0 ? half_width / std::sqrt(scale) : kInfinity;
   };
-  require(options.starts >= 1, "starts must be >= 1");
-  require(options.harmonics >= 1, "harmonics must be >= 1");
-  require(options.field_points >= 4, "the Stokes field needs >= 4 points per axis");
-  require(
-      options.window_r1[0] < options.window_r1[1] && options.window_r2[0] < options.window_r2[1],
-      "the search window is empty");
-  require(options.amplitude[0] > 0.0 && options.amplitude[0] <= options.amplitude[1],
-          "amplitude bounds must satisfy 0 < min <= max");
-  require(options.max_evaluations >= 1 && options.polish_evaluations >= 1,
-          "evaluation limits must be >= 1");
-  if (options.fixed[0]) require(*options.fixed[0] > 0.0, "a fixed a must be > 0");
-  if (options.fixed[1]) {
-    require(*options.fixed[1] >= 0.0 && *options.fixed[1] <= 1.0,
-            "a fixed sigma must be in [0, 1]");
+  if (angle) {
+    const double c = std::pow(std::cos(*angle * std::numbers::pi / 180.0), 2);
+    return std::min(limit(x, s2 + (1.0 - s2) * c), limit(y, 1.0 - (1.0 - s2) * c));
   }
-  const bool ellipse = options.family == GaitFamily::ellipse;
-  require(ellipse || (!options.fixed[0] && !options.fixed[1] && !options.fixed[2]),
-          "a Fourier family fixes only the centre (cx, cy)");
-  const auto free =
-      static_cast<int>(std::count(options.fixed.begin(), options.fixed.end(), std::nullopt));
-  require(!ellipse || free > 0, "every ellipse parameter is fixed: nothing to optimise");
+  return std::min({std::sqrt((x * x + y * y) / (1.0 + s2)), limit(x, s2), limit(y, s2)});
 }
 
 }  // namespace
+
+OptimizeOptionError::OptimizeOptionError(std::string parameter, std::string detail)
+    : InputError("optimize: " + detail),
+      parameter_(std::move(parameter)),
+      detail_(std::move(detail)) {}
+
+void check_optimize_options(const OptimizeOptions& options) {
+  auto require = [](bool ok, const char* parameter, const std::string& detail) {
+    if (!ok) throw OptimizeOptionError(parameter, detail);
+  };
+  require(options.starts >= 1, "starts", "starts must be >= 1");
+  require(options.harmonics >= 1, "harmonics", "harmonics must be >= 1");
+  require(options.field_points >= 4, "field_points", "the Stokes field needs >= 4 points per axis");
+  const auto& window1 = options.window_r1;
+  const auto& window2 = options.window_r2;
+  require(window1[0] < window1[1] && window2[0] < window2[1], "window",
+          "the search window is empty");
+  require(std::isfinite(window1[1] - window1[0]) && std::isfinite(window2[1] - window2[0]),
+          "window",
+          "the search window r1 " + range_text(window1) + ", r2 " + range_text(window2) +
+              " is not finite");
+  require(options.amplitude[0] > 0.0 && options.amplitude[0] <= options.amplitude[1] &&
+              std::isfinite(options.amplitude[1]),
+          "amplitude", "amplitude bounds must satisfy 0 < min <= max");
+  require(options.max_evaluations >= 1 && options.polish_evaluations >= 1, "max_evaluations",
+          "evaluation limits must be >= 1");
+  const auto& fixed = options.fixed;
+  if (fixed[0])
+    require(*fixed[0] > 0.0 && std::isfinite(*fixed[0]), "fixed.a", "a fixed a must be > 0");
+  if (fixed[1]) {
+    require(*fixed[1] >= 0.0 && *fixed[1] <= 1.0, "fixed.sigma", "a fixed sigma must be in [0, 1]");
+  }
+  if (fixed[2]) require(std::isfinite(*fixed[2]), "fixed.angle", "a fixed angle must be finite");
+  const bool ellipse = options.family == GaitFamily::ellipse;
+  require(ellipse || (!fixed[0] && !fixed[1] && !fixed[2]), "fixed",
+          "a Fourier family fixes only the centre (cx, cy)");
+  const auto free = static_cast<int>(std::count(fixed.begin(), fixed.end(), std::nullopt));
+  require(!ellipse || free > 0, "fixed", "every ellipse parameter is fixed: nothing to optimise");
+
+  // A fixed centre inside the window, and room around it for the smallest loop allowed.
+  const std::array<const std::array<double, 2>*, 2> windows = {&window1, &window2};
+  for (std::size_t axis = 0; axis < 2; ++axis) {
+    const auto& centre = fixed[3 + axis];
+    const auto& window = *windows[axis];
+    if (!centre) continue;
+    require(window[0] <= *centre && *centre <= window[1], axis == 0 ? "fixed.cx" : "fixed.cy",
+            std::string(axis == 0 ? "cx = " : "cy = ") + format_number(*centre) +
+                " is outside the search window's r" + std::to_string(axis + 1) + " range " +
+                range_text(window));
+  }
+  const double tolerance =
+      kWindowTolerance * std::min(window1[1] - window1[0], window2[1] - window2[0]);
+  auto room = [&](std::size_t axis) {
+    const auto& window = *windows[axis];
+    const auto& centre = fixed[3 + axis];
+    return (centre ? std::min(*centre - window[0], window[1] - *centre)
+                   : 0.5 * (window[1] - window[0])) +
+           tolerance;
+  };
+  // Fourier loops start as ellipses of a >= amplitude[0]; their coefficients may shrink to a
+  // segment of any direction.
+  const std::optional<double> sigma = ellipse ? fixed[1] : std::nullopt;
+  const std::optional<double> angle = ellipse ? fixed[2] : std::nullopt;
+  const double largest = largest_ellipse(room(0), room(1), sigma, angle);
+  const bool a_fixed = ellipse && fixed[0];
+  const double smallest = a_fixed ? *fixed[0] : options.amplitude[0];
+  if (smallest > largest) {
+    std::string given = "centre ";
+    given += fixed[3] ? "cx = " + format_number(*fixed[3]) : "cx free";
+    given += fixed[4] ? ", cy = " + format_number(*fixed[4]) : ", cy free";
+    if (sigma) given += ", sigma = " + format_number(*sigma);
+    if (angle) given += ", angle = " + format_number(*angle) + " deg";
+    require(false, a_fixed ? "fixed.a" : "amplitude",
+            std::string(a_fixed ? "a = " : "the smallest amplitude a = ") +
+                format_number(smallest) + " exceeds " + format_number(largest) +
+                ", the largest semi-major axis of an ellipse inside the search window r1 " +
+                range_text(window1) + ", r2 " + range_text(window2) + " (" + given + ")");
+  }
+}
 
 HeightInterpolant::HeightInterpolant(const Field& field) : grid_(field.grid) {
   for (auto& values : values_) values.resize(grid_.points1, grid_.points2);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "undulate/core/error.hpp"
 #include "undulate/mechanics/displacement.hpp"
 #include "undulate/mechanics/field.hpp"
 #include "undulate/mechanics/gait.hpp"
@@ -99,6 +100,29 @@ struct OptimizeOptions {
 /// Options with the window and amplitude bounds from the model's field window: a ∈ [0.05 h, h],
 /// h the smaller half-width of the window.
 OptimizeOptions default_optimize_options(const Model& model);
+
+/// A value of OptimizeOptions that no search can use: an InputError "optimize: DETAIL" whose
+/// parameter() names the field at fault ("starts", "amplitude", "fixed.cx", "window", …), so that
+/// a front end can name its own flag for it (`undulate optimize` names `--fix cx=…`).
+class OptimizeOptionError : public InputError {
+ public:
+  OptimizeOptionError(std::string parameter, std::string detail);
+  const std::string& parameter() const { return parameter_; }
+  /// The message without its "optimize: " prefix; it begins with the parameter and its value.
+  const std::string& detail() const { return detail_; }
+
+ private:
+  std::string parameter_;
+  std::string detail_;
+};
+
+/// The options' own consistency, without a model (optimize_gait checks it first): counts and
+/// tolerances, a finite non-empty window, the amplitude bounds, the fixed values, and that the
+/// window can hold a loop of the family: a fixed centre inside the window, and the smallest a
+/// (`amplitude[0]`, or a fixed a) no larger than the largest semi-major axis of an ellipse with
+/// the fixed σ, angle and centre that stays inside it (to the window constraint's 0.2 %).
+/// OptimizeOptionError naming the first parameter at fault.
+void check_optimize_options(const OptimizeOptions& options);
 
 /// One local optimisation: a start of the Stokes (or exact) search, or the exact polish.
 struct OptimizeRun {
