@@ -83,6 +83,18 @@ check optimize-non-convergent-solve 1 "did not converge at shape r = \(" -- \
 check optimize-evaluation-limit 1 "no start converged.*evaluation limit \(3\)" -- \
   "$undulate" -q optimize serpenoid-granular --grid 21 --starts 2 --max-evaluations 3 --out oel
 expect_file optimize-failed-json oel/optimize.json "\"success\": false"
+expect_file optimize-failed-status oel/optimize.json "^  \"status\": \"failed\",$"
+expect_file optimize-failed-record oel/.undulate-failed "^optimize.json[[:space:]]"
+expect_file optimize-manifest o/.undulate-output "^gait_loop.csv[[:space:]]"
+# A failed optimize is a record, not a result set: optimize.json alone (no loop), under
+# .undulate-failed, never the manifest; into the folder of a finished run it replaces that set.
+cp -r o ofail
+check optimize-failed-over-result 1 "no start converged.*\(history in ofail/optimize.json\)" -- \
+  "$undulate" -q optimize serpenoid-granular --grid 21 --starts 2 --max-evaluations 3 --out ofail
+for f in oel/gait_loop.csv oel/.undulate-output ofail/gait_loop.csv ofail/.undulate-output; do
+  [ -e $f ] && { echo "FAIL optimize-failed left $f"; failed=$((failed + 1)); }
+done
+expect_file optimize-failed-over-result-json ofail/optimize.json "^  \"status\": \"failed\",$"
 
 "$undulate" presets show serpenoid-coulomb >edited.toml
 check preset-roundtrip 0 "" -- "$undulate" -q field edited.toml --grid 5 --set body.elements=16 --out p

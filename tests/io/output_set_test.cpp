@@ -5,8 +5,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gmock/gmock.h>
@@ -243,6 +245,49 @@ TEST(OutputSet, KeepOnlyDropsPartialExtras) {
   EXPECT_EQ(set.entries(), std::vector<std::string>{"data.csv"});
   set.commit();
   EXPECT_FALSE(fs::exists(out / "half.png"));
+}
+
+// A failed run's record (optimize.json marked failed): it replaces the previous set whole, as a
+// commit does, but under `.undulate-failed`, never the manifest, so the folder never claims a
+// complete result set; the next run replaces the record as a set (probe finding: a failed
+// optimize had left its JSON beside the previous run's loop).
+TEST(OutputSet, FailureRecordReplacesTheSetAndClaimsNoResult) {
+  const fs::path out = fresh_root("failure") / "out";
+  auto write_set = [&](const std::map<std::string, std::string>& files, bool failed) {
+    OutputSet set(out);
+    for (const auto& [name, text] : files) write_file_atomically(set.folder() / name, text);
+    failed ? set.commit_failure() : set.commit();
+  };
+  auto listing = [&] {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(out)) names.push_back(e.path().filename());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  // Into a new folder.
+  write_set({{"run.json", "failed 1"}}, true);
+  EXPECT_EQ(listing(), (std::vector<std::string>{".undulate-failed", "run.json"}));
+  EXPECT_EQ(read(out / OutputSet::kFailureRecord), "run.json\t" + digest("failed 1") + "\n");
+  EXPECT_FALSE(output_set_intact(out));
+  // A complete set over the record: the record's files go, the manifest comes.
+  write_set({{"loop.csv", "loop"}, {"result.json", "ok"}}, false);
+  EXPECT_EQ(listing(), (std::vector<std::string>{".undulate-output", "loop.csv", "result.json"}));
+  EXPECT_TRUE(output_set_intact(out));
+  // A record over the complete set: none of its files, and no manifest, survive.
+  write_set({{"result.json", "failed 2"}}, true);
+  EXPECT_EQ(listing(), (std::vector<std::string>{".undulate-failed", "result.json"}));
+  EXPECT_EQ(read(out / "result.json"), "failed 2");
+  EXPECT_FALSE(output_set_intact(out));
+  // Beside someone else's file (committed file by file): the same, and their file is kept.
+  write_set({{"loop.csv", "loop"}, {"result.json", "ok"}}, false);
+  write_file_atomically(out / "notes.txt", "mine");
+  write_set({{"result.json", "failed 3"}}, true);
+  EXPECT_EQ(listing(), (std::vector<std::string>{".undulate-failed", "notes.txt", "result.json"}));
+  EXPECT_FALSE(output_set_intact(out));
+  write_set({{"loop.csv", "loop 2"}, {"result.json", "ok 2"}}, false);
+  EXPECT_EQ(listing(),
+            (std::vector<std::string>{".undulate-output", "loop.csv", "notes.txt", "result.json"}));
+  EXPECT_TRUE(output_set_intact(out));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "undulate/cli/command.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/io/atomic_file.hpp"
+#include "undulate/io/output_set.hpp"
 #include "undulate/io/progress.hpp"
 #include "undulate/io/results.hpp"
 #include "undulate/mechanics/optimize.hpp"
@@ -160,8 +161,8 @@ Command optimize_command() {
                              (window ? "; the window is the model's field.r1, field.r2" : ""));
           }
 
-          const std::filesystem::path out = args->model.out;
-          io::ensure_folder(out);
+          io::OutputSet output(args->model.out);
+          const std::filesystem::path out = output.folder();
           io::Progress field_progress("optimize: field " + model.name,
                                       static_cast<std::size_t>(args->grid) * args->grid,
                                       !global.quiet && !model.limbs.depends_on_phase());
@@ -183,15 +184,18 @@ Command optimize_command() {
 
           nlohmann::json document = io::provenance(run);
           document.update(mechanics_io::optimize_summary(model, options, summary));
-          if (summary.gait) {
-            io::write_csv(out / "gait_loop.csv", mechanics_io::loop_columns(model),
-                          mechanics_io::loop_rows(model, *summary.gait, 200), run);
-          }
-          io::write_json(out / "optimize.json", document);
           if (!summary.success) {
+            // No result set: optimize.json alone, marked failed, as the failure record (its
+            // history says why each run stopped), and no manifest claiming a complete set.
+            io::write_json(out / "optimize.json", document);
+            output.commit_failure();
             throw ComputationError("optimize: " + summary.message + " (history in " +
-                                   (out / "optimize.json").string() + ")");
+                                   (output.target() / "optimize.json").string() + ")");
           }
+          io::write_csv(out / "gait_loop.csv", mechanics_io::loop_columns(model),
+                        mechanics_io::loop_rows(model, *summary.gait, 200), run);
+          io::write_json(out / "optimize.json", document);
+          output.commit();
           const auto& optimum = document["optimum"];
           std::cout << nlohmann::json{{"spec", optimum["spec"]},
                                       {"objective", optimum["objective"]},

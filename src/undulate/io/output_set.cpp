@@ -39,9 +39,10 @@ long pid_suffix(const std::string& name, const std::string& prefix) {
 }
 
 // The manifest's entries: each name, and for a file the digest of what was committed.
-std::map<std::string, std::string> read_manifest_entries(const fs::path& folder) {
+std::map<std::string, std::string> read_manifest_entries(
+    const fs::path& folder, const char* listing = OutputSet::kManifest) {
   std::map<std::string, std::string> entries;
-  std::ifstream in(folder / OutputSet::kManifest);
+  std::ifstream in(folder / listing);
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
@@ -51,10 +52,17 @@ std::map<std::string, std::string> read_manifest_entries(const fs::path& folder)
   return entries;
 }
 
-std::set<std::string> read_manifest(const fs::path& folder) {
+// The previous run's files: those its manifest or failure record lists.
+std::set<std::string> read_previous_set(const fs::path& folder) {
   std::set<std::string> names;
-  for (const auto& [name, digest] : read_manifest_entries(folder)) names.insert(name);
+  for (const char* listing : {OutputSet::kManifest, OutputSet::kFailureRecord}) {
+    for (const auto& [name, digest] : read_manifest_entries(folder, listing)) names.insert(name);
+  }
   return names;
+}
+
+bool is_listing(const std::string& name) {
+  return name == OutputSet::kManifest || name == OutputSet::kFailureRecord;
 }
 
 // Read in chunks: a field of 2001² points is a CSV of a gigabyte or more.
@@ -200,7 +208,7 @@ bool output_set_intact(const fs::path& folder) {
 
 std::vector<std::string> OutputSet::entries() const {
   std::vector<std::string> names = list(staging_);
-  names.erase(std::remove(names.begin(), names.end(), kManifest), names.end());
+  names.erase(std::remove_if(names.begin(), names.end(), is_listing), names.end());
   return names;
 }
 
@@ -214,7 +222,16 @@ void OutputSet::keep_only(const std::vector<std::string>& names) {
 }
 
 void OutputSet::commit() {
+  put_in_place(kManifest);
+}
+
+void OutputSet::commit_failure() {
+  put_in_place(kFailureRecord);
+}
+
+void OutputSet::put_in_place(const char* listing) {
   UNDULATE_ASSERT(!committed_, "OutputSet committed twice");
+  const char* other = std::string_view(listing) == kManifest ? kFailureRecord : kManifest;
   const std::vector<std::string> fresh = entries();
   {
     std::string manifest;
@@ -226,7 +243,7 @@ void OutputSet::commit() {
       }
       manifest += '\n';
     }
-    write_file_atomically(staging_ / kManifest, manifest);
+    write_file_atomically(staging_ / listing, manifest);
   }
   std::error_code error;
   if (!fs::exists(target_, error)) {
@@ -236,10 +253,10 @@ void OutputSet::commit() {
     committed_ = true;
     return;
   }
-  const std::set<std::string> previous = read_manifest(target_);
+  const std::set<std::string> previous = read_previous_set(target_);
   bool foreign = false;
   for (const auto& name : list(target_)) {
-    if (name != kManifest && previous.count(name) == 0) foreign = true;
+    if (!is_listing(name) && previous.count(name) == 0) foreign = true;
   }
   // Never swap away the working directory (an empty `--out .`): merge into it instead.
   if (fs::equivalent(target_, fs::current_path(), error)) foreign = true;
@@ -248,7 +265,10 @@ void OutputSet::commit() {
     fs::remove_all(staging_, error);  // now the previous set
     return;
   }
-  // The target holds other files too (or cannot be exchanged): replace ours one by one.
+  // The target holds other files too (or cannot be exchanged): replace ours one by one, the
+  // previous run's other listing removed first (a failure never leaves a manifest claiming a
+  // complete set, even while its files are moved in).
+  fs::remove(target_ / other, error);
   for (const auto& name : fresh) {
     const fs::path destination = target_ / name;
     if (fs::is_directory(destination, error) || fs::is_directory(staging_ / name, error)) {
@@ -267,7 +287,7 @@ void OutputSet::commit() {
       fs::remove_all(target_ / name, error);
     }
   }
-  if (::rename((staging_ / kManifest).c_str(), (target_ / kManifest).c_str()) != 0) {
+  if (::rename((staging_ / listing).c_str(), (target_ / listing).c_str()) != 0) {
     fail(target_, "cannot record the output set", errno);
   }
   committed_ = true;

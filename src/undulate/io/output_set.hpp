@@ -19,13 +19,14 @@ namespace undulate::io {
 /// - Stale files: with the lock held, staging folders of other (dead) processes for the same
 ///   target, and `.FILE.tmp-PID` temporaries of dead processes in the target, are removed.
 /// - commit(): the set's names, and each file's digest (io::digest of its bytes), are recorded in
-///   `.undulate-output` inside the folder (output_set_intact checks them). A target
+///   `.undulate-output` inside the folder (output_set_intact checks them); commit_failure()
+///   records them in `.undulate-failed` instead. A target
 ///   that does not exist is created by one rename; one that holds only the previous run's set (as
-///   listed in its `.undulate-output`) is swapped with the staging folder in one atomic exchange
-///   (renameat2 RENAME_EXCHANGE), so readers see the old set or the new one, never a mix. A
-///   target that also holds other files (the user's, another command's) keeps them: the new
-///   files are renamed in one by one (each atomically), and files of the previous set that the
-///   new one lacks are removed, so no stale result survives beside new ones.
+///   listed in its `.undulate-output` or `.undulate-failed`) is swapped with the staging folder in
+///   one atomic exchange (renameat2 RENAME_EXCHANGE), so readers see the old set or the new one,
+///   never a mix. A target that also holds other files (the user's, another command's) keeps them:
+///   the new files are renamed in one by one (each atomically), and files of the previous set that
+///   the new one lacks are removed, so no stale result survives beside new ones.
 class OutputSet {
  public:
   explicit OutputSet(std::filesystem::path target);
@@ -43,13 +44,22 @@ class OutputSet {
   void keep_only(const std::vector<std::string>& names);
   /// Puts the set in place; InputError naming the folder when that fails.
   void commit();
+  /// Puts the files written so far in place as the record of a run that failed (e.g.
+  /// optimize.json with its status and history): like commit(), it replaces the previous set (or
+  /// failure record) whole, but lists the files in kFailureRecord, never kManifest, so that the
+  /// folder does not claim a complete result set (output_set_intact is false: `undulate paper`
+  /// runs such a command again) and the next run replaces those files as a set.
+  void commit_failure();
 
   /// The manifest file's name inside a committed folder.
   static constexpr const char* kManifest = ".undulate-output";
+  /// The list of a failed run's files (commit_failure), instead of the manifest.
+  static constexpr const char* kFailureRecord = ".undulate-failed";
 
  private:
   void lock();
   void remove_stale() const;
+  void put_in_place(const char* listing);
 
   std::filesystem::path target_;
   std::filesystem::path staging_;

@@ -234,6 +234,7 @@ nlohmann::json optimize_summary(const mechanics::Model& model, const OptimizeOpt
   }
   return {{"model", model.name},
           {"search", search},
+          {"status", summary.success ? "ok" : "failed"},
           {"success", summary.success},
           {"message", summary.message},
           {"total_evaluations", summary.total_evaluations},

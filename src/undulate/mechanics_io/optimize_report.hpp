@@ -33,9 +33,10 @@ void parse_amplitude(const std::string& text, mechanics::OptimizeOptions& option
 std::string optimum_spec(const mechanics::OptimizeOptions& options,
                          const mechanics::OptimizeSummary& summary);
 
-/// optimize.json's body: the options (family, objective, bounds, fixed values, tolerances), the
-/// optimum (parameters, σ/amplitude/orientation or coefficients, the objective, the exact and
-/// Stokes displacements, the gait's full summary) and the history of every start.
+/// optimize.json's body: `status` ("ok" or "failed"), `success` and `message` (on failure the
+/// reason), the options (family, objective, bounds, fixed values, tolerances), the optimum
+/// (parameters, σ/amplitude/orientation or coefficients, the objective, the exact and Stokes
+/// displacements, the gait's full summary) and the history of every start.
 nlohmann::json optimize_summary(const mechanics::Model& model,
                                 const mechanics::OptimizeOptions& options,
                                 const mechanics::OptimizeSummary& summary);
