@@ -118,5 +118,23 @@ TEST(Gait, BadSpecsNameTheField) {
   EXPECT_THAT(error_of("file:/nonexistent.csv"), HasSubstr("cannot open"));
 }
 
+// A SPEC's numbers beyond the widest field window (kMaxWindow, 1e6) are refused as they are read:
+// a loop centred at 1e308 had given a displacement of 4e-5 instead of an error (probe finding).
+TEST(Gait, NumbersBeyondTheWidestWindowAreRefused) {
+  EXPECT_EQ(error_of("ellipse:a=1,cx=1e308"),
+            "gait ellipse:a=1,cx=1e308: cx: must be within [-1e6, 1e6] (the widest field "
+            "window), got 1e+308");
+  EXPECT_EQ(error_of("circle:r=2e6"),
+            "gait circle:r=2e6: r: must be within [-1e6, 1e6] (the widest field window), got "
+            "2e+06");
+  EXPECT_THAT(error_of("ellipse:a=1,cy=-1e7"), HasSubstr(": cy: must be within [-1e6, 1e6]"));
+  EXPECT_THAT(error_of("ellipse:a=1,angle=1e300"), HasSubstr(": angle: must be within"));
+  EXPECT_THAT(error_of("sinusoid:A=1e9"), HasSubstr(": A: must be within"));
+  EXPECT_THAT(error_of("fourier:c0=0;1e300,a1=1;0"), HasSubstr(": c0: must be within"));
+  EXPECT_THAT(error_of("fourier:c0=0;0,a1=1;0,b2=0;-5e6"), HasSubstr(": b2: must be within"));
+  // The bound itself is accepted.
+  EXPECT_NEAR(parse_gait("ellipse:a=1e6,cx=-1e6").offset()[0], -1e6, 0.0);
+}
+
 }  // namespace
 }  // namespace undulate::mechanics

@@ -6,6 +6,7 @@
 
 #include "undulate/core/error.hpp"
 #include "undulate/io/csv_reader.hpp"
+#include "undulate/mechanics_io/model_file.hpp"
 
 namespace undulate::mechanics_io {
 
@@ -44,6 +45,7 @@ class SpecFields {
     double value = 0.0;
     if (!io::parse_double(it->second, value))
       fail(key, "expected a number, got '" + it->second + "'");
+    check_magnitude(key, value);
     used_.push_back(key);
     return value;
   }
@@ -60,6 +62,7 @@ class SpecFields {
       const std::string item = it->second.substr(start, semicolon - start);
       if (!io::parse_double(item, v))
         fail(key, "expected numbers separated by ';', got '" + item + "'");
+      check_magnitude(key, v);
       values.push_back(v);
       if (semicolon == std::string::npos) break;
       start = semicolon + 1;
@@ -77,6 +80,16 @@ class SpecFields {
   }
 
   bool has(const std::string& key) const { return fields_.count(key) > 0; }
+
+  // Every number of a SPEC (a size, a centre, a coefficient, an angle in degrees) within the
+  // widest field window, kMaxWindow: beyond it a loop is no body's shape, and its displacement
+  // would be rounding error reported as a number.
+  void check_magnitude(const std::string& key, double value) const {
+    if (!(std::abs(value) <= kMaxWindow)) {
+      fail(key,
+           "must be within [-1e6, 1e6] (the widest field window), got " + format_number(value));
+    }
+  }
 
   void finish() const {
     for (const auto& [key, value] : fields_) {

@@ -12,10 +12,6 @@
 namespace undulate::mechanics_io {
 namespace {
 
-// The widest field window read: shape coordinates are curvature amplitudes (1/BL) or joint angles
-// (rad), for which a million is already no body; a wider window only overflows its grid.
-constexpr double kMaxWindow = 1e6;
-
 using io::Bounds;
 using io::ConfigTable;
 using namespace mechanics;

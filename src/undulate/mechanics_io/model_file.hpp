@@ -12,6 +12,11 @@
 /// Model files: the TOML schema of docs/model-files.md read into a mechanics::Model.
 namespace undulate::mechanics_io {
 
+/// The widest field window read (`[field] r1`, `r2`), and the largest magnitude of a gait SPEC's
+/// numbers: shape coordinates are curvature amplitudes (1/BL) or joint angles (rad), for which a
+/// million is already no body; a wider window only overflows its grid.
+inline constexpr double kMaxWindow = 1e6;
+
 /// Builds a model from a TOML document. Every error is an InputError naming the key path and
 /// line; unknown keys are errors. Records every value used, defaults included, in
 /// `document.resolved()`.
