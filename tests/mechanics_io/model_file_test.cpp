@@ -2,6 +2,8 @@
 
 #include "undulate/mechanics_io/presets.hpp"
 
+#include <fstream>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -104,6 +106,38 @@ TEST(Model, SwitchingTheLawWithSetDropsTheOldLawsCoefficients) {
   const std::string in_file = error_of("[substrate]\nlaw = \"coulomb\"\nc_f = 0.28\n");
   EXPECT_THAT(in_file, HasSubstr("m.toml:3: substrate.c_f: is a coefficient of the granular law"));
   EXPECT_EQ(in_file.find("--"), std::string::npos) << in_file;
+}
+
+// body.modes given by an override on a preset whose body has spatial_frequency: the override is
+// blamed, naming the preset's key and line (it had been "preset …:9: body.spatial_frequency:
+// unknown key", blaming the preset; probe finding).
+TEST(Model, ABasisOverrideConflictingWithTheModelsNamesBoth) {
+  const std::string basis =
+      ": a backbone's curvature basis is body.modes or body.spatial_frequency, not both";
+  EXPECT_THAT(load_error("serpenoid-viscous", {"body.modes=[{kind=\"sin\"}, {kind=\"cos\"}]"}),
+              HasSubstr("override body.modes=[{kind=\"sin\"}, {kind=\"cos\"}]: body.modes: "
+                        "conflicts with the model's body.spatial_frequency (preset "
+                        "serpenoid-viscous:9)" +
+                        basis));
+  EXPECT_THAT(load_error("serpenoid-viscous", {"body.modes=2"}),
+              HasSubstr("override body.modes=2: body.modes: conflicts with the model's "
+                        "body.spatial_frequency (preset serpenoid-viscous:9)"));
+  // The other way round: a file with modes, spatial_frequency overridden.
+  const std::string path = ::testing::TempDir() + "/modes.toml";
+  {
+    std::ofstream out(path);
+    out << "[body]\nmodes = [{kind = \"sin\"}, {kind = \"cos\"}]\n";
+  }
+  EXPECT_THAT(load_error(path, {"body.spatial_frequency=2"}),
+              HasSubstr("override body.spatial_frequency=2: body.spatial_frequency: conflicts "
+                        "with the model's body.modes (" +
+                        path + ":2)"));
+  // Both in one file: neither is an override.
+  EXPECT_EQ(error_of("[body]\nspatial_frequency = 1.0\nmodes = [{kind = \"sin\"}]\n"),
+            "m.toml:3: body.modes: conflicts with body.spatial_frequency" + basis);
+  // An override replacing the preset's own basis key is fine.
+  EXPECT_EQ(load_model("serpenoid-viscous", {"body.spatial_frequency=0.65"}).body.modes().size(),
+            2u);
 }
 
 }  // namespace

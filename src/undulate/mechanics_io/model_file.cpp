@@ -53,6 +53,24 @@ Body read_backbone(const ConfigTable& body, std::string& unit, int& frame_points
   const int elements = body.integer("elements", 64, 2, 100000);
   const int points = body.integer("points_per_element", 1, 1, 16);
   std::vector<CurvatureMode> modes;
+  if (body.has("modes") && body.has("spatial_frequency")) {
+    // Blame the one that an override added: the other came with the model (a preset's
+    // spatial_frequency, say), and finish() would otherwise call it an unknown key.
+    const bool modes_given = body.overridden("modes");
+    const char* given = modes_given ? "modes" : "spatial_frequency";
+    const char* other = modes_given ? "spatial_frequency" : "modes";
+    const std::string basis =
+        "a backbone's curvature basis is body.modes or body.spatial_frequency, not both";
+    if (modes_given != body.overridden("spatial_frequency")) {
+      const std::string where = body.where(other);
+      const std::string source = where.substr(0, where.size() - body.key_path(other).size() - 2);
+      body.fail(given, "conflicts with the model's " + body.key_path(other) + " (" + source +
+                           "): " + basis +
+                           "; for the other basis edit a copy of the model (`undulate presets "
+                           "show NAME` prints a preset)");
+    }
+    body.fail("modes", "conflicts with body.spatial_frequency: " + basis);
+  }
   if (body.has("modes")) {
     for (const auto& mode : body.tables("modes")) {
       const std::string kind = mode.string("kind", "sin", {"sin", "cos", "power"});
