@@ -218,6 +218,7 @@ check fps-flag 2 "^undulate: error: --fps -3: must be a finite frame rate" -- "$
 check pcutoff-flag 2 "^undulate: error: --pcutoff 2: must be in \[0, 1\]" -- "$undulate" analyze $trial --fps 150 --pcutoff 2
 check xi-max-unbounded 2 "analysis.xi_max: must be > 0 and <= 20, got 1e\+09" -- "$undulate" analyze $trial --fps 150 --set analysis.xi_max=1e9
 check field-points-bound 2 "field.points: must be >= 2 and <= 2001" -- "$undulate" field purcell-viscous --set field.points=100000
+check elements-bound 2 "^undulate: error: --set body.elements=100000: body.elements: must be >= 2 and <= 4096 \(converged studies need 64 to 256" -- "$undulate" gait serpenoid-viscous --set body.elements=100000 --gait circle:r=1 --out eb
 check set-modes-conflict 2 "^undulate: error: --set body.modes=2: body.modes: conflicts with the model's body.spatial_frequency \(preset serpenoid-viscous:9\): a backbone's curvature basis is body.modes or body.spatial_frequency, not both" -- "$undulate" field serpenoid-viscous --set body.modes=2 --grid 11 --out mc
 check gait-centre-unbounded 2 "^undulate: error: --gait ellipse:a=1,cx=1e308: cx: must be within \[-1e6, 1e6\] \(the widest field window\), got 1e\+308$" -- "$undulate" gait serpenoid-viscous --gait "ellipse:a=1,cx=1e308" --out gu
 # Optimize options no loop in the window can satisfy: refused before any field, naming the flag,
@@ -225,7 +226,7 @@ check gait-centre-unbounded 2 "^undulate: error: --gait ellipse:a=1,cx=1e308: cx
 check optimize-centre-outside 2 "^undulate: error: --fix cx=1e308: cx = 1e\+308 is outside the search window's r1 range \[-8, 8\]; the window is the model's field.r1, field.r2$" -- "$undulate" optimize serpenoid-viscous --fix cx=1e308 --grid 21 --starts 1 --out oco
 check optimize-amplitude-outside 2 "^undulate: error: --amplitude 100:200: the smallest amplitude a = 100 exceeds 11.359, the largest semi-major axis of an ellipse inside the search window r1 \[-8, 8\], r2 \[-8, 8\] \(centre cx = 0, cy = 0\); the window is the model's field.r1, field.r2$" -- "$undulate" optimize lizard-kadwa --amplitude 100:200 --out oao
 check optimize-no-room-for-default-amplitude 2 "^undulate: error: --fix cx=7.99 --fix sigma=1: the smallest amplitude a = 0.4 exceeds 0.042," -- "$undulate" optimize serpenoid-viscous --fix cx=7.99 --fix sigma=1 --out oao
-for f in mc gu oco oao; do [ -e $f ] && { echo "FAIL refused run wrote $f"; failed=$((failed + 1)); }; done
+for f in eb mc gu oco oao; do [ -e $f ] && { echo "FAIL refused run wrote $f"; failed=$((failed + 1)); }; done
 check midline-blames-key 2 "unknown_part.toml:2: body.midline: no body part 'nose' in" -- "$undulate" analyze $trial --config unknown_part.toml --fps 150
 printf '[feet]\nfore_left = "paw"\n' >bad_foot.toml
 check feet-blames-key 2 "bad_foot.toml:2: feet.fore_left: no body part 'paw'" -- "$undulate" analyze $trial --config bad_foot.toml --fps 150

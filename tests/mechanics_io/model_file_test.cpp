@@ -140,6 +140,25 @@ TEST(Model, ABasisOverrideConflictingWithTheModelsNamesBoth) {
             2u);
 }
 
+// body.elements is bounded by kMaxElements (4096; converged studies need 64 to 256), which a gait
+// of 100000 elements had taken minutes to find out; the diagnostic's refinement may double it.
+TEST(Model, ElementsBeyondTheBoundAreRefused) {
+  EXPECT_EQ(kMaxElements, 4096);
+  EXPECT_EQ(load_error("serpenoid-viscous", {"body.elements=4097"}),
+            "override body.elements=4097: body.elements: must be >= 2 and <= 4096 (converged "
+            "studies need 64 to 256, docs/mechanics.md), got 4097");
+  EXPECT_THAT(error_of("[body]\nelements = 100000\n"),
+              HasSubstr("m.toml:2: body.elements: must be >= 2 and <= 4096"));
+  EXPECT_THAT(error_of("[body]\nelements = 1\n"),
+              HasSubstr("m.toml:2: body.elements: must be >= 2 and <= 4096"));
+  const std::vector<std::string> keys = {"body.elements=4096"};
+  const Model largest = load_model("serpenoid-viscous", keys);
+  EXPECT_EQ(largest.body.segment_count(), 4096);
+  const auto refined = load_refined_model("serpenoid-viscous", keys, largest);
+  ASSERT_TRUE(refined.has_value());
+  EXPECT_EQ(refined->body.segment_count(), 8192);
+}
+
 }  // namespace
 }  // namespace undulate::mechanics_io
 

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "undulate/core/error.hpp"
 #include "undulate/mechanics/optimal_frame.hpp"
@@ -48,9 +49,17 @@ BodyFrame read_frame(const ConfigTable& body, bool chain, const Eigen::VectorXd&
   return frame;
 }
 
-Body read_backbone(const ConfigTable& body, std::string& unit, int& frame_points) {
+// `max_elements`: kMaxElements, or twice that for the convergence diagnostic's refined model.
+Body read_backbone(const ConfigTable& body, std::string& unit, int& frame_points,
+                   int max_elements) {
   unit = "1/BL";
-  const int elements = body.integer("elements", 64, 2, 100000);
+  const int elements = body.integer("elements", 64, std::numeric_limits<int>::min(),
+                                    std::numeric_limits<int>::max());
+  if (elements < 2 || elements > max_elements) {
+    body.fail("elements", "must be >= 2 and <= " + std::to_string(max_elements) +
+                              " (converged studies need 64 to 256, docs/mechanics.md), got " +
+                              std::to_string(elements));
+  }
   const int points = body.integer("points_per_element", 1, 1, 16);
   std::vector<CurvatureMode> modes;
   if (body.has("modes") && body.has("spatial_frequency")) {
@@ -271,9 +280,7 @@ std::array<double, 2> read_range(const ConfigTable& table, std::string_view key,
   return {values[0], values[1]};
 }
 
-}  // namespace
-
-Model read_model(io::ConfigDocument& document) {
+Model read_model(io::ConfigDocument& document, int max_elements) {
   const ConfigTable root = ConfigTable::root(document);
   const std::string name = root.string("name", document.source(), {});
   const ConfigTable body_table = root.table("body");
@@ -281,7 +288,7 @@ Model read_model(io::ConfigDocument& document) {
   std::string unit;
   int frame_points = 0;
   Body body = kind == "chain" ? read_chain(body_table, unit, frame_points)
-                              : read_backbone(body_table, unit, frame_points);
+                              : read_backbone(body_table, unit, frame_points, max_elements);
   const std::string quadrature =
       body_table.string("contact_quadrature", "auto", {"auto", "split-segments", "points"});
   body_table.finish();
@@ -341,6 +348,12 @@ Model read_model(io::ConfigDocument& document) {
   return model;
 }
 
+}  // namespace
+
+Model read_model(io::ConfigDocument& document) {
+  return read_model(document, kMaxElements);
+}
+
 io::ConfigDocument open_model_document(const std::string& name_or_path) {
   if (std::filesystem::is_regular_file(name_or_path)) {
     return io::ConfigDocument::from_file(name_or_path);
@@ -386,7 +399,7 @@ std::optional<Model> load_refined_model(const std::string& name_or_path,
 std::optional<Model> refined_model(io::ConfigDocument document, const Model& model) {
   if (model.body.modes().empty()) return std::nullopt;
   document.set("body.elements=" + std::to_string(2 * model.body.segment_count()));
-  return read_model(document);
+  return read_model(document, 2 * kMaxElements);
 }
 
 }  // namespace undulate::mechanics_io

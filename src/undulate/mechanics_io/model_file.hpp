@@ -17,6 +17,11 @@ namespace undulate::mechanics_io {
 /// million is already no body; a wider window only overflows its grid.
 inline constexpr double kMaxWindow = 1e6;
 
+/// The most elements a backbone's `body.elements` may have: converged studies need 64 to 256
+/// (docs/mechanics.md "Quadrature of the trunk"); more only makes a gait take minutes. The
+/// convergence diagnostic's refined model (refined_model) may have twice as many.
+inline constexpr int kMaxElements = 4096;
+
 /// Builds a model from a TOML document. Every error is an InputError naming the key path and
 /// line; unknown keys are errors. Records every value used, defaults included, in
 /// `document.resolved()`.
