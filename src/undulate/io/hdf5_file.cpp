@@ -15,8 +15,8 @@ namespace undulate::io {
 namespace {
 
 // HDF5's C API, loaded on first use (dlopen) rather than linked: the library and the two dozen it
-// depends on (curl, TLS, Kerberos, LDAP) cost every undulate process about 500 page faults at
-// start, 40 % of its start-up (docs/performance.md), and only tracker .h5 files need them.
+// depends on (curl, TLS, Kerberos, LDAP) cost every undulate process about 470 page faults at
+// start, more than half of its start-up (docs/performance.md ¹³); only tracker .h5 files need them.
 // UNDULATE_HDF5_LIBRARY is the soname of the HDF5 the build found (src/undulate/io/CMakeLists.txt).
 struct Hdf5Api {
   decltype(&H5Eset_auto2) set_error_printing;
