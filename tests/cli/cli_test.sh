@@ -39,6 +39,16 @@ else passed=$((passed + 1)); fi
 sleap_h5=$shared_data/sleap_formats/predictions.analysis.h5
 if [ -f "$sleap_h5" ]; then
   check sleap-h5 0 '"xi"' -- "$undulate" -q analyze "$sleap_h5" --fps 30 --out sleap-h5
+  # Truncated copies read on several threads: HDF5's error stacks (per thread) stay silent.
+  printf 'path,fps\n%s,30\n' "$sleap_h5" >h5_manifest.csv
+  for i in 1 2 3 4 5 6; do
+    head -c 4000 "$sleap_h5" >"truncated$i.h5"
+    echo "truncated$i.h5,30" >>h5_manifest.csv
+  done
+  check h5-batch-threads 0 "truncated6.h5: cannot open as HDF5" -- env OMP_NUM_THREADS=4 "$undulate" -q batch h5_manifest.csv --out h5-batch
+  if grep -q "HDF5-DIAG" err.txt; then
+    echo "FAIL h5-batch-quiet: HDF5 printed its own error stack"; failed=$((failed + 1))
+  else passed=$((passed + 1)); fi
 fi
 check no-subcommand 2 "subcommand" -- "$undulate"
 check unknown-option 2 "" -- "$undulate" field purcell-viscous --bogus
@@ -230,7 +240,7 @@ check fps-flag 2 "^undulate: error: --fps -3: must be a finite frame rate" -- "$
 check pcutoff-flag 2 "^undulate: error: --pcutoff 2: must be in \[0, 1\]" -- "$undulate" analyze $trial --fps 150 --pcutoff 2
 check xi-max-unbounded 2 "analysis.xi_max: must be > 0 and <= 20, got 1e\+09" -- "$undulate" analyze $trial --fps 150 --set analysis.xi_max=1e9
 check field-points-bound 2 "field.points: must be >= 2 and <= 2001" -- "$undulate" field purcell-viscous --set field.points=100000
-check elements-bound 2 "^undulate: error: --set body.elements=100000: body.elements: must be >= 2 and <= 4096 \(converged studies need 64 to 256" -- "$undulate" gait serpenoid-viscous --set body.elements=100000 --gait circle:r=1 --out eb
+check elements-bound 2 "^undulate: error: --set body.elements=100000: body.elements: must be >= 2 and <= 4096, got 100000" -- "$undulate" gait serpenoid-viscous --set body.elements=100000 --gait circle:r=1 --out eb
 check set-modes-conflict 2 "^undulate: error: --set body.modes=2: body.modes: conflicts with the model's body.spatial_frequency \(preset serpenoid-viscous:9\): a backbone's curvature basis is body.modes or body.spatial_frequency, not both" -- "$undulate" field serpenoid-viscous --set body.modes=2 --grid 11 --out mc
 check gait-centre-unbounded 2 "^undulate: error: --gait ellipse:a=1,cx=1e308: cx: must be within \[-1e6, 1e6\] \(the widest field window\), got 1e\+308$" -- "$undulate" gait serpenoid-viscous --gait "ellipse:a=1,cx=1e308" --out gu
 # Optimize options no loop in the window can satisfy: refused before any field, naming the flag,

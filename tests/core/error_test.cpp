@@ -12,7 +12,10 @@ namespace {
 TEST(FormatNumber, CompactAtAnyMagnitude) {
   EXPECT_EQ(format_number(1e308), "1e+308");
   EXPECT_EQ(format_number(-1e308), "-1e+308");
-  EXPECT_EQ(format_number(62.711755), "62.7118");
+  EXPECT_EQ(format_number(62.711755), "62.711755");
+  EXPECT_EQ(format_number(8.0000001), "8.0000001");  // not rounded onto a bound of 8
+  EXPECT_EQ(format_number(1000000.4), "1000000.4");
+  EXPECT_EQ(format_number(2.0 / 3.0), "0.666667");  // a computed value
   EXPECT_EQ(format_number(0.25), "0.25");
   EXPECT_EQ(format_number(8.0), "8");
   EXPECT_EQ(format_number(3.5e-7), "3.5e-07");

@@ -135,7 +135,24 @@ TEST(Clean, OutliersInTimeAreDroppedThenFilled) {
     EXPECT_NEAR(c.x(f, 1), 0.5 * f, 1e-12) << f;
     EXPECT_EQ(c.y(f, 1), 0.0) << f;
   }
+  // Two-frame glitches at the trial's start and end, and just after a gap, are outvoted too: the
+  // window shifts to the nearest valid frames there.
+  io::TrackSet ends = t;
+  ends.y(10, 1) = ends.x(20, 1) = ends.x(21, 1) = 0.0;
+  for (int f = 0; f < frames; ++f) ends.x(f, 1) = 0.5 * f;
+  ends.x(0, 1) = ends.x(1, 1) = 90.0;
+  ends.x(frames - 2, 1) = ends.x(frames - 1, 1) = -90.0;
+  ends.likelihood(12, 1) = ends.likelihood(13, 1) = 0.0;  // a gap, then two glitched frames
+  ends.y(14, 1) = ends.y(15, 1) = 70.0;
+  const CleanTracks shifted = clean_tracks(ends, {0, 1, 2, 3}, 0.6, 5, false, {5, 2.0});
+  EXPECT_EQ(shifted.points_rejected, 6);
+  for (int f = 2; f < frames - 2; ++f) {
+    EXPECT_NEAR(shifted.x(f, 1), 0.5 * f, 1e-12) << f;
+    EXPECT_EQ(shifted.y(f, 1), 0.0) << f;
+  }
+  EXPECT_TRUE(std::isnan(shifted.x(0, 1)));  // never extrapolated
   EXPECT_THROW(clean_tracks(t, {0, 1, 2, 3}, 0.6, 2, false, {4, 2.0}), std::invalid_argument);
+  EXPECT_THROW(clean_tracks(t, {0, 1, 2, 3}, 0.6, 2, false, {27, 2.0}), std::invalid_argument);
   EXPECT_THROW(clean_tracks(t, {0, 1, 2, 3}, 0.6, 2, false, {5, 0.0}), std::invalid_argument);
   EXPECT_NEAR(median_polyline_length(t, {0, 2, 3}, 0.6), 0.0, 1e-12);
   t.x(5, 3) = 4.0;

@@ -56,12 +56,22 @@ TEST(Quality, TrackingGlitchesAreRejectedBeforeTheyMoveXiOrSigma) {
   const SyntheticTrial spec = noisy_trial();
   const io::TrackSet clean = make_synthetic_trial(spec);
   io::TrackSet glitched = clean;
-  int glitches = 0;
-  for (int t = 20; t + 1 < glitched.frame_count(); t += 40, glitches += 3) {
-    glitched.x(t, 8) = 1e5;                                // one frame, mid-body
-    glitched.y(t + 1, 3) = glitched.y(t + 1, 3) + 4000.0;  // two frames, near the head
-    glitched.y(t + 2, 3) = glitched.y(t + 2, 3) + 4000.0;
+  int glitches = 0;  // those not already dropped (the trial's own dropouts, under the cut-off)
+  auto glitch = [&](int frame, int point, double dx, double dy) {
+    glitched.x(frame, point) += dx;
+    glitched.y(frame, point) += dy;
+    glitches += glitched.likelihood(frame, point) >= TrialConfig{}.pcutoff ? 1 : 0;
+  };
+  for (int t = 20; t + 2 < glitched.frame_count(); t += 40) {
+    glitch(t, 8, 1e5, 0.0);       // one frame, mid-body
+    glitch(t + 1, 3, 0.0, 4000);  // two frames, near the head
+    glitch(t + 2, 3, 0.0, 4000);
   }
+  glitch(0, 5, 0.0, -4000);  // two frames at the start
+  glitch(1, 5, 0.0, -4000);
+  const int last = glitched.frame_count() - 1;
+  glitch(last - 1, 15, 3000, 0.0);  // and at the end
+  glitch(last, 15, 3000, 0.0);
   const TrialAnalysis reference = analyze_tracks(clean, config_for(spec));
   const TrialAnalysis a = analyze_tracks(glitched, config_for(spec));
   EXPECT_EQ(reference.points_rejected, 0);

@@ -145,8 +145,11 @@ TEST(Model, ABasisOverrideConflictingWithTheModelsNamesBoth) {
 TEST(Model, ElementsBeyondTheBoundAreRefused) {
   EXPECT_EQ(kMaxElements, 4096);
   EXPECT_EQ(load_error("serpenoid-viscous", {"body.elements=4097"}),
-            "override body.elements=4097: body.elements: must be >= 2 and <= 4096 (converged "
-            "studies need 64 to 256, docs/mechanics.md), got 4097");
+            "override body.elements=4097: body.elements: must be >= 2 and <= 4096, got 4097");
+  // Beyond an int too: the message gives the model's bounds, not the integer type's.
+  EXPECT_EQ(load_error("serpenoid-viscous", {"body.elements=10000000000"}),
+            "override body.elements=10000000000: body.elements: must be >= 2 and <= 4096, got "
+            "10000000000");
   EXPECT_THAT(error_of("[body]\nelements = 100000\n"),
               HasSubstr("m.toml:2: body.elements: must be >= 2 and <= 4096"));
   EXPECT_THAT(error_of("[body]\nelements = 1\n"),

@@ -18,8 +18,10 @@ class ComputationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// A number for a message: at most 6 significant digits, compact at any magnitude ("0.25",
-/// "1e+308", "-3.5e-07", "nan", "inf"), never std::to_string's 300 digits of a large double.
+/// A number for a message, compact at any magnitude ("0.25", "1e+308", "-3.5e-07", "nan", "inf"),
+/// never std::to_string's 300 digits of a large double: the shortest form that reads back as the
+/// value where that has at most 10 digits (so 8.0000001 is not shown as its bound 8), else 6
+/// significant digits.
 std::string format_number(double value);
 
 [[noreturn]] void assertion_failed(const char* condition, const char* file, int line,

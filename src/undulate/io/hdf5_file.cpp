@@ -53,6 +53,7 @@ const Hdf5Api& hdf5(const std::string& path) {
   if (loaded) return api;
   void* library = dlopen(UNDULATE_HDF5_LIBRARY, RTLD_NOW | RTLD_LOCAL);
   auto fail = [&](const std::string& what) {
+    if (library != nullptr) dlclose(library);
     throw InputError(path + ": reading HDF5 needs " + UNDULATE_HDF5_LIBRARY +
                      " (Debian's libhdf5-dev, scripts/setup): " + what);
   };
@@ -65,7 +66,8 @@ const Hdf5Api& hdf5(const std::string& path) {
     if (address == nullptr) fail(std::string("no symbol ") + name);
     target = reinterpret_cast<std::remove_reference_t<decltype(target)>>(address);
   };
-  // The library must be the release the headers describe (H5check_version() would abort).
+  // The library must be the major.minor release the headers describe (H5check_version() would
+  // abort instead).
   decltype(&H5get_libversion) version = nullptr;
   symbol(version, "H5get_libversion");
   unsigned major = 0, minor = 0, release = 0;
@@ -110,8 +112,6 @@ const Hdf5Api& hdf5(const std::string& path) {
   if (open() < 0) fail("H5open failed");
   api.native_double = *native_double;
   api.c_string = *c_string;
-  // HDF5's own error printing silenced: failures become InputError naming file and dataset.
-  api.set_error_printing(H5E_DEFAULT, nullptr, nullptr);
   loaded = true;
   return api;
 }
@@ -176,6 +176,9 @@ bool is_hdf5(const std::string& path) {
 
 Hdf5File::Hdf5File(const std::string& path) : path_(path) {
   const Hdf5Api& api = hdf5(path);
+  // HDF5's own error printing silenced (its error stacks are per thread in Debian's thread-safe
+  // build, so on every call): failures become InputError naming file and dataset.
+  api.set_error_printing(H5E_DEFAULT, nullptr, nullptr);
   id_ = api.file_open(path.c_str(), kReadOnly, H5P_DEFAULT);
   if (id_ < 0) throw InputError(path + ": cannot open as HDF5");
 }

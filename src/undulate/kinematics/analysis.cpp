@@ -226,7 +226,9 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
   // Outliers are judged against the raw midline's median length, the glitches' own frames aside.
   const double raw_length = median_polyline_length(tracks, columns, config.pcutoff);
   OutlierRejection outliers;
-  if (config.outlier_window > 0 && raw_length > 0.0) {
+  // A distance too large to represent rejects nothing: the same as none.
+  if (config.outlier_window > 0 && raw_length > 0.0 &&
+      std::isfinite(config.outlier_distance * raw_length)) {
     outliers = {config.outlier_window, config.outlier_distance * raw_length};
   }
   const CleanTracks clean =

@@ -7,10 +7,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "undulate/core/error.hpp"
+
 namespace undulate::kinematics {
 namespace {
-
-constexpr int kMaxOutlierWindow = 101;
 
 // The median of values[0, n), which it reorders (a window's few values by insertion).
 double median(double* values, int n) {
@@ -53,15 +53,20 @@ long reject_outliers(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, int p,
   const double limit = outliers.distance * outliers.distance;
   std::array<double, kMaxOutlierWindow> xs{}, ys{};
   long rejected = 0;
-  int first = 0, last = 0;  // the window's valid frames: [first, last)
   for (int i = 0; i < n; ++i) {
     const int t = index[static_cast<std::size_t>(i)];
-    while (index[static_cast<std::size_t>(first)] < t - half) ++first;
-    while (last < n && index[static_cast<std::size_t>(last)] <= t + half) ++last;
+    // The `window` valid positions nearest to t, centred on it where the trial and its gaps allow
+    // (shifted at the ends and beside a gap, so that a glitch there is outvoted too), within
+    // window − 1 frames of t: [first, last).
+    int first = std::max(0, std::min(i - half, n - outliers.window));
+    int last = std::min(n, first + outliers.window);
+    while (index[static_cast<std::size_t>(first)] < t - (outliers.window - 1)) ++first;
+    while (index[static_cast<std::size_t>(last - 1)] > t + (outliers.window - 1)) --last;
     const int count = last - first;
     if (count < 3) continue;
-    // Where every position in the window is within distance/√2 of this one in x and in y, so are
-    // the medians: not an outlier, and no sort needed (most points, in a clean trial).
+    // Where the window's positions differ from this one by at most spread_x in x and spread_y in
+    // y, so do the medians: with spread_x² + spread_y² ≤ distance², not an outlier, and no sort
+    // needed (most points, in a clean trial).
     double spread_x = 0.0, spread_y = 0.0;
     for (int u = first; u < last; ++u) {
       spread_x = std::max(
@@ -109,12 +114,14 @@ double median_polyline_length(const io::TrackSet& tracks, const std::vector<int>
 CleanTracks clean_tracks(const io::TrackSet& tracks, const std::vector<int>& columns,
                          double pcutoff, int max_gap, bool y_down,
                          const OutlierRejection& outliers) {
-  if (outliers.window != 0 &&
-      (outliers.window < 3 || outliers.window % 2 == 0 || outliers.window > kMaxOutlierWindow ||
-       !(outliers.distance > 0.0) || !std::isfinite(outliers.distance))) {
-    throw std::invalid_argument("clean_tracks: the outlier window must be 0 or odd in [3, " +
-                                std::to_string(kMaxOutlierWindow) +
-                                "] with a positive finite distance");
+  if (!valid_outlier_window(outliers.window)) {
+    throw std::invalid_argument("clean_tracks: outlier window " + std::to_string(outliers.window) +
+                                ": must be 0 (none) or odd in [3, " +
+                                std::to_string(kMaxOutlierWindow) + "]");
+  }
+  if (outliers.window != 0 && !(outliers.distance > 0.0 && std::isfinite(outliers.distance))) {
+    throw std::invalid_argument("clean_tracks: outlier distance " +
+                                format_number(outliers.distance) + ": must be positive and finite");
   }
   const int frames = tracks.frame_count();
   const auto points = static_cast<int>(columns.size());

@@ -22,18 +22,26 @@ struct CleanTracks {
   long points_filled = 0;    // restored by interpolation
 };
 
+/// The widest outlier window (frames).
+constexpr int kMaxOutlierWindow = 25;
+
 /// Tracking glitches (a point that jumps away for a frame or two, with high likelihood):
-/// a point farther than `distance` (input units) from the median of its own positions over the
-/// `window` frames centred on it (x and y medians apart, over the frames where it is valid, at
-/// least 3) is treated as missing. Steady motion keeps a point at its running median whatever its
-/// speed, so jumps are caught and motion is not, as long as a point moves well under distance/2 a
-/// frame (next to a glitch of g frames the median shifts by up to g frames' motion); a window of w
-/// frames catches runs of up to (w − 1)/2 glitched frames. window = 0: no rejection
-/// (docs/kinematics.md, cleaning).
+/// a point farther than `distance` (input units) from the median of its own positions (x and y
+/// apart) over its `window` valid frames nearest in time (centred on it where it can be; shifted
+/// at the trial's ends and beside gaps; all within window − 1 frames; at least 3) is treated as
+/// missing. A window of w catches runs of up to (w − 1)/2 glitched frames anywhere. Steady motion
+/// is not caught as long as a point moves less than distance / ((w − 1)/2) a frame: the median is
+/// up to (w − 1)/2 frames' motion away where the window is shifted or beside a glitch.
+/// window = 0: no rejection (docs/kinematics.md, cleaning).
 struct OutlierRejection {
   int window = 0;
   double distance = 0.0;
 };
+
+/// Whether `window` is an OutlierRejection window: 0, or odd in [3, kMaxOutlierWindow].
+constexpr bool valid_outlier_window(int window) {
+  return window == 0 || (window >= 3 && window % 2 == 1 && window <= kMaxOutlierWindow);
+}
 
 /// Median over frames of the polyline through `columns` (input units), over the frames where
 /// every one of them is finite with likelihood ≥ pcutoff; NaN when there is no such frame.

@@ -160,7 +160,9 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
   check_track_coordinates(tracks, columns, config.pcutoff);
   const double length = wave.body_length;
   OutlierRejection outliers;
-  if (config.outlier_window > 0 && length > 0.0) {
+  // A distance too large to represent rejects nothing: the same as none.
+  if (config.outlier_window > 0 && length > 0.0 &&
+      std::isfinite(config.outlier_distance * length)) {
     outliers = {config.outlier_window, config.outlier_distance * length};
   }
   const CleanTracks clean =

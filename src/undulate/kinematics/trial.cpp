@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "undulate/core/error.hpp"
+#include "undulate/kinematics/clean.hpp"
 
 namespace undulate::kinematics {
 
@@ -45,12 +46,13 @@ TrialConfig read_trial_config(io::ConfigDocument& document) {
   c.scale = tracks.number("scale", c.scale, Bounds::positive());
   c.y_down = tracks.boolean("y_down", c.y_down);
   c.max_gap = tracks.integer("max_gap", c.max_gap, 0, 1000000);
-  c.outlier_window = tracks.integer("outlier_window", c.outlier_window, 0, 101);
-  if (c.outlier_window != 0 && (c.outlier_window < 3 || c.outlier_window % 2 == 0)) {
+  c.outlier_window = tracks.integer("outlier_window", c.outlier_window, 0, kMaxOutlierWindow);
+  if (!valid_outlier_window(c.outlier_window)) {
     tracks.fail("outlier_window", "must be 0 (no rejection) or odd and at least 3, got " +
                                       std::to_string(c.outlier_window));
   }
-  c.outlier_distance = tracks.number("outlier_distance", c.outlier_distance, Bounds::positive());
+  c.outlier_distance = tracks.number("outlier_distance", c.outlier_distance,
+                                     Bounds{0.0, kMaxOutlierDistance, true, false});
   c.reading.individual = tracks.string("individual", "", {});
   c.reading.plane = tracks.string("plane", "xy", {"xy", "xz", "yz"});
   c.reading.columns.frame = tracks.string("frame_column", "frame", {});

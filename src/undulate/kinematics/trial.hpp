@@ -55,7 +55,7 @@ struct TrialConfig {
   /// midline polyline) from the median of its positions over the `outlier_window` frames centred
   /// on it is dropped before gaps are filled (kinematics::OutlierRejection); window 0 = none.
   int outlier_window = 5;
-  double outlier_distance = 0.2;
+  double outlier_distance = 0.2;  // at most kMaxOutlierDistance
   /// Arc-length samples of κ(s, t) written to curvature.csv.
   int samples = 41;
   CurvatureOptions curvature;
@@ -75,6 +75,9 @@ void check_track_names(const io::TrackSet& tracks, const TrialConfig& config);
 /// The largest |coordinate| analysed (any unit): with it squared distances and their sums over a
 /// trial stay far from overflowing a double, so that results do not depend on the unit.
 constexpr double kMaxCoordinate = 1e100;
+
+/// The largest tracks.outlier_distance (BL): farther than that, nothing is an outlier.
+constexpr double kMaxOutlierDistance = 10.0;
 
 /// Checks the coordinates of the body parts `columns` that the analysis would use (finite, and
 /// likelihood ≥ `pcutoff`; the others are missing points) against ±kMaxCoordinate; InputError

@@ -116,9 +116,10 @@ class OptimizeOptionError : public InputError {
   std::string detail_;
 };
 
-/// The options' own consistency, without a model (optimize_gait checks it first): counts and
-/// tolerances, a finite non-empty window, the amplitude bounds, the fixed values, and that the
-/// window can hold a loop of the family: a fixed centre inside the window, and the smallest a
+/// The options' own consistency, without a model (optimize_gait checks it first): the counts
+/// (starts, evaluations, steps), a finite non-empty window, the amplitude bounds, the fixed values,
+/// and that the window can hold a loop of the family: a fixed centre inside the window, and the
+/// smallest a
 /// (`amplitude[0]`, or a fixed a) no larger than the largest semi-major axis of an ellipse with
 /// the fixed σ, angle and centre that stays inside it (to the window constraint's 0.2 %).
 /// OptimizeOptionError naming the first parameter at fault.

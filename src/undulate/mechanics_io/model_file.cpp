@@ -53,13 +53,8 @@ BodyFrame read_frame(const ConfigTable& body, bool chain, const Eigen::VectorXd&
 Body read_backbone(const ConfigTable& body, std::string& unit, int& frame_points,
                    int max_elements) {
   unit = "1/BL";
-  const int elements = body.integer("elements", 64, std::numeric_limits<int>::min(),
-                                    std::numeric_limits<int>::max());
-  if (elements < 2 || elements > max_elements) {
-    body.fail("elements", "must be >= 2 and <= " + std::to_string(max_elements) +
-                              " (converged studies need 64 to 256, docs/mechanics.md), got " +
-                              std::to_string(elements));
-  }
+  // Converged studies need 64 to 256 elements (docs/mechanics.md).
+  const int elements = body.integer("elements", 64, 2, max_elements);
   const int points = body.integer("points_per_element", 1, 1, 16);
   std::vector<CurvatureMode> modes;
   if (body.has("modes") && body.has("spatial_frequency")) {
