@@ -39,8 +39,14 @@ struct Hdf5Api {
   decltype(&H5Tcopy) type_copy;
   decltype(&H5Tset_size) type_set_size;
   decltype(&H5Tclose) type_close;
-  hid_t native_double = -1;
-  hid_t c_string = -1;
+  decltype(&H5open) open;
+  // H5T_NATIVE_DOUBLE and H5T_C_S1 are variables that open() (re)initialises; read them, as the
+  // macros do, after calling it.
+  const hid_t* native_double_variable;
+  const hid_t* c_string_variable;
+
+  hid_t native_double() const { return open() >= 0 ? *native_double_variable : -1; }
+  hid_t c_string() const { return open() >= 0 ? *c_string_variable : -1; }
 };
 
 // The loaded API, or InputError naming `path` (the file that needed it) when the library or one
@@ -76,8 +82,7 @@ const Hdf5Api& hdf5(const std::string& path) {
          std::to_string(release) + ", undulate was built for " + std::to_string(H5_VERS_MAJOR) +
          "." + std::to_string(H5_VERS_MINOR));
   }
-  decltype(&H5open) open = nullptr;
-  symbol(open, "H5open");
+  symbol(api.open, "H5open");
   symbol(api.set_error_printing, "H5Eset_auto2");
   symbol(api.file_open, "H5Fopen");
   symbol(api.file_close, "H5Fclose");
@@ -98,20 +103,18 @@ const Hdf5Api& hdf5(const std::string& path) {
   symbol(api.type_copy, "H5Tcopy");
   symbol(api.type_set_size, "H5Tset_size");
   symbol(api.type_close, "H5Tclose");
-  // H5T_NATIVE_DOUBLE and H5T_C_S1 are variables that H5open() initialises. Where the program
-  // also links HDF5 (a test that writes files), its executable holds the variables' live copies
-  // (copy relocations), found first in the global scope; else the library's own are.
+  // Where the program also links HDF5 (a test that writes files), its executable holds the type
+  // variables' live copies (copy relocations), found first in the global scope; else the
+  // library's own are.
   auto variable = [&](const char* name) {
     void* address = dlsym(RTLD_DEFAULT, name);
     if (address == nullptr) address = dlsym(library, name);
     if (address == nullptr) fail(std::string("no symbol ") + name);
     return static_cast<const hid_t*>(address);
   };
-  const hid_t* native_double = variable("H5T_NATIVE_DOUBLE_g");
-  const hid_t* c_string = variable("H5T_C_S1_g");
-  if (open() < 0) fail("H5open failed");
-  api.native_double = *native_double;
-  api.c_string = *c_string;
+  api.native_double_variable = variable("H5T_NATIVE_DOUBLE_g");
+  api.c_string_variable = variable("H5T_C_S1_g");
+  if (api.open() < 0) fail("H5open failed");
   loaded = true;
   return api;
 }
@@ -216,7 +219,7 @@ std::vector<double> Hdf5File::read_numbers(const std::string& dataset,
   const std::size_t count = checked_count(api, ds.id, shape, sizeof(double), path_, dataset);
   dims.assign(shape.begin(), shape.end());
   std::vector<double> values(count);
-  if (count > 0 && api.dataset_read(ds.id, api.native_double, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+  if (count > 0 && api.dataset_read(ds.id, api.native_double(), H5S_ALL, H5S_ALL, H5P_DEFAULT,
                                     values.data()) < 0) {
     throw InputError(path_ + ": cannot read dataset " + dataset);
   }
@@ -239,7 +242,7 @@ std::vector<std::string> Hdf5File::read_strings(const std::string& dataset) cons
                                           variable ? 8 : size, path_, dataset);
   std::vector<std::string> out;
   if (variable) {
-    Handle memory{api.type_copy(api.c_string), api.type_close};
+    Handle memory{api.type_copy(api.c_string()), api.type_close};
     api.type_set_size(memory.id, H5T_VARIABLE);
     std::vector<char*> raw(count, nullptr);
     if (api.dataset_read(ds.id, memory.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, raw.data()) < 0) {

@@ -224,15 +224,9 @@ TrialAnalysis analyze_tracks(const io::TrackSet& tracks, const TrialConfig& conf
   const std::vector<int> columns = midline_columns(tracks, config, a.midline_points);
   check_track_coordinates(tracks, columns, config.pcutoff);
   // Outliers are judged against the raw midline's median length, the glitches' own frames aside.
-  const double raw_length = median_polyline_length(tracks, columns, config.pcutoff);
-  OutlierRejection outliers;
-  // A distance too large to represent rejects nothing: the same as none.
-  if (config.outlier_window > 0 && raw_length > 0.0 &&
-      std::isfinite(config.outlier_distance * raw_length)) {
-    outliers = {config.outlier_window, config.outlier_distance * raw_length};
-  }
-  const CleanTracks clean =
-      clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down, outliers);
+  const CleanTracks clean = clean_tracks(
+      tracks, columns, config.pcutoff, config.max_gap, config.y_down,
+      outlier_rejection(config, median_polyline_length(tracks, columns, config.pcutoff)));
   a.frames_total = tracks.frame_count();
   a.frames_used = clean.frames_used;
   a.points_dropped = clean.points_dropped;

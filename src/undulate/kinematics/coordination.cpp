@@ -159,14 +159,8 @@ Coordination analyze_coordination(const io::TrackSet& tracks, const TrialConfig&
   }
   check_track_coordinates(tracks, columns, config.pcutoff);
   const double length = wave.body_length;
-  OutlierRejection outliers;
-  // A distance too large to represent rejects nothing: the same as none.
-  if (config.outlier_window > 0 && length > 0.0 &&
-      std::isfinite(config.outlier_distance * length)) {
-    outliers = {config.outlier_window, config.outlier_distance * length};
-  }
-  const CleanTracks clean =
-      clean_tracks(tracks, columns, config.pcutoff, config.max_gap, config.y_down, outliers);
+  const CleanTracks clean = clean_tracks(tracks, columns, config.pcutoff, config.max_gap,
+                                         config.y_down, outlier_rejection(config, length));
   const int n = tracks.frame_count();
   c.stance_speed =
       options.stance_speed > 0 ? options.stance_speed : 0.3 * std::abs(wave.speed_bl_per_s);

@@ -6,7 +6,6 @@
 #include <utility>
 
 #include "undulate/core/error.hpp"
-#include "undulate/kinematics/clean.hpp"
 
 namespace undulate::kinematics {
 
@@ -111,6 +110,12 @@ void check_track_coordinates(const io::TrackSet& tracks, const std::vector<int>&
       }
     }
   }
+}
+
+OutlierRejection outlier_rejection(const TrialConfig& config, double body_length) {
+  const double distance = config.outlier_distance * body_length;
+  if (config.outlier_window == 0 || !(body_length > 0.0) || !std::isfinite(distance)) return {};
+  return {config.outlier_window, distance};
 }
 
 void check_track_names(const io::TrackSet& tracks, const TrialConfig& config) {

@@ -6,6 +6,7 @@
 
 #include "undulate/io/config.hpp"
 #include "undulate/io/tracks.hpp"
+#include "undulate/kinematics/clean.hpp"
 #include "undulate/kinematics/curvature.hpp"
 #include "undulate/kinematics/wave.hpp"
 
@@ -51,9 +52,9 @@ struct TrialConfig {
   bool y_down = true;
   /// Gaps up to this many frames are filled by linear interpolation in time.
   int max_gap = 5;
-  /// Tracking glitches: a point farther than `outlier_distance` (BL, the median length of the
-  /// midline polyline) from the median of its positions over the `outlier_window` frames centred
-  /// on it is dropped before gaps are filled (kinematics::OutlierRejection); window 0 = none.
+  /// Tracking glitches: a point farther than `outlier_distance` (BL) from the median of its
+  /// positions over its `outlier_window` nearest valid frames is dropped before gaps are filled
+  /// (kinematics::OutlierRejection, outlier_rejection); window 0 = none.
   int outlier_window = 5;
   double outlier_distance = 0.2;  // at most kMaxOutlierDistance
   /// Arc-length samples of κ(s, t) written to curvature.csv.
@@ -78,6 +79,11 @@ constexpr double kMaxCoordinate = 1e100;
 
 /// The largest tracks.outlier_distance (BL): farther than that, nothing is an outlier.
 constexpr double kMaxOutlierDistance = 10.0;
+
+/// The config's outlier rejection for a body `body_length` long (input units): its window, and
+/// its distance in input units; none where the window is 0, the length is not positive (or NaN:
+/// no frame to measure it) or the distance overflows.
+OutlierRejection outlier_rejection(const TrialConfig& config, double body_length);
 
 /// Checks the coordinates of the body parts `columns` that the analysis would use (finite, and
 /// likelihood ≥ `pcutoff`; the others are missing points) against ±kMaxCoordinate; InputError
