@@ -286,6 +286,27 @@ for threads in 2 3; do
   done
 done
 
+# The force balance's vector copies (UNDULATE_VECTOR_ISA): an unknown name is refused before any
+# work, and the baseline's field agrees with the processor's widest copy to rounding.
+check vector-isa-unknown 2 "^undulate: error: UNDULATE_VECTOR_ISA=sse9: expected baseline, avx2 or avx512" -- \
+  env UNDULATE_VECTOR_ISA=sse9 "$undulate" -q field serpenoid-granular --grid 5 --out isa-bad
+if [ ! -e isa-bad ]; then passed=$((passed + 1)); else echo "FAIL vector-isa-unknown wrote isa-bad"; failed=$((failed + 1)); fi
+UNDULATE_VECTOR_ISA=baseline "$undulate" -q field serpenoid-granular --grid 11 --out isa-baseline
+"$undulate" -q field serpenoid-granular --grid 11 --out isa-widest
+if /usr/bin/python3 - isa-baseline/field.csv isa-widest/field.csv <<'PY'
+import csv, sys
+def rows(path):
+    with open(path) as f:
+        return [[float(x) for x in r] for r in csv.reader(l for l in f if l[0] not in "#r")]
+a, b = rows(sys.argv[1]), rows(sys.argv[2])
+assert len(a) == len(b) == 121, (len(a), len(b))
+for j in range(len(a[0])):
+    scale = max(abs(r[j]) for r in a) or 1.0
+    worst = max(abs(x[j] - y[j]) for x, y in zip(a, b)) / scale
+    assert worst <= 1e-12, (j, worst)
+PY
+then passed=$((passed + 1)); else echo "FAIL vector-isa-agree: the baseline's and the widest copy's fields differ"; failed=$((failed + 1)); fi
+
 # A run killed before it finishes leaves no result file and no temporary.
 for signal in TERM KILL; do
   rm -rf killed && mkdir killed

@@ -1,9 +1,11 @@
 #include "undulate/mechanics/force_law.hpp"
+#include "undulate/mechanics/vector_isa.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -147,28 +149,41 @@ TEST(ForceLaw, SegmentForcesOfManyIntervalsAreEachIntervalsOwn) {
   check(coulomb);
 }
 
-// AVX2's registers and SSE2's give the same bits, so a result does not depend on the machine's
-// vector width.
-TEST(ForceLaw, SegmentForcesInAvx2AndSse2RegistersAreTheSame) {
-#if defined(__x86_64__) || defined(__i386__)
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "the processor has no AVX2";
-#else
-  GTEST_SKIP() << "not an x86 processor";
-#endif
+// Each instruction set's copy of the lanes gives the baseline's integrals to rounding (the copies
+// with fused multiply–adds differ in the last bits), and runs only where the processor has it.
+TEST(ForceLaw, SegmentForcesAgreeAcrossInstructionSets) {
   const std::vector<SegmentVelocity> intervals = intervals_of_every_rule(14);
   const int n = static_cast<int>(intervals.size());
   const double eps = 1e-3;
   const LawTerm terms[3] = {{0.28, false, 1.0}, {0.28, true, 1.0}, {0.51 * 4.06, true, 17.4836}};
-  std::vector<SegmentForce> wide(intervals.size()), narrow(intervals.size());
-  std::vector<SegmentForceJacobian> wide_jacobians(intervals.size()),
-      narrow_jacobians(intervals.size());
-  integrate_terms(intervals.data(), n, eps, terms, 3, wide.data(), wide_jacobians.data(), true);
-  integrate_terms(intervals.data(), n, eps, terms, 3, narrow.data(), narrow_jacobians.data(),
-                  false);
-  for (int i = 0; i < n; ++i) {
-    EXPECT_TRUE(wide[i] == narrow[i]) << i;
-    EXPECT_TRUE(wide_jacobians[i] == narrow_jacobians[i]) << i;
+  auto run = [&](VectorIsa isa, std::vector<SegmentForce>& forces,
+                 std::vector<SegmentForceJacobian>& jacobians) {
+    forces.resize(intervals.size());
+    jacobians.resize(intervals.size());
+    integrate_terms(intervals.data(), n, eps, terms, 3, forces.data(), jacobians.data(), isa);
+  };
+  std::vector<SegmentForce> baseline;
+  std::vector<SegmentForceJacobian> baseline_jacobians;
+  run(VectorIsa::baseline, baseline, baseline_jacobians);
+  int compared = 0;
+  for (const VectorIsa isa : {VectorIsa::avx2_fma, VectorIsa::avx512}) {
+    std::vector<SegmentForce> forces;
+    std::vector<SegmentForceJacobian> jacobians;
+    if (!supports(isa)) {
+      EXPECT_THROW(run(isa, forces, jacobians), std::invalid_argument) << name(isa);
+      continue;
+    }
+    ++compared;
+    run(isa, forces, jacobians);
+    for (int i = 0; i < n; ++i) {
+      const double size = baseline[i].cwiseAbs().maxCoeff();
+      const double slope = baseline_jacobians[i].cwiseAbs().maxCoeff();
+      EXPECT_LE((forces[i] - baseline[i]).cwiseAbs().maxCoeff(), 1e-14 * size) << name(isa) << i;
+      EXPECT_LE((jacobians[i] - baseline_jacobians[i]).cwiseAbs().maxCoeff(), 1e-14 * slope)
+          << name(isa) << i;
+    }
   }
+  if (compared == 0) GTEST_SKIP() << "the processor has only the baseline";
 }
 
 // The derivatives with respect to (a₀, a₁, b₀, b₁) against central differences.

@@ -14,6 +14,7 @@
 #include "undulate/core/error.hpp"
 #include "undulate/core/version.hpp"
 #include "undulate/io/atomic_file.hpp"
+#include "undulate/mechanics/vector_isa.hpp"
 
 namespace undulate::cli {
 
@@ -119,6 +120,8 @@ int run(int argc, char** argv, const Context& context) {
   }
   io::install_cleanup_handlers();
   try {
+    // An unusable UNDULATE_VECTOR_ISA is named before any work starts.
+    mechanics::vector_isa();
     if (action) action();
     // A full disk or a closed stdout must not pass for success (`presets show X > /dev/full`).
     std::cout.flush();

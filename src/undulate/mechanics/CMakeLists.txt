@@ -1,4 +1,5 @@
-add_library(undulate_mechanics body.cpp force_law.cpp segment_integral.cpp rft.cpp contact.cpp solver.cpp model.cpp
+add_library(undulate_mechanics body.cpp force_law.cpp segment_integral.cpp vector_isa.cpp rft.cpp
+                               contact.cpp solver.cpp model.cpp
                                connection.cpp gait.cpp displacement.cpp field.cpp hodge.cpp
                                optimal_frame.cpp
                                optimize.cpp)
@@ -6,7 +7,5 @@ add_library(undulate::mechanics ALIAS undulate_mechanics)
 target_link_libraries(undulate_mechanics PUBLIC undulate::core
                                          PRIVATE undulate_options OpenMP::OpenMP_CXX NLopt::nlopt)
 # Vector square roots in the segment integrals' SIMD lanes need sqrt free of errno (nothing reads
-# it); no contraction to fused multiply-adds, so that their SSE2 and AVX2 copies give the same bits
-# whatever -march a build adds.
-set_source_files_properties(segment_integral.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-ffp-contract=off")
+# it).
+set_source_files_properties(segment_integral.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

@@ -15,6 +15,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "undulate/core/error.hpp"
+#include "undulate/mechanics/vector_isa.hpp"
 
 namespace undulate::mechanics {
 namespace {
@@ -198,6 +199,7 @@ FieldRow field_row(const Model& model, const FieldGrid& grid, int row,
 Field compute_field(const Model& described, const FieldGrid& grid, const ConnectionOptions& options,
                     const std::function<void()>& on_point) {
   const Model model = field_model(described, grid);
+  vector_isa();  // InputError for an unusable UNDULATE_VECTOR_ISA, before the threads start
   std::vector<FieldRow> rows(static_cast<std::size_t>(grid.points2));
   // An exception thrown by `on_point` (a caller's cancellation) stops the field: the remaining
   // points are skipped and it is rethrown once the threads have joined.

@@ -21,7 +21,7 @@ struct Moments {
 // to Q_c's complex zeros μ ± id, Q_c(centre) = q₂ · distance², in interval lengths. Ordered from
 // the finest (std::min of two is the one both may take).
 enum class Rule { closed_form, gauss8, gauss4 };
-Rule rule_for(const SegmentVelocity& v, double c, double eps2) {
+[[gnu::always_inline]] inline Rule rule_for(const SegmentVelocity& v, double c, double eps2) {
   const double middle = 0.5 * (v.ua + v.ub);
   const double alpha = v.tangential(middle);
   const double z = v.b0 + v.b1 * middle;
@@ -35,7 +35,7 @@ Rule rule_for(const SegmentVelocity& v, double c, double eps2) {
 
 // Moments in w = u − μ to moments in u: ∫ u^k g = Σ_i C(k, i) μ^{k−i} ∫ w^i g.
 template <int N>
-void shift(const double (&w)[N], double mu, double (&u)[N]) {
+[[gnu::always_inline]] inline void shift(const double (&w)[N], double mu, double (&u)[N]) {
   static_assert(N <= 6);
   static constexpr double binomial[6][6] = {{1},          {1, 1},          {1, 2, 1},
                                             {1, 3, 3, 1}, {1, 4, 6, 4, 1}, {1, 5, 10, 10, 5, 1}};
@@ -55,7 +55,8 @@ void shift(const double (&w)[N], double mu, double (&u)[N]) {
 // J₂ = asinh(w/d) − w/ρ, J₃ = ρ + d²/ρ, J₄ = wρ/2 − 3d² asinh(w/d)/2 + d²w/ρ,
 // J₅ = ρ³/3 − 2d²ρ − d⁴/ρ, each difference written without cancellation where it can be.
 // 4q₀q₂ − q₁² = 4[c(a₀b₁ − b₀a₁)² + ε²q₂] has no cancellation.
-void closed_form(const SegmentVelocity& v, double c, double eps2, bool derivatives, Moments& out) {
+[[gnu::always_inline]] inline void closed_form(const SegmentVelocity& v, double c, double eps2,
+                                               bool derivatives, Moments& out) {
   const double q2 = v.a1 * v.a1 + c * v.b1 * v.b1;
   const double mu = -(v.a0 * v.a1 + c * v.b0 * v.b1) / q2;
   const double cross = v.a0 * v.b1 - v.b0 * v.a1;
@@ -129,7 +130,7 @@ struct GaussRule {
   Eigen::Array<double, N, 1> weights;
 };
 template <int N>
-GaussRule<N> gauss_rule(const SegmentVelocity& v) {
+[[gnu::always_inline]] inline GaussRule<N> gauss_rule(const SegmentVelocity& v) {
   using Nodes = Eigen::Array<double, N, 1>;
   const double half = 0.5 * (v.ub - v.ua);
   return {0.5 * (v.ua + v.ub) + half * Eigen::Map<const Nodes>(Gauss<N>::nodes),
@@ -142,7 +143,8 @@ struct RootMoments {
 };
 
 // The moments in closed form, and their derivatives in (a₀, a₁, b₀, b₁).
-RootMoments root_moments(const SegmentVelocity& v, double c, double eps2, bool derivatives) {
+[[gnu::always_inline]] inline RootMoments root_moments(const SegmentVelocity& v, double c,
+                                                       double eps2, bool derivatives) {
   Moments m;
   closed_form(v, c, eps2, derivatives, m);
   RootMoments out;
@@ -157,8 +159,10 @@ RootMoments root_moments(const SegmentVelocity& v, double c, double eps2, bool d
   return out;
 }
 
-void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, double coefficient,
-                 const SegmentVelocity& v, int parameter, const RootMoments& moments) {
+[[gnu::always_inline]] inline void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian,
+                                               int row, double coefficient,
+                                               const SegmentVelocity& v, int parameter,
+                                               const RootMoments& moments) {
   const double p0 = coefficient * (parameter == 0 ? v.a0 : v.b0);
   const double p1 = coefficient * (parameter == 0 ? v.a1 : v.b1);
   const auto& value = moments.value;
@@ -170,20 +174,21 @@ void add_moments(SegmentForce& sum, SegmentForceJacobian* jacobian, int row, dou
   jacobian->block<3, 1>(row, parameter + 1) -= coefficient * value.tail<3>();
 }
 
-// Four doubles, one interval's to each lane (GCC's vector extension): one register in an AVX2
-// function, two SSE2 registers elsewhere.
+// Four doubles, one interval's to each lane (GCC's vector extension): one register in the AVX2
+// and AVX-512 copies, two SSE2 registers in the baseline's.
 typedef double Lanes __attribute__((vector_size(4 * sizeof(double))));
 constexpr int kLanes = 4;
 
 template <int N>
-void set_zero(Eigen::Array<double, N, 1>& x) {
+[[gnu::always_inline]] inline void set_zero(Eigen::Array<double, N, 1>& x) {
   x.setZero();
 }
 [[gnu::always_inline]] inline void set_zero(Lanes& x) {
   x = Lanes{};
 }
 template <int N>
-void reciprocal_sqrt(const Eigen::Array<double, N, 1>& q, Eigen::Array<double, N, 1>& out) {
+[[gnu::always_inline]] inline void reciprocal_sqrt(const Eigen::Array<double, N, 1>& q,
+                                                   Eigen::Array<double, N, 1>& out) {
   out = q.rsqrt();
 }
 // 1/√q lane by lane, which the compiler turns into one vector square root and one division (the
@@ -248,8 +253,9 @@ template <class Moment, class Store>
 // The Gauss rule applied to the law itself: at its N nodes each term's value and its
 // derivatives in (α, z), summed into f_t and f_n, then all their moments in one product.
 template <int N>
-void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, int count,
-                 SegmentForce& sum, SegmentForceJacobian* jacobian) {
+[[gnu::always_inline]] inline void gauss_terms(const SegmentVelocity& v, double eps2,
+                                               const LawTerm* terms, int count, SegmentForce& sum,
+                                               SegmentForceJacobian* jacobian) {
   using Nodes = Eigen::Array<double, N, 1>;
   const auto [u, weights] = gauss_rule<N>(v);
   Nodes columns[6];
@@ -271,15 +277,13 @@ void gauss_terms(const SegmentVelocity& v, double eps2, const LawTerm* terms, in
 }
 
 // The N-point rule across intervals, one to each of the kLanes lanes: intervals index[0…lanes),
-// lanes ≤ kLanes (the remaining lanes repeat the last interval and are discarded). Compiled twice:
-// gauss_lanes with SSE2's two doubles a register, gauss_lanes_avx2 with AVX2's four (without FMA:
-// the two give the same bits).
+// lanes ≤ kLanes (the remaining lanes repeat the last interval and are discarded).
 template <int N>
 [[gnu::always_inline]] inline void gauss_lanes_body(const SegmentVelocity* v, const int* index,
                                                     int lanes, double eps2, const LawTerm* terms,
                                                     int count, SegmentForce* out,
                                                     SegmentForceJacobian* jacobians) {
-  Lanes a0, a1, b0, b1, centre, half;
+  Lanes a0{}, a1{}, b0{}, b1{}, centre{}, half{};
   for (int l = 0; l < kLanes; ++l) {
     const SegmentVelocity& s = v[index[std::min(l, lanes - 1)]];
     a0[l] = s.a0;
@@ -316,47 +320,22 @@ template <int N>
   }
 }
 
-template <int N>
-void gauss_lanes(const SegmentVelocity* v, const int* index, int lanes, double eps2,
-                 const LawTerm* terms, int count, SegmentForce* out,
-                 SegmentForceJacobian* jacobians) {
-  gauss_lanes_body<N>(v, index, lanes, eps2, terms, count, out, jacobians);
-}
-
-#if defined(__x86_64__) || defined(__i386__)
-template <int N>
-[[gnu::target("avx2")]] void gauss_lanes_avx2(const SegmentVelocity* v, const int* index, int lanes,
-                                              double eps2, const LawTerm* terms, int count,
-                                              SegmentForce* out, SegmentForceJacobian* jacobians) {
-  gauss_lanes_body<N>(v, index, lanes, eps2, terms, count, out, jacobians);
-  // The SSE2 code that follows must not find the AVX registers' upper halves in use.
-  __builtin_ia32_vzeroupper();
-}
-#endif
-
 // Intervals waiting for a rule's lanes.
 template <int N>
 struct LaneQueue {
-  bool wide = false;  // AVX2
   int index[kLanes];
   int size = 0;
 
-  void push(int i, const SegmentVelocity* v, double eps2, const LawTerm* terms, int count,
-            SegmentForce* out, SegmentForceJacobian* jacobians) {
+  [[gnu::always_inline]] void push(int i, const SegmentVelocity* v, double eps2,
+                                   const LawTerm* terms, int count, SegmentForce* out,
+                                   SegmentForceJacobian* jacobians) {
     index[size++] = i;
     if (size == kLanes) flush(v, eps2, terms, count, out, jacobians);
   }
-  void flush(const SegmentVelocity* v, double eps2, const LawTerm* terms, int count,
-             SegmentForce* out, SegmentForceJacobian* jacobians) {
+  [[gnu::always_inline]] void flush(const SegmentVelocity* v, double eps2, const LawTerm* terms,
+                                    int count, SegmentForce* out, SegmentForceJacobian* jacobians) {
     if (size == 0) return;
-#if defined(__x86_64__) || defined(__i386__)
-    if (wide) {
-      gauss_lanes_avx2<N>(v, index, size, eps2, terms, count, out, jacobians);
-      size = 0;
-      return;
-    }
-#endif
-    gauss_lanes<N>(v, index, size, eps2, terms, count, out, jacobians);
+    gauss_lanes_body<N>(v, index, size, eps2, terms, count, out, jacobians);
     size = 0;
   }
 };
@@ -368,11 +347,10 @@ void check_term_count(int count) {
   }
 }
 
-}  // namespace
-
-SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const LawTerm* terms,
-                             int count, SegmentForceJacobian* jacobian) {
-  check_term_count(count);
+// One interval (terms checked).
+[[gnu::always_inline]] inline SegmentForce integrate_one(const SegmentVelocity& v, double epsilon,
+                                                         const LawTerm* terms, int count,
+                                                         SegmentForceJacobian* jacobian) {
   SegmentForce out = SegmentForce::Zero();
   if (jacobian != nullptr) jacobian->setZero();
   const double eps2 = epsilon * epsilon;
@@ -407,23 +385,15 @@ SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const Law
   return out;
 }
 
-void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawTerm* terms,
-                     int count, SegmentForce* out, SegmentForceJacobian* jacobians, bool wide) {
-  check_term_count(count);
-  if (n < 0 || (n > 0 && (v == nullptr || out == nullptr))) {
-    throw std::invalid_argument(
-        "integrate_terms needs n >= 0 intervals and, for n > 0, the "
-        "intervals and an output for each");
-  }
+// Intervals v[0…n) (checked), the lanes and each interval's closed forms compiled into each
+// instruction set's copy.
+[[gnu::always_inline]] inline void integrate_batch(const SegmentVelocity* v, int n, double epsilon,
+                                                   const LawTerm* terms, int count,
+                                                   SegmentForce* out,
+                                                   SegmentForceJacobian* jacobians) {
   const double eps2 = epsilon * epsilon;
-#if defined(__x86_64__) || defined(__i386__)
-  static const bool has_avx2 = __builtin_cpu_supports("avx2");
-#else
-  constexpr bool has_avx2 = false;
-#endif
   LaneQueue<4> four;
   LaneQueue<8> eight;
-  four.wide = eight.wide = wide && has_avx2;
   for (int i = 0; i < n; ++i) {
     Rule rule = Rule::gauss4;
     for (int k = 0; k < count; ++k) {
@@ -433,8 +403,8 @@ void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawT
     }
     switch (rule) {
       case Rule::closed_form:
-        out[i] = integrate_terms(v[i], epsilon, terms, count,
-                                 jacobians != nullptr ? &jacobians[i] : nullptr);
+        out[i] = integrate_one(v[i], epsilon, terms, count,
+                               jacobians != nullptr ? &jacobians[i] : nullptr);
         break;
       case Rule::gauss8:
         eight.push(i, v, eps2, terms, count, out, jacobians);
@@ -446,6 +416,29 @@ void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawT
   }
   four.flush(v, eps2, terms, count, out, jacobians);
   eight.flush(v, eps2, terms, count, out, jacobians);
+}
+
+}  // namespace
+
+SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const LawTerm* terms,
+                             int count, SegmentForceJacobian* jacobian) {
+  check_term_count(count);
+  return integrate_one(v, epsilon, terms, count, jacobian);
+}
+
+void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawTerm* terms,
+                     int count, SegmentForce* out, SegmentForceJacobian* jacobians, VectorIsa isa) {
+  check_term_count(count);
+  if (n < 0 || (n > 0 && (v == nullptr || out == nullptr))) {
+    throw std::invalid_argument(
+        "integrate_terms needs n >= 0 intervals and, for n > 0, the "
+        "intervals and an output for each");
+  }
+  if (!supports(isa)) {
+    throw std::invalid_argument(std::string("integrate_terms: this processor cannot run the ") +
+                                name(isa) + " copy");
+  }
+  run_on<&integrate_batch>(isa, v, n, epsilon, terms, count, out, jacobians);
 }
 
 }  // namespace undulate::mechanics

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 
+#include "undulate/mechanics/vector_isa.hpp"
+
 /// Exact integrals of a rate-independent law along a straight trunk segment (docs/mechanics.md
 /// "Quadrature of the trunk"). The law sees the velocity's components in the segment's frame,
 /// interpolated linearly in u from its head node to its tail node:
@@ -59,12 +61,13 @@ SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const Law
                              int count, SegmentForceJacobian* jacobian);
 
 /// integrate_terms for n intervals at once: out[i] (and jacobians[i], if given) for interval v[i].
-/// The same rules and the same arithmetic at each node; the intervals whose terms all take a
-/// Gauss rule are integrated four at a time, one interval to each SIMD lane, so the sums over the
-/// nodes may round differently (by a few units in the last place). `wide`: in AVX2 registers where
-/// the processor has them, else (and with false) in SSE2's; the two give the same bits.
+/// The same rules at each node; the intervals whose terms all take a Gauss rule are integrated
+/// four at a time, one interval to each SIMD lane. Compiled for each instruction set (`isa`, by
+/// default the processor's widest): the baseline's arithmetic is the single interval's, the
+/// others fuse multiplies and adds, and the sums over the nodes may round differently (by a few
+/// units in the last place); std::invalid_argument for an isa the processor lacks.
 void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawTerm* terms,
                      int count, SegmentForce* out, SegmentForceJacobian* jacobians,
-                     bool wide = true);
+                     VectorIsa isa = vector_isa());
 
 }  // namespace undulate::mechanics

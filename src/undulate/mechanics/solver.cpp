@@ -12,6 +12,7 @@
 #include <Eigen/LU>
 
 #include "undulate/core/error.hpp"
+#include "undulate/mechanics/vector_isa.hpp"
 
 namespace undulate::mechanics {
 namespace {
@@ -51,6 +52,42 @@ Eigen::Vector3d point_wrench(const Eigen::Vector2d& f, const Eigen::Vector2d& p)
   return {f.x(), f.y(), cross(p, f)};
 }
 
+// (a₀, a₁, b₀, b₁) of each segment of a group at twist ξ (the interval [−L/2, L/2] behind its
+// centre).
+[[gnu::always_inline]] inline void segment_velocities(const ContactGroup& group,
+                                                      const GroupMotion& motion, const Twist& xi,
+                                                      SegmentVelocity* velocities) {
+  const Eigen::Vector3d twist = xi.vector();
+  for (int q = 0; q < group.size(); ++q) {
+    const SegmentMaps& maps = group.segment_maps[static_cast<std::size_t>(q)];
+    const Eigen::Vector4d a = maps.from_twist * twist + motion.segment_offset.col(q);
+    const double half = 0.5 * group.segment_length(q);
+    velocities[q] = {a(0), a(1), a(2), a(3), -half, half};
+  }
+}
+
+// The segments' wrenches T_q f_q into the residual and, with `law_jacobians`, T_q L_q ∂a_q/∂ξ
+// into the Jacobian (and T_q L_q, f_q into the linearisation, sized by the caller, if given).
+[[gnu::always_inline]] inline void add_segment_wrenches(const ContactGroup& group,
+                                                        const SegmentForce* forces,
+                                                        const SegmentForceJacobian* law_jacobians,
+                                                        Eigen::Vector3d* residual,
+                                                        Eigen::Matrix3d* jacobian,
+                                                        ForceLinearisation::Group* linearisation) {
+  for (int q = 0; q < group.size(); ++q) {
+    const SegmentMaps& maps = group.segment_maps[static_cast<std::size_t>(q)];
+    const SegmentForce& f = forces[q];
+    residual->noalias() += maps.to_wrench * f;
+    if (jacobian == nullptr) continue;
+    const Eigen::Matrix<double, 3, 4> wrench_jacobian = maps.to_wrench * law_jacobians[q];
+    jacobian->noalias() += wrench_jacobian * maps.from_twist;
+    if (linearisation != nullptr) {
+      linearisation->moments[static_cast<std::size_t>(q)] = f;
+      linearisation->wrench_jacobian[static_cast<std::size_t>(q)] = wrench_jacobian;
+    }
+  }
+}
+
 template <class Law>
 void accumulate_segments(const Law& law, const ContactGroup& group, const GroupMotion& motion,
                          const Twist& xi, double epsilon, Eigen::Vector3d& residual,
@@ -63,33 +100,16 @@ void accumulate_segments(const Law& law, const ContactGroup& group, const GroupM
   velocities.resize(n);
   forces.resize(n);
   if (jacobian != nullptr) law_jacobians.resize(n);
-  const Eigen::Vector3d twist = xi.vector();
-  for (int q = 0; q < group.size(); ++q) {
-    const SegmentMaps& maps = group.segment_maps[static_cast<std::size_t>(q)];
-    const Eigen::Vector4d a = maps.from_twist * twist + motion.segment_offset.col(q);
-    const double half = 0.5 * group.segment_length(q);
-    velocities[static_cast<std::size_t>(q)] = {a(0), a(1), a(2), a(3), -half, half};
-  }
+  const VectorIsa isa = vector_isa();
+  run_on<&segment_velocities>(isa, group, motion, xi, velocities.data());
   law.segment_forces(velocities.data(), group.size(), epsilon, forces.data(),
                      jacobian != nullptr ? law_jacobians.data() : nullptr);
   if (linearisation != nullptr) {
     linearisation->moments.resize(n);
     linearisation->wrench_jacobian.resize(n);
   }
-  for (int q = 0; q < group.size(); ++q) {
-    const SegmentMaps& maps = group.segment_maps[static_cast<std::size_t>(q)];
-    const SegmentForce& f = forces[static_cast<std::size_t>(q)];
-    residual.noalias() += maps.to_wrench * f;
-    if (jacobian != nullptr) {
-      const Eigen::Matrix<double, 3, 4> wrench_jacobian =
-          maps.to_wrench * law_jacobians[static_cast<std::size_t>(q)];
-      jacobian->noalias() += wrench_jacobian * maps.from_twist;
-      if (linearisation != nullptr) {
-        linearisation->moments[static_cast<std::size_t>(q)] = f;
-        linearisation->wrench_jacobian[static_cast<std::size_t>(q)] = wrench_jacobian;
-      }
-    }
-  }
+  run_on<&add_segment_wrenches>(isa, group, forces.data(), law_jacobians.data(), &residual,
+                                jacobian, linearisation);
 }
 
 template <class Law>
@@ -425,9 +445,11 @@ void linearised_force_balance(const ContactState& contacts, const ShapeMotion& m
 namespace {
 
 // The velocity v = G(p) ξ + ∂p/∂r ṙ of point q of a group and ∂v/∂r_axis at fixed ξ, ṙ.
-void point_velocity(const ContactGroup& group, const Eigen::MatrixXd& hessian, int q,
-                    const Eigen::VectorXd& shape_velocity, const Twist& xi, int axis,
-                    Eigen::Vector2d& v, Eigen::Vector2d& dv) {
+[[gnu::always_inline]] inline void point_velocity(const ContactGroup& group,
+                                                  const Eigen::MatrixXd& hessian, int q,
+                                                  const Eigen::VectorXd& shape_velocity,
+                                                  const Twist& xi, int axis, Eigen::Vector2d& v,
+                                                  Eigen::Vector2d& dv) {
   const auto m = shape_velocity.size();
   const Eigen::Vector2d p = group.position.col(q);
   // Written out: a dynamic-size product of these 2 × m blocks calls Eigen's general kernel.
@@ -439,13 +461,11 @@ void point_velocity(const ContactGroup& group, const Eigen::MatrixXd& hessian, i
   }
 }
 
-// Σ_q ∂/∂r_axis [T_q f_q⁰ + W_q⁰ a_q] of a group of segments.
-Eigen::Vector3d segments_shape_derivative(const ContactGroup& group,
-                                          const ForceLinearisation::Group& recorded,
-                                          const Eigen::MatrixXd& hessian,
-                                          const Eigen::MatrixXd& weight_jacobian,
-                                          const Eigen::VectorXd& shape_velocity, const Twist& xi,
-                                          int axis) {
+// Σ_q ∂/∂r_axis [T_q f_q⁰ + W_q⁰ a_q] of a group of segments (compiled for each instruction set).
+[[gnu::always_inline]] inline Eigen::Vector3d segments_shape_derivative(
+    const ContactGroup& group, const ForceLinearisation::Group& recorded,
+    const Eigen::MatrixXd& hessian, const Eigen::MatrixXd& weight_jacobian,
+    const Eigen::VectorXd& shape_velocity, const Twist& xi, int axis) {
   const int n = group.size();
   Eigen::Vector3d derivative = Eigen::Vector3d::Zero();
   for (int q = 0; q < n; ++q) {
@@ -578,8 +598,8 @@ Eigen::Vector3d linearised_force_balance_shape_derivative(
         recorded.wrench_jacobian.size() != static_cast<std::size_t>(n)) {
       throw mismatch("the linearisation's segments");
     }
-    derivative += segments_shape_derivative(group, recorded, hessian, weight_jacobian,
-                                            shape_velocity, xi, axis);
+    derivative += run_on<&segments_shape_derivative>(vector_isa(), group, recorded, hessian,
+                                                     weight_jacobian, shape_velocity, xi, axis);
   }
   return derivative;
 }
