@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <Eigen/Core>
 
@@ -174,28 +175,36 @@ struct RootMoments {
   jacobian->block<3, 1>(row, parameter + 1) -= coefficient * value.tail<3>();
 }
 
-// Four doubles, one interval's to each lane (GCC's vector extension): one register in the AVX2
-// and AVX-512 copies, two SSE2 registers in the baseline's.
-typedef double Lanes __attribute__((vector_size(4 * sizeof(double))));
-constexpr int kLanes = 4;
+// W doubles, one interval's to each lane (GCC's vector extension): eight in the AVX-512 copy (one
+// register), four in the others (one AVX2 register, or two SSE2 ones in the baseline's).
+template <int W>
+struct LaneVector {
+  typedef double type __attribute__((vector_size(W * sizeof(double))));
+};
+template <int W>
+using Lanes = typename LaneVector<W>::type;
 
-template <int N>
-[[gnu::always_inline]] inline void set_zero(Eigen::Array<double, N, 1>& x) {
-  x.setZero();
+template <class Values>
+constexpr bool is_eigen_array = std::is_base_of_v<Eigen::ArrayBase<Values>, Values>;
+
+template <class Values>
+[[gnu::always_inline]] inline void set_zero(Values& x) {
+  if constexpr (is_eigen_array<Values>) {
+    x.setZero();
+  } else {
+    x = Values{};
+  }
 }
-[[gnu::always_inline]] inline void set_zero(Lanes& x) {
-  x = Lanes{};
-}
-template <int N>
-[[gnu::always_inline]] inline void reciprocal_sqrt(const Eigen::Array<double, N, 1>& q,
-                                                   Eigen::Array<double, N, 1>& out) {
-  out = q.rsqrt();
-}
-// 1/√q lane by lane, which the compiler turns into one vector square root and one division (the
-// file is built without errno from sqrt).
-[[gnu::always_inline]] inline void reciprocal_sqrt(const Lanes& q, Lanes& out) {
-  for (int l = 0; l < kLanes; ++l) out[l] = std::sqrt(q[l]);
-  out = 1.0 / out;
+// 1/√q, lanes by one vector square root and one division (the file is built without errno from
+// sqrt).
+template <class Values>
+[[gnu::always_inline]] inline void reciprocal_sqrt(const Values& q, Values& out) {
+  if constexpr (is_eigen_array<Values>) {
+    out = q.rsqrt();
+  } else {
+    for (std::size_t l = 0; l < sizeof(Values) / sizeof(double); ++l) out[l] = std::sqrt(q[l]);
+    out = 1.0 / out;
+  }
 }
 
 // The law's terms at points (α, z), arrays of them (a Gauss rule's nodes, or one node of several
@@ -276,15 +285,16 @@ template <int N>
                       [](double& entry, double value) { entry += value; });
 }
 
-// The N-point rule across intervals, one to each of the kLanes lanes: intervals index[0…lanes),
-// lanes ≤ kLanes (the remaining lanes repeat the last interval and are discarded).
-template <int N>
+// The N-point rule across intervals, one to each of the W lanes: intervals index[0…lanes),
+// lanes ≤ W (the remaining lanes repeat the last interval and are discarded).
+template <int N, int W>
 [[gnu::always_inline]] inline void gauss_lanes_body(const SegmentVelocity* v, const int* index,
                                                     int lanes, double eps2, const LawTerm* terms,
                                                     int count, SegmentForce* out,
                                                     SegmentForceJacobian* jacobians) {
-  Lanes a0{}, a1{}, b0{}, b1{}, centre{}, half{};
-  for (int l = 0; l < kLanes; ++l) {
+  using Vector = Lanes<W>;
+  Vector a0{}, a1{}, b0{}, b1{}, centre{}, half{};
+  for (int l = 0; l < W; ++l) {
     const SegmentVelocity& s = v[index[std::min(l, lanes - 1)]];
     a0[l] = s.a0;
     a1[l] = s.a1;
@@ -294,13 +304,13 @@ template <int N>
     half[l] = 0.5 * (s.ub - s.ua);
   }
   const bool derivatives = jacobians != nullptr;
-  Lanes moments[6][4] = {};
+  Vector moments[6][4] = {};
   for (int i = 0; i < N; ++i) {
-    const Lanes u = centre + half * Gauss<N>::nodes[i];
-    const Lanes alpha = a0 + a1 * u, z = b0 + b1 * u;
-    Lanes nodal[6];
+    const Vector u = centre + half * Gauss<N>::nodes[i];
+    const Vector alpha = a0 + a1 * u, z = b0 + b1 * u;
+    Vector nodal[6];
     nodal_terms(alpha, z, eps2, terms, count, derivatives, nodal);
-    Lanes power = half * Gauss<N>::weights[i];
+    Vector power = half * Gauss<N>::weights[i];
     for (int k = 0; k < 4; ++k) {
       if (k < 3) {
         moments[0][k] += power * nodal[0];
@@ -320,22 +330,22 @@ template <int N>
   }
 }
 
-// Intervals waiting for a rule's lanes.
-template <int N>
+// Intervals waiting for a rule's W lanes.
+template <int N, int W>
 struct LaneQueue {
-  int index[kLanes];
+  int index[W];
   int size = 0;
 
   [[gnu::always_inline]] void push(int i, const SegmentVelocity* v, double eps2,
                                    const LawTerm* terms, int count, SegmentForce* out,
                                    SegmentForceJacobian* jacobians) {
     index[size++] = i;
-    if (size == kLanes) flush(v, eps2, terms, count, out, jacobians);
+    if (size == W) flush(v, eps2, terms, count, out, jacobians);
   }
   [[gnu::always_inline]] void flush(const SegmentVelocity* v, double eps2, const LawTerm* terms,
                                     int count, SegmentForce* out, SegmentForceJacobian* jacobians) {
     if (size == 0) return;
-    gauss_lanes_body<N>(v, index, size, eps2, terms, count, out, jacobians);
+    gauss_lanes_body<N, W>(v, index, size, eps2, terms, count, out, jacobians);
     size = 0;
   }
 };
@@ -385,15 +395,16 @@ void check_term_count(int count) {
   return out;
 }
 
-// Intervals v[0…n) (checked), the lanes and each interval's closed forms compiled into each
-// instruction set's copy.
+// Intervals v[0…n) (checked) on W lanes, the lanes and each interval's closed forms compiled into
+// each instruction set's copy.
+template <int W>
 [[gnu::always_inline]] inline void integrate_batch(const SegmentVelocity* v, int n, double epsilon,
                                                    const LawTerm* terms, int count,
                                                    SegmentForce* out,
                                                    SegmentForceJacobian* jacobians) {
   const double eps2 = epsilon * epsilon;
-  LaneQueue<4> four;
-  LaneQueue<8> eight;
+  LaneQueue<4, W> four;
+  LaneQueue<8, W> eight;
   for (int i = 0; i < n; ++i) {
     Rule rule = Rule::gauss4;
     for (int k = 0; k < count; ++k) {
@@ -438,7 +449,11 @@ void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawT
     throw std::invalid_argument(std::string("integrate_terms: this processor cannot run the ") +
                                 name(isa) + " copy");
   }
-  run_on<&integrate_batch>(isa, v, n, epsilon, terms, count, out, jacobians);
+  if (isa == VectorIsa::avx512) {
+    run_on<&integrate_batch<8>>(isa, v, n, epsilon, terms, count, out, jacobians);
+  } else {
+    run_on<&integrate_batch<4>>(isa, v, n, epsilon, terms, count, out, jacobians);
+  }
 }
 
 }  // namespace undulate::mechanics

@@ -8,8 +8,8 @@
 namespace undulate::mechanics {
 
 /// baseline: what the build targets (SSE2 on x86-64; the only copy elsewhere); avx2_fma:
-/// x86-64-v3 (AVX2 and fused multiply–add); avx512: x86-64-v4 (AVX-512, whose 32 vector
-/// registers hold the segment rules' accumulators). The copies fuse multiplies and adds where
+/// x86-64-v3 (AVX2 and fused multiply–add); avx512: x86-64-v4 (AVX-512: eight segments a
+/// register, and 32 registers for a segment rule's accumulators). The copies fuse multiplies and adds where
 /// their instruction set can, so their results differ in the last bits (about 1e-15 relative);
 /// each is deterministic, for any thread or rank count.
 enum class VectorIsa { baseline, avx2_fma, avx512 };
