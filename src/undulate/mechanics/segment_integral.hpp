@@ -62,10 +62,11 @@ SegmentForce integrate_terms(const SegmentVelocity& v, double epsilon, const Law
 
 /// integrate_terms for n intervals at once: out[i] (and jacobians[i], if given) for interval v[i].
 /// The same rules at each node; the intervals whose terms all take a Gauss rule are integrated
-/// eight at a time in the AVX-512 copy, four in the others, one interval to each SIMD lane. Compiled for each instruction set (`isa`, by
-/// default the processor's widest): the baseline's arithmetic is the single interval's, the
-/// others fuse multiplies and adds, and the sums over the nodes may round differently (by a few
-/// units in the last place); std::invalid_argument for an isa the processor lacks.
+/// eight at a time in the AVX-512 copy, four in the others, one interval to each SIMD lane.
+/// Compiled for each instruction set (`isa`, by default the processor's widest): the baseline's
+/// arithmetic is the single interval's, the others fuse multiplies and adds, and the sums over the
+/// nodes may round differently (by a few units in the last place); std::invalid_argument for an isa
+/// the processor lacks.
 void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawTerm* terms,
                      int count, SegmentForce* out, SegmentForceJacobian* jacobians,
                      VectorIsa isa = vector_isa());

@@ -9,9 +9,9 @@ namespace undulate::mechanics {
 
 /// baseline: what the build targets (SSE2 on x86-64; the only copy elsewhere); avx2_fma:
 /// x86-64-v3 (AVX2 and fused multiply–add); avx512: x86-64-v4 (AVX-512: eight segments a
-/// register, and 32 registers for a segment rule's accumulators). The copies fuse multiplies and adds where
-/// their instruction set can, so their results differ in the last bits (about 1e-15 relative);
-/// each is deterministic, for any thread or rank count.
+/// register, and 32 registers for a segment rule's accumulators). The copies fuse multiplies and
+/// adds where their instruction set can, so their results differ in the last bits (about 1e-15
+/// relative); each is deterministic, for any thread or rank count.
 enum class VectorIsa { baseline, avx2_fma, avx512 };
 
 /// The widest the processor and the operating system support, or the one the environment
@@ -27,8 +27,6 @@ const char* name(VectorIsa isa);
 
 namespace detail {
 #if defined(__x86_64__) && defined(__GNUC__)
-// Instruction sets rather than arch= levels, so that GCC may inline the baseline's functions
-// (Eigen's) into the copies.
 template <auto Kernel, class... Args>
 [[gnu::target("avx2,fma,avx512f,avx512vl,avx512bw,avx512dq,avx512cd")]] decltype(auto) on_avx512(
     Args&&... args) {
