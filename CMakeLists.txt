@@ -61,7 +61,8 @@ install(TARGETS ${UNDULATE_LIBRARY_TARGETS} undulate_options EXPORT undulateTarg
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS undulate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY src/undulate DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE PATTERN "parallel" EXCLUDE)
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE PATTERN "parallel" EXCLUDE
+        PATTERN "detail" EXCLUDE)
 install(FILES ${PROJECT_BINARY_DIR}/src/undulate/core/generated/undulate/core/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/undulate/core)
 install(EXPORT undulateTargets NAMESPACE undulate::

@@ -287,13 +287,23 @@ for threads in 2 3; do
 done
 
 # The force balance's vector copies (UNDULATE_VECTOR_ISA): an unknown name is refused before any
-# work, and the baseline's field agrees with the processor's widest copy to rounding.
-check vector-isa-unknown 2 "^undulate: error: UNDULATE_VECTOR_ISA=sse9: expected baseline, avx2 or avx512" -- \
+# work, a copy the processor lacks likewise, and each copy's field agrees with the baseline's to
+# rounding.
+check vector-isa-unknown 2 '^undulate: error: UNDULATE_VECTOR_ISA="sse9": expected baseline, avx2 or avx512' -- \
   env UNDULATE_VECTOR_ISA=sse9 "$undulate" -q field serpenoid-granular --grid 5 --out isa-bad
 if [ ! -e isa-bad ]; then passed=$((passed + 1)); else echo "FAIL vector-isa-unknown wrote isa-bad"; failed=$((failed + 1)); fi
 UNDULATE_VECTOR_ISA=baseline "$undulate" -q field serpenoid-granular --grid 11 --out isa-baseline
-"$undulate" -q field serpenoid-granular --grid 11 --out isa-widest
-if /usr/bin/python3 - isa-baseline/field.csv isa-widest/field.csv <<'PY'
+for isa in avx2 avx512 widest; do
+  if [ $isa = widest ]; then
+    env -u UNDULATE_VECTOR_ISA "$undulate" -q field serpenoid-granular --grid 11 --out isa-$isa 2>err.txt
+  else
+    UNDULATE_VECTOR_ISA=$isa "$undulate" -q field serpenoid-granular --grid 11 --out isa-$isa 2>err.txt
+  fi
+  status=$?
+  if [ $status -eq 2 ] && grep -q "^undulate: error: UNDULATE_VECTOR_ISA=\"$isa\": this processor does not support it" err.txt; then
+    passed=$((passed + 1)); continue  # refused, as it must be where the processor lacks it
+  fi
+  if [ $status -eq 0 ] && /usr/bin/python3 - isa-baseline/field.csv isa-$isa/field.csv <<'PY'
 import csv, sys
 def rows(path):
     with open(path) as f:
@@ -305,7 +315,8 @@ for j in range(len(a[0])):
     worst = max(abs(x[j] - y[j]) for x, y in zip(a, b)) / scale
     assert worst <= 1e-12, (j, worst)
 PY
-then passed=$((passed + 1)); else echo "FAIL vector-isa-agree: the baseline's and the widest copy's fields differ"; failed=$((failed + 1)); fi
+  then passed=$((passed + 1)); else echo "FAIL vector-isa-$isa: exit $status, or its field differs from the baseline's"; cat err.txt; failed=$((failed + 1)); fi
+done
 
 # A run killed before it finishes leaves no result file and no temporary.
 for signal in TERM KILL; do

@@ -122,27 +122,37 @@ std::vector<SegmentVelocity> intervals_of_every_rule(unsigned seed) {
   return intervals;
 }
 
-// Many intervals at once (several to a SIMD register, in any mix of rules and a count that does
-// not fill the last register) give each interval's own integral and derivatives, to rounding.
+// How closely a vector copy's integrals follow one interval's own, relative to the largest entry:
+// the copies with fused multiply–adds round differently, and the closed forms' cancellations near
+// a vanishing speed magnify that (1.01e-14 of a Jacobian's largest entry in the sanitizer build).
+constexpr double kCopyRounding = 4e-14;
+
+// Many intervals at once (several to a SIMD register, in any mix of rules, and every count up to
+// all of them, so that each rule's last register is filled with every number of lanes) give each
+// interval's own integral and derivatives, to rounding.
 TEST(ForceLaw, SegmentForcesOfManyIntervalsAreEachIntervalsOwn) {
   const GranularLaw granular{0.51, 0.28, 4.06};
   const CoulombLaw coulomb{2.0, 1.0, 1.5};
   const std::vector<SegmentVelocity> intervals = intervals_of_every_rule(13);
   const double eps = 1e-3;
-  const int n = static_cast<int>(intervals.size());
   auto check = [&](const auto& law) {
-    std::vector<SegmentForce> forces(intervals.size());
-    std::vector<SegmentForceJacobian> jacobians(intervals.size());
-    std::vector<SegmentForce> residual_only(intervals.size());
-    law.segment_forces(intervals.data(), n, eps, forces.data(), jacobians.data());
-    law.segment_forces(intervals.data(), n, eps, residual_only.data(), nullptr);
-    for (int i = 0; i < n; ++i) {
-      SegmentForceJacobian jacobian;
-      const SegmentForce own = law.segment_force(intervals[i], eps, &jacobian);
-      const double size = own.cwiseAbs().maxCoeff(), slope = jacobian.cwiseAbs().maxCoeff();
-      EXPECT_LE((forces[i] - own).cwiseAbs().maxCoeff(), 1e-14 * size) << law.name() << i;
-      EXPECT_LE((residual_only[i] - own).cwiseAbs().maxCoeff(), 1e-14 * size) << law.name() << i;
-      EXPECT_LE((jacobians[i] - jacobian).cwiseAbs().maxCoeff(), 1e-14 * slope) << law.name() << i;
+    for (int n = 1; n <= static_cast<int>(intervals.size()); ++n) {
+      const auto count = static_cast<std::size_t>(n);
+      std::vector<SegmentForce> forces(count), residual_only(count);
+      std::vector<SegmentForceJacobian> jacobians(count);
+      law.segment_forces(intervals.data(), n, eps, forces.data(), jacobians.data());
+      law.segment_forces(intervals.data(), n, eps, residual_only.data(), nullptr);
+      for (int i = 0; i < n; ++i) {
+        SegmentForceJacobian jacobian;
+        const SegmentForce own = law.segment_force(intervals[i], eps, &jacobian);
+        const double size = own.cwiseAbs().maxCoeff(), slope = jacobian.cwiseAbs().maxCoeff();
+        ASSERT_LE((forces[i] - own).cwiseAbs().maxCoeff(), kCopyRounding * size)
+            << law.name() << " " << n << " intervals, " << i;
+        ASSERT_LE((residual_only[i] - own).cwiseAbs().maxCoeff(), kCopyRounding * size)
+            << law.name() << " " << n << " intervals, " << i;
+        ASSERT_LE((jacobians[i] - jacobian).cwiseAbs().maxCoeff(), kCopyRounding * slope)
+            << law.name() << " " << n << " intervals, " << i;
+      }
     }
   };
   check(granular);
@@ -150,37 +160,40 @@ TEST(ForceLaw, SegmentForcesOfManyIntervalsAreEachIntervalsOwn) {
 }
 
 // Each instruction set's copy of the lanes gives the baseline's integrals to rounding (the copies
-// with fused multiply–adds differ in the last bits), and runs only where the processor has it.
+// with fused multiply–adds differ in the last bits), for every count of intervals up to all of
+// them (so that each rule's last register is filled with every number of lanes), and runs only
+// where the processor has it.
 TEST(ForceLaw, SegmentForcesAgreeAcrossInstructionSets) {
   const std::vector<SegmentVelocity> intervals = intervals_of_every_rule(14);
-  const int n = static_cast<int>(intervals.size());
   const double eps = 1e-3;
   const LawTerm terms[3] = {{0.28, false, 1.0}, {0.28, true, 1.0}, {0.51 * 4.06, true, 17.4836}};
-  auto run = [&](VectorIsa isa, std::vector<SegmentForce>& forces,
+  auto run = [&](VectorIsa isa, int n, std::vector<SegmentForce>& forces,
                  std::vector<SegmentForceJacobian>& jacobians) {
-    forces.resize(intervals.size());
-    jacobians.resize(intervals.size());
+    forces.assign(static_cast<std::size_t>(n), SegmentForce::Zero());
+    jacobians.assign(static_cast<std::size_t>(n), SegmentForceJacobian::Zero());
     integrate_terms(intervals.data(), n, eps, terms, 3, forces.data(), jacobians.data(), isa);
   };
-  std::vector<SegmentForce> baseline;
-  std::vector<SegmentForceJacobian> baseline_jacobians;
-  run(VectorIsa::baseline, baseline, baseline_jacobians);
   int compared = 0;
   for (const VectorIsa isa : {VectorIsa::avx2_fma, VectorIsa::avx512}) {
-    std::vector<SegmentForce> forces;
-    std::vector<SegmentForceJacobian> jacobians;
+    std::vector<SegmentForce> forces, baseline;
+    std::vector<SegmentForceJacobian> jacobians, baseline_jacobians;
     if (!supports(isa)) {
-      EXPECT_THROW(run(isa, forces, jacobians), std::invalid_argument) << name(isa);
+      EXPECT_THROW(run(isa, 1, forces, jacobians), std::invalid_argument) << name(isa);
       continue;
     }
     ++compared;
-    run(isa, forces, jacobians);
-    for (int i = 0; i < n; ++i) {
-      const double size = baseline[i].cwiseAbs().maxCoeff();
-      const double slope = baseline_jacobians[i].cwiseAbs().maxCoeff();
-      EXPECT_LE((forces[i] - baseline[i]).cwiseAbs().maxCoeff(), 1e-14 * size) << name(isa) << i;
-      EXPECT_LE((jacobians[i] - baseline_jacobians[i]).cwiseAbs().maxCoeff(), 1e-14 * slope)
-          << name(isa) << i;
+    for (int n = 1; n <= static_cast<int>(intervals.size()); ++n) {
+      run(VectorIsa::baseline, n, baseline, baseline_jacobians);
+      run(isa, n, forces, jacobians);
+      for (int i = 0; i < n; ++i) {
+        const double size = baseline[i].cwiseAbs().maxCoeff();
+        const double slope = baseline_jacobians[i].cwiseAbs().maxCoeff();
+        ASSERT_LE((forces[i] - baseline[i]).cwiseAbs().maxCoeff(), kCopyRounding * size)
+            << name(isa) << " " << n << " intervals, " << i;
+        ASSERT_LE((jacobians[i] - baseline_jacobians[i]).cwiseAbs().maxCoeff(),
+                  kCopyRounding * slope)
+            << name(isa) << " " << n << " intervals, " << i;
+      }
     }
   }
   if (compared == 0) GTEST_SKIP() << "the processor has only the baseline";

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "undulate/mechanics/detail/vector_copies.hpp"
+
 namespace undulate::mechanics {
 namespace {
 
@@ -449,11 +451,8 @@ void integrate_terms(const SegmentVelocity* v, int n, double epsilon, const LawT
     throw std::invalid_argument(std::string("integrate_terms: this processor cannot run the ") +
                                 name(isa) + " copy");
   }
-  if (isa == VectorIsa::avx512) {
-    run_on<&integrate_batch<8>>(isa, v, n, epsilon, terms, count, out, jacobians);
-  } else {
-    run_on<&integrate_batch<4>>(isa, v, n, epsilon, terms, count, out, jacobians);
-  }
+  detail::run_on<&integrate_batch<4>, &integrate_batch<4>, &integrate_batch<8>>(
+      isa, v, n, epsilon, terms, count, out, jacobians);
 }
 
 }  // namespace undulate::mechanics

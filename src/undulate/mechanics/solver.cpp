@@ -12,7 +12,7 @@
 #include <Eigen/LU>
 
 #include "undulate/core/error.hpp"
-#include "undulate/mechanics/vector_isa.hpp"
+#include "undulate/mechanics/detail/vector_copies.hpp"
 
 namespace undulate::mechanics {
 namespace {
@@ -101,15 +101,15 @@ void accumulate_segments(const Law& law, const ContactGroup& group, const GroupM
   forces.resize(n);
   if (jacobian != nullptr) law_jacobians.resize(n);
   const VectorIsa isa = vector_isa();
-  run_on<&segment_velocities>(isa, group, motion, xi, velocities.data());
+  detail::run_on<&segment_velocities>(isa, group, motion, xi, velocities.data());
   law.segment_forces(velocities.data(), group.size(), epsilon, forces.data(),
                      jacobian != nullptr ? law_jacobians.data() : nullptr);
   if (linearisation != nullptr) {
     linearisation->moments.resize(n);
     linearisation->wrench_jacobian.resize(n);
   }
-  run_on<&add_segment_wrenches>(isa, group, forces.data(), law_jacobians.data(), &residual,
-                                jacobian, linearisation);
+  detail::run_on<&add_segment_wrenches>(isa, group, forces.data(), law_jacobians.data(), &residual,
+                                        jacobian, linearisation);
 }
 
 template <class Law>
@@ -598,8 +598,8 @@ Eigen::Vector3d linearised_force_balance_shape_derivative(
         recorded.wrench_jacobian.size() != static_cast<std::size_t>(n)) {
       throw mismatch("the linearisation's segments");
     }
-    derivative += run_on<&segments_shape_derivative>(vector_isa(), group, recorded, hessian,
-                                                     weight_jacobian, shape_velocity, xi, axis);
+    derivative += detail::run_on<&segments_shape_derivative>(
+        vector_isa(), group, recorded, hessian, weight_jacobian, shape_velocity, xi, axis);
   }
   return derivative;
 }
