@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "undulate/mechanics/hodge.hpp"
+#include "undulate/mechanics/vector_isa.hpp"
 
 namespace undulate::mechanics_io {
 
@@ -59,7 +60,9 @@ nlohmann::json solver_stats_json(const mechanics::SolverStats& stats) {
           {"max_iterations", stats.max_iterations},
           {"fallbacks", stats.fallbacks},
           {"failures", stats.failures},
-          {"worst_relative_residual", stats.worst_residual}};
+          {"worst_relative_residual", stats.worst_residual},
+          // The nonlinear laws' vector copy, which the last bits depend on (docs/mechanics.md).
+          {"vector_isa", mechanics::name(mechanics::vector_isa())}};
 }
 
 nlohmann::json limbs_json(const Model& model) {

@@ -22,7 +22,8 @@ using mechanics::Model;
 /// Conventions recorded with every mechanics result (science.md §1).
 nlohmann::json conventions_json();
 
-/// Solver statistics: solves, mean and max iterations, fallbacks, failures, worst residual.
+/// Solver statistics: solves, mean and max iterations, fallbacks, failures, worst residual, and
+/// the vector copy the nonlinear laws ran in (mechanics/vector_isa.hpp).
 nlohmann::json solver_stats_json(const mechanics::SolverStats& stats);
 
 /// The model's limbs: legs (girdle, side, length), contact rule and width, γ, foot law, belly
