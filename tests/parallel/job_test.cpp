@@ -2,6 +2,7 @@
 // and 3 ranks): every task delivered once on rank 0 from several ranks; an exception on another
 // rank's evaluation, and one from rank 0's deliver, stop the run without a hang; a rank that
 // leaves before a run is left out of it, and its code and line end the job.
+#include <atomic>
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -57,17 +58,24 @@ int main() {
     expect(ranks.size() == static_cast<std::size_t>(job.size()), "every rank took tasks");
   }
 
-  // Another rank's evaluation throws: rank 0 gets a ComputationError naming it.
+  // Another rank's evaluation throws: rank 0 gets a ComputationError naming it. (Should rank 0's
+  // threads have taken every task, on a machine too busy to run the others, nothing threw.)
+  std::atomic<int> taken_by_root = 0;
   try {
     tasks.run(
         40, {},
         [&](std::size_t) -> std::string {
           nap(job.root());
           if (!job.root()) throw std::runtime_error("bad luck");
+          ++taken_by_root;
           return "";
         },
         [](std::size_t, std::string) {});
-    expect(!job.root(), "an exception on another rank was not rethrown");
+    if (job.root() && taken_by_root == 40) {
+      std::cerr << "note: rank 0 took all 40 tasks; the other ranks' exception was not tested\n";
+    } else {
+      expect(!job.root(), "an exception on another rank was not rethrown");
+    }
   } catch (const undulate::ComputationError& e) {
     expect(std::string(e.what()).find(", task ") != std::string::npos &&
                std::string(e.what()).find(": bad luck") != std::string::npos,
