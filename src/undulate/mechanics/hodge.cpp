@@ -53,6 +53,11 @@ double d_dr2(const FieldGrid& grid, const Eigen::VectorXd& f, int k) {
                     spacing(grid.r2, grid.points2));
 }
 
+// 0 for the first node of an axis of `count` nodes, 2 for the last, 1 between.
+int edge_side(int index, int count) {
+  return index == 0 ? 0 : index == count - 1 ? 2 : 1;
+}
+
 // Trapezoid weight of node (i) on an axis of `count` nodes, spacing h.
 double trapezoid(int index, int count, double h) {
   return index == 0 || index == count - 1 ? 0.5 * h : h;
@@ -176,6 +181,22 @@ NaturalHodge::NaturalHodge(const FieldGrid& grid) : grid_(grid) {
   }
   transform(kernel_1_, p1_, p2_, p2_, false);
   transform(kernel_2_, p1_, p2_, p2_, false);
+  // A node's own cell, [−left, right] × [−down, up] about it: ∫ ∇G(−s) ds in closed form, which
+  // depends only on which edges the node lies on.
+  for (int side_j = 0; side_j < 3; ++side_j) {
+    for (int side_i = 0; side_i < 3; ++side_i) {
+      const double left = side_i > 0 ? 0.5 * h1 : 0.0;
+      const double right = side_i < 2 ? 0.5 * h1 : 0.0;
+      const double down = side_j > 0 ? 0.5 * h2 : 0.0;
+      const double up = side_j < 2 ? 0.5 * h2 : 0.0;
+      const double s1 = corner_integral(right, up) + corner_integral(right, down) -
+                        corner_integral(left, up) - corner_integral(left, down);
+      const double s2 = corner_integral(up, right) + corner_integral(up, left) -
+                        corner_integral(down, right) - corner_integral(down, left);
+      own_cell_[static_cast<std::size_t>(3 * side_j + side_i)] = {-s1 / (2.0 * std::numbers::pi),
+                                                                  -s2 / (2.0 * std::numbers::pi)};
+    }
+  }
 }
 
 std::size_t NaturalHodge::periodic(int i, int j) const {
@@ -227,17 +248,8 @@ HodgeDecomposition NaturalHodge::decompose(const GridVectorField& field) const {
     double d2 = sum_2.real();
     double q1 = sum_1.imag();
     double q2 = sum_2.imag();
-    // The node's own cell, [−left, right] × [−down, up] about it: ∫ ∇G(−s) ds in closed form.
-    const double left = i > 0 ? 0.5 * h1 : 0.0;
-    const double right = i < n1 - 1 ? 0.5 * h1 : 0.0;
-    const double down = j > 0 ? 0.5 * h2 : 0.0;
-    const double up = j < n2 - 1 ? 0.5 * h2 : 0.0;
-    const double s1 = corner_integral(right, up) + corner_integral(right, down) -
-                      corner_integral(left, up) - corner_integral(left, down);
-    const double s2 = corner_integral(up, right) + corner_integral(up, left) -
-                      corner_integral(down, right) - corner_integral(down, left);
-    const double own_1 = -s1 / (2.0 * std::numbers::pi);
-    const double own_2 = -s2 / (2.0 * std::numbers::pi);
+    const auto [own_1, own_2] =
+        own_cell_[static_cast<std::size_t>(3 * edge_side(j, n2) + edge_side(i, n1))];
     d1 += own_1 * divergence(k);
     d2 += own_2 * divergence(k);
     q1 += own_1 * curl(k);
