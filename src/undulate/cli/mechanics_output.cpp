@@ -51,8 +51,8 @@ mechanics::Field run_field(const mechanics::Model& model,
               << error->refined_elements
               << " body elements: the maps may show discretisation (raise --set body.elements)\n";
   }
-  io::write_csv(out / "field.csv", mechanics_io::field_columns(model),
-                mechanics_io::field_rows(model, field), run);
+  io::write_csv(out / "field.csv", mechanics_io::field_columns(model), field.points.size(),
+                mechanics_io::field_row_filler(model, field), run);
   io::write_json(out / "field.json", document);
   return field;
 }

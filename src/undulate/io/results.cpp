@@ -113,7 +113,9 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
   constexpr std::size_t kBlockRows = 256;
   constexpr std::size_t kGroupBlocks = 16;
   const std::size_t width = 33 * columns.size() + 1;
+  // Room for the longest rows, reserved here and touched only as far as the threads write.
   std::vector<std::string> blocks(kGroupBlocks);
+  for (std::string& block : blocks) block.reserve(kBlockRows * width);
   // Each block's failure, so that the first row's is the one rethrown, as when written serially.
   std::vector<std::exception_ptr> failures(kGroupBlocks);
   AtomicFile file(target);
@@ -129,17 +131,19 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
       std::string& block = blocks[static_cast<std::size_t>(b)];
       try {
         std::vector<double> values(columns.size());
-        block.resize((last - first) * width);
-        char* p = block.data();
+        block.clear();
         for (std::size_t r = first; r < last; ++r) {
           fill_row(r, values);
+          const std::size_t used = block.size();
+          block.resize(used + width);
+          char* p = block.data() + used;
           for (std::size_t j = 0; j < values.size(); ++j) {
             if (j > 0) *p++ = ',';
             p = put_double(p, values[j]);
           }
           *p++ = '\n';
+          block.resize(static_cast<std::size_t>(p - block.data()));
         }
-        block.resize(static_cast<std::size_t>(p - block.data()));
       } catch (...) {
         failures[static_cast<std::size_t>(b)] = std::current_exception();
       }

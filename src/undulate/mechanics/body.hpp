@@ -115,6 +115,12 @@ class Body {
   int segment_count() const { return static_cast<int>(segment_length_.size()); }
   int point_count() const { return segment_count() * static_cast<int>(node_.size()); }
   const Eigen::VectorXd& segment_lengths() const { return segment_length_; }
+  /// D (segments × m): segment k's heading is θ_k = (D r)_k.
+  const Eigen::MatrixXd& heading_map() const { return heading_map_; }
+  /// Each segment's Gauss–Legendre points as fractions of its length behind its head end, and
+  /// their weights (summing to 1): point q of segment k stands for weight_q L_k of body.
+  const std::vector<double>& point_offsets() const { return node_; }
+  const std::vector<double>& point_weights() const { return weight_; }
   const BodyFrame& frame() const { return frame_; }
   /// The same body in another frame.
   Body with_frame(BodyFrame frame) const;

@@ -394,8 +394,8 @@ struct ChainPiece {
 
 class CollisionSearch {
  public:
-  explicit CollisionSearch(const BodyState& body)
-      : nodes_(body.nodes), heading_(body.heading), arc_(body.nodes.cols()) {
+  CollisionSearch(const Eigen::Matrix2Xd& nodes, const Eigen::VectorXd& heading)
+      : nodes_(nodes), heading_(heading), arc_(nodes.cols()) {
     arc_(0) = 0.0;
     for (Eigen::Index k = 1; k < nodes_.cols(); ++k) {
       arc_(k) = arc_(k - 1) + (nodes_.col(k) - nodes_.col(k - 1)).norm();
@@ -464,7 +464,16 @@ bool self_collides(const BodyState& body) {
   UNDULATE_ASSERT(body.heading.size() + 1 == body.nodes.cols(), "one heading per segment");
   // A hierarchy along the chain: pieces that turn by less than π, or lie far apart in the plane,
   // are never split further (against n² pairs of segments).
-  return CollisionSearch(body).within({0, body.nodes.cols() - 1});
+  return CollisionSearch(body.nodes, body.heading).within({0, body.nodes.cols() - 1});
+}
+
+bool self_collides(const Eigen::Matrix2Xd& nodes, const Eigen::VectorXd& heading) {
+  if (heading.size() + 1 != nodes.cols()) {
+    throw std::invalid_argument("self_collides: " + std::to_string(nodes.cols()) +
+                                " end points for " + std::to_string(heading.size()) +
+                                " segment headings (expected one more)");
+  }
+  return CollisionSearch(nodes, heading).within({0, nodes.cols() - 1});
 }
 
 bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd& feet,

@@ -180,5 +180,8 @@ bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd
 /// Whether two non-adjacent segments of the body cross (self-collision; a robot's links
 /// overlapping). Segments k and k + 1 share a node and are never counted.
 bool self_collides(const BodyState& body);
+/// The same for a chain of segments given by its end points (head first) and each segment's
+/// continuous heading.
+bool self_collides(const Eigen::Matrix2Xd& nodes, const Eigen::VectorXd& heading);
 
 }  // namespace undulate::mechanics

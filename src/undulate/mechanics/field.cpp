@@ -15,6 +15,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "undulate/core/error.hpp"
+#include "undulate/mechanics/linear_connection.hpp"
 #include "undulate/mechanics/vector_isa.hpp"
 
 namespace undulate::mechanics {
@@ -148,14 +149,53 @@ Model field_model(const Model& described, const FieldGrid& grid) {
   return model;
 }
 
-// Row `row` of the field of field_model's model.
-FieldRow field_row(const Model& model, const FieldGrid& grid, int row,
-                   const ConnectionOptions& options, MechanicsWorkspace& workspace,
-                   const std::function<void()>& on_point) {
+// Row `row` of the field of a model LinearConnection evaluates: the points field_row's loop would
+// give (its connection solves and height function are exact linear algebra, its linearity
+// diagnostic zero), counted as one linear solve each.
+void linear_field_row(const Model& model, const FieldGrid& grid, int row,
+                      const std::function<void()>& on_point, FieldRow& out) {
+  const LinearConnection connection(model);
+  LinearConnection::Workspace scratch;
+  SolverSummary solve;
+  solve.converged = true;
+  solve.reason = StopReason::linear_solve;
+  // Kept here until the row is done: the rows sit side by side, filled by different threads.
+  SolverStats stats;
+  for (int i = 0; i < grid.points1; ++i) {
+    FieldPoint& point = out.points[static_cast<std::size_t>(i)];
+    point.shape = grid.shape(row * grid.points1 + i);
+    try {
+      connection.evaluate(point.shape, scratch, point.connection, point.height);
+      if (!point.connection.allFinite()) {
+        require_finite_connection(model, point.shape, point.connection);
+      }
+      stats.add(solve);
+      point.collision = self_collides(scratch.nodes, scratch.heading);
+    } catch (const std::exception& error) {  // as field_row's
+      if (out.failed_point < 0) {
+        out.failed_point = i;
+        out.failure = error.what();
+      }
+    }
+    if (on_point) on_point();
+  }
+  out.stats = stats;
+}
+
+// Row `row` of the field of field_model's model into `out`.
+void field_row(const Model& model, const FieldGrid& grid, int row, const ConnectionOptions& options,
+               MechanicsWorkspace& workspace, const std::function<void()>& on_point,
+               FieldRow& out) {
+  out.points.resize(static_cast<std::size_t>(grid.points1));
+  out.failed_point = -1;
+  out.failure.clear();
+  out.stats = SolverStats{};
+  if (LinearConnection::supports(model)) {
+    linear_field_row(model, grid, row, on_point, out);
+    return;
+  }
   const bool exact_height = model.is_linear() && model.limbs.empty();
   const double row_step = (grid.r1[1] - grid.r1[0]) / (grid.points1 - 1);
-  FieldRow out;
-  out.points.resize(static_cast<std::size_t>(grid.points1));
   workspace.stats = SolverStats{};
   // Each point's solves warm-started from its predecessors' (A as row_connection says, the
   // linearity diagnostic's directions as LinearityWarmStart says).
@@ -191,7 +231,6 @@ FieldRow field_row(const Model& model, const FieldGrid& grid, int row,
     if (on_point) on_point();
   }
   out.stats = workspace.stats;
-  return out;
 }
 
 }  // namespace
@@ -218,8 +257,8 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
     for (int row = 0; row < grid.points2; ++row) {
       if (stopping.load(std::memory_order_relaxed)) continue;
       try {
-        rows[static_cast<std::size_t>(row)] =
-            field_row(model, grid, row, options, workspace, point_done);
+        field_row(model, grid, row, options, workspace, point_done,
+                  rows[static_cast<std::size_t>(row)]);
       } catch (const Stopping&) {
       } catch (...) {
         std::lock_guard lock(mutex);
@@ -244,7 +283,9 @@ FieldRow compute_field_row(const Model& described, const FieldGrid& grid, int ro
     throw std::invalid_argument("compute_field_row: row " + std::to_string(row) +
                                 " is outside the grid's " + std::to_string(grid.points2) + " rows");
   }
-  return field_row(model, grid, row, options, workspace, on_point);
+  FieldRow out;
+  field_row(model, grid, row, options, workspace, on_point, out);
+  return out;
 }
 
 Field assemble_field(const Model& model, const FieldGrid& grid, std::vector<FieldRow> rows) {

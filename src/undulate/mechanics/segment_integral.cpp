@@ -177,14 +177,9 @@ struct RootMoments {
   jacobian->block<3, 1>(row, parameter + 1) -= coefficient * value.tail<3>();
 }
 
-// W doubles, one interval's to each lane (GCC's vector extension): eight in the AVX-512 copy (one
-// register), four in the others (one AVX2 register, or two SSE2 ones in the baseline's).
-template <int W>
-struct LaneVector {
-  typedef double type __attribute__((vector_size(W * sizeof(double))));
-};
-template <int W>
-using Lanes = typename LaneVector<W>::type;
+// detail::Lanes<W>, one interval's to each lane: eight in the AVX-512 copy (one register), four
+// in the others (one AVX2 register, or two SSE2 ones in the baseline's).
+using detail::Lanes;
 
 template <class Values>
 constexpr bool is_eigen_array = std::is_base_of_v<Eigen::ArrayBase<Values>, Values>;

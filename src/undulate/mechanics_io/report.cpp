@@ -4,6 +4,7 @@
 #include <numbers>
 #include <type_traits>
 
+#include "undulate/core/error.hpp"
 #include "undulate/mechanics/hodge.hpp"
 #include "undulate/mechanics/vector_isa.hpp"
 
@@ -126,20 +127,26 @@ std::vector<io::Column> field_columns(const Model& model) {
   return columns;
 }
 
-std::vector<std::vector<double>> field_rows(const Model& model, const Field& field) {
-  std::vector<std::vector<double>> rows;
-  rows.reserve(field.points.size());
-  for (const auto& p : field.points) {
+io::CsvRowFiller field_row_filler(const Model& model, const Field& field) {
+  return [&model, &field](std::size_t r, std::span<double> values) {
+    const auto& p = field.points[r];
     const auto& a = p.connection;
     const auto& h = p.height;
-    rows.push_back({p.shape.x(), p.shape.y(), a(0, 0), a(0, 1), a(1, 0), a(1, 1), a(2, 0), a(2, 1),
-                    h.total.x(), h.total.y(), h.total.z(), h.exterior_derivative.x(),
-                    h.exterior_derivative.y(), h.exterior_derivative.z(), h.bracket.x(),
-                    h.bracket.y(), p.linearity_error});
-    if (!model.limbs.empty()) append_contacts(rows.back(), p.contact, p.tipover);
-    rows.back().push_back(p.collision ? 1.0 : 0.0);
-  }
-  return rows;
+    std::size_t c = 0;
+    for (const double value :
+         {p.shape.x(), p.shape.y(), a(0, 0), a(0, 1), a(1, 0), a(1, 1), a(2, 0), a(2, 1),
+          h.total.x(), h.total.y(), h.total.z(), h.exterior_derivative.x(),
+          h.exterior_derivative.y(), h.exterior_derivative.z(), h.bracket.x(), h.bracket.y(),
+          p.linearity_error}) {
+      values[c++] = value;
+    }
+    if (!model.limbs.empty()) {
+      for (Eigen::Index leg = 0; leg < p.contact.size(); ++leg) values[c++] = p.contact(leg);
+      if (p.contact.size() != 0) values[c++] = p.tipover ? 1.0 : 0.0;
+    }
+    values[c++] = p.collision ? 1.0 : 0.0;
+    UNDULATE_ASSERT(c == values.size(), "field.csv row width differs from its columns");
+  };
 }
 
 namespace {

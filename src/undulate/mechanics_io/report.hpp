@@ -34,7 +34,8 @@ nlohmann::json limbs_json(const Model& model);
 /// linearity error, with legs contact_<leg> per leg and tipover (0/1), and collision (0/1, the
 /// body crossing itself); units follow the model's shape unit.
 std::vector<io::Column> field_columns(const Model& model);
-std::vector<std::vector<double>> field_rows(const Model& model, const Field& field);
+/// Fills field.csv's row r, point r of `field` (io::write_csv's row filler; both must outlive it).
+io::CsvRowFiller field_row_filler(const Model& model, const Field& field);
 /// field.json body: grid, solver statistics, worst linearity error, column units.
 nlohmann::json field_summary(const Model& model, const Field& field);
 /// The largest relative change of H between a field's resolution and the refined one above which

@@ -8,6 +8,14 @@
 // trusts its caller to pass a supported VectorIsa (vector_isa()'s), as the library's own code does.
 namespace undulate::mechanics::detail {
 
+/// W doubles in one GCC vector, a kernel copy's lanes (its registers' width, or a multiple).
+template <int W>
+struct LaneVector {
+  typedef double type __attribute__((vector_size(W * sizeof(double))));
+};
+template <int W>
+using Lanes = typename LaneVector<W>::type;
+
 #if defined(__x86_64__) && defined(__GNUC__)
 template <auto Kernel, class... Args>
 [[gnu::target("avx2,fma,avx512f,avx512vl,avx512bw,avx512dq,avx512cd")]] decltype(auto) on_avx512(
