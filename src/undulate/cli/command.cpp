@@ -1,5 +1,6 @@
 #include "undulate/cli/command.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <iostream>
@@ -53,34 +54,40 @@ void build_app(CLI::App& app, GlobalOptions& global, std::function<void()>& acti
   }
 }
 
+namespace {
+// grow_heap_in_huge_pages' block below the first huge page (volatile: the compiler may not drop
+// the allocation).
+void* volatile g_below_boundary = nullptr;
+}  // namespace
+
 void grow_heap_in_huge_pages() {
 #if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
   constexpr int kHeapBytes = 64 << 20;
   constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
   mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's maximum
   mallopt(M_TRIM_THRESHOLD, 2 * kHeapBytes);
+  mallopt(M_TOP_PAD, kHeapBytes);
   const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
   // The heap's free top chunk, which ends at the break.
   const auto top = [] { return reinterpret_cast<std::uintptr_t>(sbrk(0)) - mallinfo2().keepcost; };
-  // Only whole aligned huge pages can be huge: a block that is never freed takes the top up to
-  // the next boundary, so that the arrays allocated after it start on one (best effort: a free
-  // chunk elsewhere in the heap may serve the block instead). Its chunk, header included, ends
-  // exactly there.
-  const std::uintptr_t first = top();
-  const std::uintptr_t boundary = (first + kHugePage - 1) / kHugePage * kHugePage;
-  if (boundary - first > 4 * page) {
-    [[maybe_unused]] static void* const below_boundary =
-        std::malloc(boundary - first - sizeof(std::size_t));
-  }
   // More than the heap's free top: malloc grows the heap by the block and the pad; freed, the
   // block returns to the top, kept there by the trim threshold (volatile: the compiler may not
   // drop the pair).
-  mallopt(M_TOP_PAD, kHeapBytes);
-  void* volatile block = std::malloc(mallinfo2().keepcost + (std::size_t{1} << 20));
+  const std::size_t size = mallinfo2().keepcost + (std::size_t{1} << 20);
+  void* volatile block = std::malloc(size);
+  const auto written = reinterpret_cast<std::uintptr_t>(block) + size;
   std::free(block);
   const auto start = (top() + page - 1) / page * page;
   const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  if (end > start) madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
+  if (end <= start) return;
+  madvise(reinterpret_cast<void*>(start), end - start, MADV_HUGEPAGE);
+  // A huge page is only had where its whole aligned 2 MiB had no page before the madvise: malloc
+  // wrote its chunk headers at the top and past the block. A block that is never freed takes the
+  // heap up to the next boundary past both (virtual memory only: its pages are never touched),
+  // so that the arrays allocated after it start on a huge page.
+  const std::uintptr_t boundary = (std::max(top(), written) / kHugePage + 1) * kHugePage;
+  if (boundary + kHugePage < end)
+    g_below_boundary = std::malloc(boundary - top() - sizeof(std::size_t));
 #endif
 }
 

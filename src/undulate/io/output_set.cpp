@@ -65,10 +65,11 @@ bool is_listing(const std::string& name) {
   return name == OutputSet::kManifest || name == OutputSet::kFailureRecord;
 }
 
-// Read in chunks: a field of 2001² points is a CSV of a gigabyte or more.
+// Read in chunks: a field of 2001² points is a CSV of a gigabyte or more. A chunk that stays in
+// the cache, and whose pages are not new to the process each time.
 std::string file_digest(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  std::vector<char> chunk(std::size_t{1} << 20);
+  thread_local std::vector<char> chunk(std::size_t{64} << 10);
   Digest digest;
   while (in) {
     in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));

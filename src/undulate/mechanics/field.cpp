@@ -240,6 +240,9 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
   const Model model = field_model(described, grid);
   vector_isa();  // InputError for an unusable UNDULATE_VECTOR_ISA, before the threads start
   std::vector<FieldRow> rows(static_cast<std::size_t>(grid.points2));
+  // The rows' points from this thread's heap, which a process may back with huge pages (cli's
+  // grow_heap_in_huge_pages) where the threads' own heaps fault in page by page.
+  for (FieldRow& row : rows) row.points.resize(static_cast<std::size_t>(grid.points1));
   // An exception thrown by `on_point` (a caller's cancellation) stops the field: the remaining
   // points are skipped and it is rethrown once the threads have joined.
   std::mutex mutex;
