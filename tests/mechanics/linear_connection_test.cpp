@@ -90,6 +90,14 @@ TEST(LinearConnection, MatchesTheGeneralPathOnALinkChainInALinkFrame) {
   expect_matches_general_path(preset("purcell-viscous"));
 }
 
+TEST(LinearConnection, MatchesTheGeneralPathWhenTheLanesArePadded) {
+  // 13 elements: the last lanes of the segments and points, and the centre-of-mass means, run
+  // past the body; with one point and with two an element.
+  expect_matches_general_path(preset("serpenoid-viscous", {"body.elements=13"}));
+  expect_matches_general_path(
+      preset("serpenoid-viscous", {"body.elements=13", "body.points_per_element=2"}));
+}
+
 TEST(LinearConnection, MatchesTheGeneralPathWithSeveralPointsAnElementAndAMaterialPointFrame) {
   // 13 elements (not a multiple of the lanes), 3 points each, the frame at s = 0.3, k = 5.
   expect_matches_general_path(
@@ -98,15 +106,22 @@ TEST(LinearConnection, MatchesTheGeneralPathWithSeveralPointsAnElementAndAMateri
               "body.frame_s=0.3", "substrate.drag_ratio=5"}));
 }
 
-TEST(LinearConnection, FieldsAgreeWithTheGeneralPathPointByPoint) {
-  // compute_field takes the kernel for these models; its points are the general path's.
+TEST(LinearConnection, FieldsTakeItAndAgreeWithTheGeneralPathPointByPoint) {
+  // compute_field's points are the kernel's, bit for bit, and so the general path's to rounding.
   const Model model = preset("purcell-viscous");
   const FieldGrid grid{model.field.r1, model.field.r2, 7, 5};
   const Field field = compute_field(model, grid, ConnectionOptions{});
   ASSERT_EQ(field.points.size(), 35u);
   EXPECT_EQ(field.stats.solves, 35);
   EXPECT_EQ(field.stats.failures, 0);
+  const LinearConnection kernel(model);
+  LinearConnection::Workspace workspace;
   for (const FieldPoint& point : field.points) {
+    Eigen::Matrix<double, 3, 2> connection;
+    HeightFunction height;
+    kernel.evaluate(point.shape, workspace, connection, height);
+    EXPECT_EQ(point.connection, connection);
+    EXPECT_EQ(point.height.total, height.total);
     const Reference expected = reference(model, point.shape);
     expect_near(point.connection, expected.connection, 1e-13, "A");
     expect_near(point.height.total, expected.height.total, 1e-12, "H");
@@ -133,7 +148,10 @@ TEST(LinearConnection, FindsTheCrossingsOfACurledBody) {
 TEST(LinearConnection, TakesOnlyLimblessLinearModelsInAFrameWithoutOffset) {
   EXPECT_TRUE(LinearConnection::supports(preset("serpenoid-viscous")));
   EXPECT_FALSE(LinearConnection::supports(preset("serpenoid-granular")));
-  EXPECT_FALSE(LinearConnection::supports(preset("lizard-kadwa")));
+  // Legs on a viscous trunk; three shape coordinates.
+  EXPECT_FALSE(LinearConnection::supports(preset("lizard-kadwa", {"substrate.law=\"viscous\""})));
+  EXPECT_FALSE(LinearConnection::supports(
+      preset("purcell-viscous", {"body.links=4", "body.lengths=[1, 1, 1, 1]"})));
   Model offset = preset("serpenoid-viscous");
   struct Shifted : FrameOffset {
     void evaluate(const Eigen::VectorXd& r, Eigen::Vector3d& h,
@@ -161,6 +179,7 @@ TEST(LinearConnection, RefusesAShapeThatIsNotFinite) {
 }
 
 TEST(LinearConnection, RefusesACopyTheProcessorLacks) {
+  if (supports(VectorIsa::avx512)) GTEST_SKIP() << "this processor has every copy";
   for (const VectorIsa isa : {VectorIsa::avx2_fma, VectorIsa::avx512}) {
     if (supports(isa)) continue;
     EXPECT_THROW(LinearConnection(preset("serpenoid-viscous"), isa), std::invalid_argument);

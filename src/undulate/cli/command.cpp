@@ -75,7 +75,8 @@ void grow_heap_in_huge_pages() {
   // drop the pair).
   const std::size_t size = mallinfo2().keepcost + (std::size_t{1} << 20);
   void* volatile block = std::malloc(size);
-  const auto written = reinterpret_cast<std::uintptr_t>(block) + size;
+  // The block's end and the top chunk's header malloc writes past it.
+  const auto written = reinterpret_cast<std::uintptr_t>(block) + size + 4 * sizeof(std::size_t);
   std::free(block);
   const auto start = (top() + page - 1) / page * page;
   const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));

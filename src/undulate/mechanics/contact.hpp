@@ -181,7 +181,7 @@ bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd
 /// overlapping). Segments k and k + 1 share a node and are never counted.
 bool self_collides(const BodyState& body);
 /// The same for a chain of segments given by its end points (head first) and each segment's
-/// continuous heading.
+/// continuous heading; std::invalid_argument unless there is one more end point than heading.
 bool self_collides(const Eigen::Matrix2Xd& nodes, const Eigen::VectorXd& heading);
 
 }  // namespace undulate::mechanics

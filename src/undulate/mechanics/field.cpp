@@ -166,10 +166,10 @@ void linear_field_row(const Model& model, const FieldGrid& grid, int row,
     point.shape = grid.shape(row * grid.points1 + i);
     try {
       connection.evaluate(point.shape, scratch, point.connection, point.height);
+      stats.add(solve);
       if (!point.connection.allFinite()) {
         require_finite_connection(model, point.shape, point.connection);
       }
-      stats.add(solve);
       point.collision = self_collides(scratch.nodes, scratch.heading);
     } catch (const std::exception& error) {  // as field_row's
       if (out.failed_point < 0) {

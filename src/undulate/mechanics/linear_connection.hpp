@@ -14,7 +14,8 @@ namespace undulate::mechanics {
 /// shape, with the body's points as arrays and the sums over them in vector lanes: A = −K⁻¹C and
 /// dA = −K⁻¹ Σ ε_ij ∂_i(K A + C)_j (docs/mechanics.md "Connection, height function,
 /// linearity"), the numbers of local_connection and linear_height_function for such a model to
-/// rounding (the sums' order differs; tests hold them to 1e-13 of each column's largest entry).
+/// rounding (the sums run in another order; tests hold A to 1e-13 of its largest entry, H to
+/// 1e-12 of its own).
 /// Immutable; evaluate() is thread-safe with one Workspace per thread.
 class LinearConnection {
  public:
@@ -22,7 +23,8 @@ class LinearConnection {
   /// linear with a drag diagonal in the tangent frame, −w (α (v·t) t + β (v·n) n) (the viscous
   /// law), and a body frame without an offset.
   static bool supports(const Model& model);
-  /// std::invalid_argument unless supports(model).
+  /// std::invalid_argument unless supports(model) and the processor supports `isa`; the default,
+  /// vector_isa(), throws InputError for an unusable UNDULATE_VECTOR_ISA.
   explicit LinearConnection(const Model& model, VectorIsa isa = vector_isa());
 
   /// Scratch for one thread: the points' arrays, and the body's segment end points (head first)

@@ -1,8 +1,9 @@
 #pragma once
 
-/// The vector instruction sets the hottest loops of the nonlinear force balance are compiled for
-/// (the segment integrals, their chain rule to the wrench, the exact shape derivative), chosen
-/// once at run time (docs/mechanics.md "Quadrature of the trunk").
+/// The vector instruction sets the hottest loops of the force balance are compiled for (the
+/// nonlinear laws' segment integrals, their chain rule to the wrench, the exact shape derivative;
+/// a linear model's LinearConnection), chosen once at run time (docs/mechanics.md "Quadrature of
+/// the trunk").
 namespace undulate::mechanics {
 
 /// baseline: what the build targets (SSE2 on x86-64; the only copy elsewhere); avx2_fma: AVX2 and

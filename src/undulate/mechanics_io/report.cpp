@@ -62,7 +62,8 @@ nlohmann::json solver_stats_json(const mechanics::SolverStats& stats) {
           {"fallbacks", stats.fallbacks},
           {"failures", stats.failures},
           {"worst_relative_residual", stats.worst_residual},
-          // The nonlinear laws' vector copy, which the last bits depend on (docs/mechanics.md).
+          // The vector copy of the force sums (nonlinear laws' segments, a linear model's
+          // LinearConnection), which the last bits depend on (docs/mechanics.md).
           {"vector_isa", mechanics::name(mechanics::vector_isa())}};
 }
 
@@ -132,6 +133,9 @@ io::CsvRowFiller field_row_filler(const Model& model, const Field& field) {
     const auto& p = field.points[r];
     const auto& a = p.connection;
     const auto& h = p.height;
+    const auto legs = static_cast<std::size_t>(p.contact.size());
+    UNDULATE_ASSERT(values.size() == 18 + (model.limbs.empty() || legs == 0 ? 0 : legs + 1),
+                    "field.csv row width differs from its columns");
     std::size_t c = 0;
     for (const double value :
          {p.shape.x(), p.shape.y(), a(0, 0), a(0, 1), a(1, 0), a(1, 1), a(2, 0), a(2, 1),
@@ -145,7 +149,6 @@ io::CsvRowFiller field_row_filler(const Model& model, const Field& field) {
       if (p.contact.size() != 0) values[c++] = p.tipover ? 1.0 : 0.0;
     }
     values[c++] = p.collision ? 1.0 : 0.0;
-    UNDULATE_ASSERT(c == values.size(), "field.csv row width differs from its columns");
   };
 }
 
