@@ -15,3 +15,12 @@ cmake -S "$here/consumer" -B "$work/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Releas
       -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
 cmake --build "$work/consumer" > "$work/build.log"
 "$work/consumer/consumer"
+# The MPI plugin beside the libraries, loaded from there by the installed executable under mpirun
+# (not from the build tree's copy). OpenMPI as root on this host only, as in tests/cli/mpi_test.sh.
+test -f "$work/prefix/lib/undulate/libundulate_mpi.so"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_plm=isolated
+LD_DEBUG=files timeout 120 mpirun --oversubscribe -np 1 "$work/prefix/bin/undulate" --version \
+  > "$work/mpi.log" 2>&1
+grep -q "^undulate " "$work/mpi.log"
+grep -q "calling init: $work/prefix/bin/../lib/undulate/libundulate_mpi.so" "$work/mpi.log"

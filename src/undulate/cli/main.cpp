@@ -1,3 +1,6 @@
+#include <exception>
+#include <iostream>
+#include <optional>
 #include <string>
 
 #include "undulate/cli/command.hpp"
@@ -5,8 +8,14 @@
 
 int main(int argc, char** argv) {
   // Under mpirun or srun every rank runs the same command line; alone, a job of one process.
-  undulate::parallel::Job job;
+  std::optional<undulate::parallel::Job> job;
+  try {
+    job.emplace();
+  } catch (const std::exception& error) {  // the MPI plugin missing
+    std::cerr << "undulate: error: " << error.what() << '\n';
+    return 2;
+  }
   std::string error;
-  const int code = undulate::cli::run(argc, argv, {&job.tasks(), job.root(), &error});
-  return job.finish(code, error);
+  const int code = undulate::cli::run(argc, argv, {&job->tasks(), job->root(), &error});
+  return job->finish(code, error);
 }

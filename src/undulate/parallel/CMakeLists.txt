@@ -1,8 +1,23 @@
 # The MPI glue: undulate::parallel (docs/parallel.md). Only the CLI links it; the libraries below
-# it run their tasks through io::TaskRunner and know nothing of MPI.
+# it run their tasks through io::TaskRunner and know nothing of MPI. MPI itself is in the plugin
+# libundulate_mpi.so, which a Job loads only when mpirun or srun started the process: OpenMPI and
+# the libraries it brings would otherwise cost every process about 1.5 ms of its start
+# (docs/performance.md).
+add_library(undulate_mpi MODULE mpi_job.cpp)
+target_link_libraries(undulate_mpi PRIVATE undulate::io undulate::core undulate_options MPI::MPI_C
+                                           OpenMP::OpenMP_CXX)
+# The C API from C++: without OpenMPI's (and MPICH's) deprecated C++ bindings.
+target_compile_definitions(undulate_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+set_target_properties(undulate_mpi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS undulate_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/undulate)
+
 add_library(undulate_parallel job.cpp)
 add_library(undulate::parallel ALIAS undulate_parallel)
-target_link_libraries(undulate_parallel PUBLIC undulate::io
-                                        PRIVATE undulate_options MPI::MPI_C OpenMP::OpenMP_CXX)
-# The C API from C++: without OpenMPI's (and MPICH's) deprecated C++ bindings.
-target_compile_definitions(undulate_parallel PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+add_dependencies(undulate_parallel undulate_mpi)
+target_link_libraries(undulate_parallel PUBLIC undulate::io PRIVATE undulate_options ${CMAKE_DL_LIBS})
+# Where the installed executable finds the plugin, and where the build made it.
+file(RELATIVE_PATH plugin_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR}/undulate/libundulate_mpi.so)
+target_compile_definitions(undulate_parallel
+                           PRIVATE UNDULATE_MPI_PLUGIN_INSTALLED="${plugin_from_bin}"
+                                   UNDULATE_MPI_PLUGIN_BUILT="$<TARGET_FILE:undulate_mpi>")

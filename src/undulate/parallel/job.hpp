@@ -8,15 +8,21 @@
 /// Running one command over the ranks of an MPI job (docs/parallel.md).
 namespace undulate::parallel {
 
+namespace detail {
+class MpiJob;
+}
+
 /// This process's place in an MPI job. Started by mpirun or srun (an OpenMPI, PMIx or PMI
 /// environment), it joins the job (MPI_THREAD_SERIALIZED) and tasks() spread the tasks of a run
 /// over the ranks: the first rank hands out one task at a time to whichever thread of any rank
 /// asks (dynamic load balancing, its own threads included) and collects every result; each rank
-/// evaluates on its OpenMP threads. Started alone, it never calls MPI: a job of one process whose
-/// tasks() are io::local_tasks().
+/// evaluates on its OpenMP threads. Started alone, it never calls MPI, nor loads it: a job of one
+/// process whose tasks() are io::local_tasks(). MPI lives in the plugin libundulate_mpi.so,
+/// loaded when mpirun or srun started the process.
 class Job {
  public:
-  /// Aborts the job with a one-line error when the MPI library lacks MPI_THREAD_SERIALIZED.
+  /// InputError when the plugin cannot be loaded; aborts the job with a one-line error when the
+  /// MPI library lacks MPI_THREAD_SERIALIZED.
   Job();
   ~Job();
   Job(const Job&) = delete;
@@ -34,10 +40,9 @@ class Job {
   int finish(int code, const std::string& error);
 
  private:
-  struct State;
   int rank_ = 0;
   int size_ = 1;
-  std::unique_ptr<State> state_;
+  std::unique_ptr<detail::MpiJob> mpi_;
 };
 
 }  // namespace undulate::parallel

@@ -1,0 +1,275 @@
+// The MPI plugin of undulate::parallel (detail/mpi_job.hpp): the only code that calls MPI.
+#include "undulate/parallel/detail/mpi_job.hpp"
+
+#include <mpi.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "undulate/core/error.hpp"
+#include "undulate/io/bytes.hpp"
+
+namespace undulate::parallel {
+namespace {
+
+// Messages to the first rank: a thread's request (with its last result or failure), or a rank's
+// end; and from it: a task, a stop, the job's exit code.
+enum Tag : int { kReady = 1, kResult, kFailed, kFinished, kTask, kStop, kExit };
+
+struct Message {
+  int source = 0;
+  int tag = 0;
+  std::string bytes;
+};
+
+void send(int destination, int tag, const std::string& bytes) {
+  MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, destination, tag,
+           MPI_COMM_WORLD);
+}
+
+// Polls rather than blocks: OpenMPI's blocking receive spins a core that the evaluating threads
+// of the same rank need.
+Message receive(int source) {
+  MPI_Status status;
+  for (int flag = 0;;) {
+    MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+    if (flag) break;
+    std::this_thread::sleep_for(std::chrono::microseconds(50));
+  }
+  int size = 0;
+  MPI_Get_count(&status, MPI_BYTE, &size);
+  Message message{status.MPI_SOURCE, status.MPI_TAG,
+                  std::string(static_cast<std::size_t>(size), '\0')};
+  MPI_Recv(message.bytes.data(), size, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
+           MPI_STATUS_IGNORE);
+  return message;
+}
+
+std::string word(std::uint64_t value) {
+  io::ByteWriter out;
+  out.count(value);
+  return out.take();
+}
+
+// One rank of the job. The first rank knows of the others which have ended (kFinished), with
+// their codes.
+class Ranks final : public detail::MpiJob {
+ public:
+  Ranks();
+  ~Ranks() override { MPI_Finalize(); }
+  Ranks(const Ranks&) = delete;
+  Ranks& operator=(const Ranks&) = delete;
+
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  bool root() const { return rank_ == 0; }
+  int finish(int code, const std::string& error) override;
+
+  bool collects() const override { return root(); }
+
+  void run(std::size_t count, const std::vector<bool>& skip, const Evaluate& evaluate,
+           const Deliver& deliver) const override {
+    if (root()) {
+      hand_out(count, skip, evaluate, deliver);
+    } else {
+      ask(evaluate);
+    }
+  }
+
+ private:
+  int rank_ = 0;
+  int size_ = 1;
+  // Written by run() too, which a TaskRunner offers as const.
+  mutable std::vector<bool> finished;
+  mutable std::vector<int> codes;
+  mutable std::vector<std::string> errors;
+
+  void record_finished(const Message& message) const {
+    io::ByteReader in(message.bytes);
+    const auto r = static_cast<std::size_t>(message.source);
+    codes[r] = static_cast<int>(in.count());
+    errors[r] = in.text();
+    finished[r] = true;
+  }
+
+  // The first rank: a service thread answers the other ranks' threads while this rank's own
+  // OpenMP threads take tasks from the same counter.
+  void hand_out(std::size_t count, const std::vector<bool>& skip, const Evaluate& evaluate,
+                const Deliver& deliver) const {
+    std::mutex mutex;
+    std::size_t next = 0;
+    bool stopping = false;
+    std::exception_ptr error;
+    const auto take = [&]() -> std::optional<std::size_t> {
+      std::lock_guard lock(mutex);
+      while (next < count && !skip.empty() && skip[next]) ++next;
+      if (stopping || next == count) return std::nullopt;
+      return next++;
+    };
+    const auto fail = [&](std::exception_ptr e) {
+      std::lock_guard lock(mutex);
+      if (!error) error = e;
+      stopping = true;
+    };
+    const auto hand = [&](std::size_t index, std::string bytes) {
+      std::lock_guard lock(mutex);
+      if (error) return;
+      try {
+        deliver(index, std::move(bytes));
+      } catch (...) {
+        error = std::current_exception();
+        stopping = true;
+      }
+    };
+    std::thread service([&] {
+      const auto size = static_cast<std::size_t>(size_);
+      std::vector<std::uint64_t> threads(size, 0), stopped(size, 0);
+      const auto done = [&](std::size_t r) {
+        return finished[r] || (threads[r] > 0 && stopped[r] == threads[r]);
+      };
+      for (std::size_t r = 1; r < size;) {
+        if (done(r)) {
+          ++r;
+          continue;
+        }
+        const Message message = receive(MPI_ANY_SOURCE);
+        const auto source = static_cast<std::size_t>(message.source);
+        if (message.tag == kFinished) {  // ended before it asked (e.g. its own input error)
+          record_finished(message);
+          continue;
+        }
+        io::ByteReader in(message.bytes);
+        threads[source] = in.count();
+        if (message.tag == kResult) {
+          const std::size_t index = in.count();
+          hand(index, in.text());
+        } else if (message.tag == kFailed) {
+          const std::size_t index = in.count();
+          fail(std::make_exception_ptr(ComputationError("rank " + std::to_string(source) +
+                                                        ", task " + std::to_string(index) + ": " +
+                                                        in.text())));
+        }
+        if (const auto task = take()) {
+          send(message.source, kTask, word(*task));
+        } else {
+          send(message.source, kStop, {});
+          ++stopped[source];
+        }
+      }
+    });
+#pragma omp parallel
+    while (const auto task = take()) {
+      std::string bytes;
+      try {
+        bytes = evaluate(*task);
+      } catch (...) {
+        fail(std::current_exception());
+        break;
+      }
+      hand(*task, std::move(bytes));
+    }
+    service.join();
+    if (error) std::rethrow_exception(error);
+  }
+
+  // Another rank: each OpenMP thread asks for a task, sending its last result, until stopped.
+  static void ask(const Evaluate& evaluate) {
+    std::mutex mutex;  // MPI_THREAD_SERIALIZED: one thread at a time in MPI
+#pragma omp parallel
+    {
+      const auto threads = static_cast<std::uint64_t>(omp_get_num_threads());
+      int tag = kReady;
+      std::string message = word(threads);
+      while (true) {
+        Message reply;
+        {
+          std::lock_guard lock(mutex);
+          send(0, tag, message);
+          reply = receive(0);
+        }
+        if (reply.tag != kTask) break;
+        io::ByteReader in(reply.bytes);
+        const std::size_t index = in.count();
+        io::ByteWriter out;
+        out.count(threads);
+        out.count(index);
+        try {
+          out.text(evaluate(index));
+          tag = kResult;
+        } catch (const std::exception& e) {
+          out.text(e.what());
+          tag = kFailed;
+        } catch (...) {
+          out.text("unknown exception");
+          tag = kFailed;
+        }
+        message = out.take();
+      }
+    }
+  }
+};
+
+Ranks::Ranks() {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  const auto size = static_cast<std::size_t>(size_);
+  finished.assign(size, false);
+  codes.assign(size, 0);
+  errors.assign(size, {});
+  if (provided < MPI_THREAD_SERIALIZED) {
+    if (root()) std::cerr << "undulate: error: the MPI library lacks MPI_THREAD_SERIALIZED\n";
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+}
+
+int Ranks::finish(int code, const std::string& error) {
+  if (!root()) {
+    io::ByteWriter out;
+    out.count(static_cast<std::uint64_t>(code));
+    out.text(error);
+    send(0, kFinished, out.take());
+    Message reply;
+    do {
+      reply = receive(0);
+    } while (reply.tag != kExit);
+    io::ByteReader in(reply.bytes);
+    return static_cast<int>(in.count());
+  }
+  const auto size = static_cast<std::size_t>(size_);
+  for (std::size_t r = 1; r < size;) {
+    if (finished[r]) {
+      ++r;
+      continue;
+    }
+    const Message message = receive(MPI_ANY_SOURCE);
+    if (message.tag == kFinished) {
+      record_finished(message);
+    } else {  // a thread still asking for a task of a run that this rank left
+      send(message.source, kStop, {});
+    }
+  }
+  for (std::size_t r = 1; r < size && code == 0; ++r) {
+    if (codes[r] == 0) continue;
+    code = codes[r];
+    std::cerr << errors[r] << " (rank " << r << ")\n";
+  }
+  for (int r = 1; r < size_; ++r) send(r, kExit, word(static_cast<std::uint64_t>(code)));
+  return code;
+}
+
+}  // namespace
+}  // namespace undulate::parallel
+
+extern "C" undulate::parallel::detail::MpiJob* undulate_join_mpi_job() {
+  return new undulate::parallel::Ranks();
+}
