@@ -5,13 +5,14 @@ add_library(undulate_mechanics body.cpp force_law.cpp segment_integral.cpp vecto
                                optimize.cpp)
 add_library(undulate::mechanics ALIAS undulate_mechanics)
 target_link_libraries(undulate_mechanics PUBLIC undulate::core
-                                         PRIVATE undulate_options OpenMP::OpenMP_CXX NLopt::nlopt)
+                                         PRIVATE undulate_options OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+# NLopt is loaded when an optimisation first runs (optimize.cpp), not linked: compiled against
+# the headers of the NLopt the build found, loaded by its soname.
+target_include_directories(undulate_mechanics SYSTEM PRIVATE
+                           $<TARGET_PROPERTY:NLopt::nlopt,INTERFACE_INCLUDE_DIRECTORIES>)
+target_compile_definitions(undulate_mechanics PRIVATE
+                           $<TARGET_PROPERTY:NLopt::nlopt,INTERFACE_COMPILE_DEFINITIONS>
+                           UNDULATE_NLOPT_LIBRARY="$<TARGET_SONAME_FILE_NAME:NLopt::nlopt>")
 # Vector square roots in the segment integrals' SIMD lanes need sqrt free of errno (nothing reads
 # it).
 set_source_files_properties(segment_integral.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
-# libmvec (glibc's vector cos and sin) for LinearConnection's headings, where glibc ships it.
-find_library(UNDULATE_LIBMVEC mvec)
-if(UNDULATE_LIBMVEC AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  target_compile_definitions(undulate_mechanics PRIVATE UNDULATE_HAS_LIBMVEC=1)
-  target_link_libraries(undulate_mechanics PRIVATE ${UNDULATE_LIBMVEC})
-endif()

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 #include <variant>
 
 #include <Eigen/LU>
@@ -10,17 +11,10 @@
 #include "undulate/core/se2.hpp"
 #include "undulate/mechanics/detail/vector_copies.hpp"
 
-#if UNDULATE_HAS_LIBMVEC
+#if defined(__x86_64__) && defined(__GLIBC__)
+#include <dlfcn.h>
 #include <immintrin.h>
-
-// glibc's vector math library (libmvec), by the x86-64 vector function ABI: cos and sin of 4
-// (AVX2) or 8 (AVX-512) doubles, within 4 ulp.
-extern "C" {
-[[gnu::target("avx2,fma")]] __m256d _ZGVdN4v_cos(__m256d x);
-[[gnu::target("avx2,fma")]] __m256d _ZGVdN4v_sin(__m256d x);
-[[gnu::target("avx512f")]] __m512d _ZGVeN8v_cos(__m512d x);
-[[gnu::target("avx512f")]] __m512d _ZGVeN8v_sin(__m512d x);
-}
+#define UNDULATE_VECTOR_MATH 1
 #endif
 
 namespace undulate::mechanics {
@@ -124,9 +118,12 @@ struct Arrays {
 
 using Layout = LinearConnection::Layout;
 
-// θ_k = D_k1 r₁ + D_k2 r₂ of every segment, with its cosine and sine.
-[[gnu::always_inline]] inline void headings(const Layout& l, const Arrays& a, double r1,
-                                            double r2) {
+struct VectorMath;
+
+// θ_k = D_k1 r₁ + D_k2 r₂ of every segment, with its cosine and sine (the vector functions'
+// copies below).
+[[gnu::always_inline]] inline void headings(const Layout& l, const Arrays& a, double r1, double r2,
+                                            const VectorMath* /*math*/) {
   for (int k = 0; k < l.padded_segments; ++k) {
     const double angle =
         l.map_1[static_cast<std::size_t>(k)] * r1 + l.map_2[static_cast<std::size_t>(k)] * r2;
@@ -136,25 +133,75 @@ using Layout = LinearConnection::Layout;
   }
 }
 
-#if UNDULATE_HAS_LIBMVEC
-template <int W, class Vector, Vector (*Cos)(Vector), Vector (*Sin)(Vector)>
+#if UNDULATE_VECTOR_MATH
+// glibc's vector math library (libmvec, within 4 ulp), by the x86-64 vector function ABI: cos and
+// sin of 4 doubles (AVX2) or 8 (AVX-512). Loaded with the first LinearConnection rather than
+// linked: every shared library costs a process about 1 ms of its start on the development
+// machine (docs/performance.md ¹⁵), and only linear fields use these. Null where it cannot be
+// loaded: the copies then take the scalar cos and sin.
+struct VectorMath {
+  __m256d (*cos4)(__m256d);
+  __m256d (*sin4)(__m256d);
+  __m512d (*cos8)(__m512d);
+  __m512d (*sin8)(__m512d);
+};
+
+const VectorMath* vector_math() {
+  static const VectorMath* const math = []() -> const VectorMath* {
+    void* library = dlopen("libmvec.so.1", RTLD_NOW | RTLD_LOCAL);
+    if (library == nullptr) return nullptr;
+    static VectorMath functions;
+    const auto symbol = [&](auto& target, const char* name) {
+      target = reinterpret_cast<std::remove_reference_t<decltype(target)>>(dlsym(library, name));
+      return target != nullptr;
+    };
+    if (symbol(functions.cos4, "_ZGVdN4v_cos") && symbol(functions.sin4, "_ZGVdN4v_sin") &&
+        symbol(functions.cos8, "_ZGVeN8v_cos") && symbol(functions.sin8, "_ZGVeN8v_sin")) {
+      return &functions;
+    }
+    return nullptr;
+  }();
+  return math;
+}
+
+template <int W, class Vector>
 [[gnu::always_inline]] inline void vector_headings(const Layout& l, const Arrays& a, double r1,
-                                                   double r2) {
+                                                   double r2, Vector (*cos)(Vector),
+                                                   Vector (*sin)(Vector)) {
   for (int k = 0; k < l.padded_segments; k += W) {
     const Lanes<W> angle = load<W>(l.map_1.data() + k) * r1 + load<W>(l.map_2.data() + k) * r2;
     store<W>(a(theta) + k, angle);
     Vector x;
     std::memcpy(&x, &angle, sizeof x);
-    const Vector c = Cos(x), s = Sin(x);
+    const Vector c = cos(x), s = sin(x);
     std::memcpy(a(cosine) + k, &c, sizeof c);
     std::memcpy(a(sine) + k, &s, sizeof s);
   }
 }
-constexpr auto* headings_avx2 = &vector_headings<4, __m256d, &_ZGVdN4v_cos, &_ZGVdN4v_sin>;
-constexpr auto* headings_avx512 = &vector_headings<8, __m512d, &_ZGVeN8v_cos, &_ZGVeN8v_sin>;
+
+[[gnu::always_inline]] inline void headings_avx2(const Layout& l, const Arrays& a, double r1,
+                                                 double r2, const VectorMath* math) {
+  if (math == nullptr) return headings(l, a, r1, r2, math);
+  vector_headings<4>(l, a, r1, r2, math->cos4, math->sin4);
+}
+[[gnu::always_inline]] inline void headings_avx512(const Layout& l, const Arrays& a, double r1,
+                                                   double r2, const VectorMath* math) {
+  if (math == nullptr) return headings(l, a, r1, r2, math);
+  vector_headings<8>(l, a, r1, r2, math->cos8, math->sin8);
+}
 #else
-constexpr auto* headings_avx2 = &headings;
-constexpr auto* headings_avx512 = &headings;
+struct VectorMath {};
+const VectorMath* vector_math() {
+  return nullptr;
+}
+[[gnu::always_inline]] inline void headings_avx2(const Layout& l, const Arrays& a, double r1,
+                                                 double r2, const VectorMath* math) {
+  headings(l, a, r1, r2, math);
+}
+[[gnu::always_inline]] inline void headings_avx512(const Layout& l, const Arrays& a, double r1,
+                                                   double r2, const VectorMath* math) {
+  headings(l, a, r1, r2, math);
+}
 #endif
 
 // The chain's head ends and their shape derivatives in its raw frame (Body::evaluate's recursion
@@ -403,6 +450,7 @@ LinearConnection::LinearConnection(const Model& model, VectorIsa isa) : isa_(isa
     throw std::invalid_argument(std::string("LinearConnection: this processor does not support ") +
                                 name(isa));
   }
+  vector_math();  // loaded now, not by the first shape's evaluation
   const Body& body = model.body;
   Layout& l = layout_;
   l.segments = body.segment_count();
@@ -481,7 +529,8 @@ void LinearConnection::evaluate(const Eigen::Vector2d& r, Workspace& workspace,
                                                    kPointSlots * arrays.point_stride));
   const Arrays a{workspace.arrays.data(), arrays.segment_stride, arrays.point_stride};
 
-  detail::run_on<&headings, headings_avx2, headings_avx512>(isa_, l, a, r.x(), r.y());
+  detail::run_on<&headings, &headings_avx2, &headings_avx512>(isa_, l, a, r.x(), r.y(),
+                                                              vector_math());
   Frame frame;
   detail::run_on<&chain<4>, &chain<4>, &chain<8>>(isa_, l, a, frame);
   const PointInputs inputs = point_inputs(l, a);

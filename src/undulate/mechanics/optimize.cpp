@@ -5,8 +5,11 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <numbers>
+#include <type_traits>
 
+#include <dlfcn.h>
 #include <nlopt.h>
 
 #include "undulate/core/error.hpp"
@@ -15,6 +18,64 @@
 
 namespace undulate::mechanics {
 namespace {
+
+// NLopt's C API, loaded when an optimisation first runs (dlopen) rather than linked: every shared
+// library costs a process about 1 ms of its start on the development machine (docs/performance.md
+// ¹⁵), and only `undulate optimize` needs this one. UNDULATE_NLOPT_LIBRARY is the soname of the
+// NLopt the build found (src/undulate/mechanics/CMakeLists.txt).
+struct NloptApi {
+  decltype(&nlopt_create) create;
+  decltype(&nlopt_destroy) destroy;
+  decltype(&nlopt_optimize) optimize;
+  decltype(&nlopt_force_stop) force_stop;
+  decltype(&nlopt_set_lower_bounds1) set_lower_bounds1;
+  decltype(&nlopt_set_upper_bounds1) set_upper_bounds1;
+  decltype(&nlopt_set_max_objective) set_max_objective;
+  decltype(&nlopt_add_inequality_constraint) add_inequality_constraint;
+  decltype(&nlopt_set_xtol_abs1) set_xtol_abs1;
+  decltype(&nlopt_set_ftol_rel) set_ftol_rel;
+  decltype(&nlopt_set_maxeval) set_maxeval;
+  decltype(&nlopt_set_initial_step1) set_initial_step1;
+};
+
+// The loaded API, or ComputationError when the library or one of its symbols cannot be found
+// (a failed load is retried next call).
+const NloptApi& nlopt() {
+  static std::mutex mutex;
+  static NloptApi api;
+  static bool loaded = false;
+  const std::lock_guard lock(mutex);
+  if (loaded) return api;
+  void* library = dlopen(UNDULATE_NLOPT_LIBRARY, RTLD_NOW | RTLD_LOCAL);
+  auto fail = [&](const std::string& what) {
+    if (library != nullptr) dlclose(library);
+    throw ComputationError(std::string("optimising needs ") + UNDULATE_NLOPT_LIBRARY +
+                           " (Debian's libnlopt-cxx-dev, scripts/setup): " + what);
+  };
+  if (library == nullptr) {
+    const char* error = dlerror();
+    fail(error != nullptr ? error : "dlopen failed");
+  }
+  auto symbol = [&](auto& target, const char* name) {
+    void* address = dlsym(library, name);
+    if (address == nullptr) fail(std::string("no symbol ") + name);
+    target = reinterpret_cast<std::remove_reference_t<decltype(target)>>(address);
+  };
+  symbol(api.create, "nlopt_create");
+  symbol(api.destroy, "nlopt_destroy");
+  symbol(api.optimize, "nlopt_optimize");
+  symbol(api.force_stop, "nlopt_force_stop");
+  symbol(api.set_lower_bounds1, "nlopt_set_lower_bounds1");
+  symbol(api.set_upper_bounds1, "nlopt_set_upper_bounds1");
+  symbol(api.set_max_objective, "nlopt_set_max_objective");
+  symbol(api.add_inequality_constraint, "nlopt_add_inequality_constraint");
+  symbol(api.set_xtol_abs1, "nlopt_set_xtol_abs1");
+  symbol(api.set_ftol_rel, "nlopt_set_ftol_rel");
+  symbol(api.set_maxeval, "nlopt_set_maxeval");
+  symbol(api.set_initial_step1, "nlopt_set_initial_step1");
+  loaded = true;
+  return api;
+}
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kWindowTolerance = 2e-3;
@@ -260,7 +321,7 @@ struct Context {
     } catch (const std::exception& e) {
       failure = std::string(what) + " failed at " + format_vector(x) + ": " + e.what();
     }
-    nlopt_force_stop(opt);
+    nlopt().force_stop(opt);
     return 0.0;
   }
 };
@@ -309,7 +370,8 @@ OptimizeRun run_local(Context& context, const std::string& algorithm, const Eige
                       const Tolerances& tolerances) {
   const auto n = static_cast<unsigned>(u0.size());
   const nlopt_algorithm kind = algorithm == "LN_BOBYQA" ? NLOPT_LN_BOBYQA : NLOPT_LN_COBYLA;
-  std::unique_ptr<nlopt_opt_s, decltype(&nlopt_destroy)> opt(nlopt_create(kind, n), &nlopt_destroy);
+  const NloptApi& api = nlopt();
+  std::unique_ptr<nlopt_opt_s, decltype(api.destroy)> opt(api.create(kind, n), api.destroy);
   if (!opt) throw ComputationError("NLopt could not create the " + algorithm + " optimiser");
   context.opt = opt.get();
   context.evaluations = 0;
@@ -317,27 +379,27 @@ OptimizeRun run_local(Context& context, const std::string& algorithm, const Eige
   context.seen.clear();
   const Family& family = *context.family;
   const OptimizeOptions& options = *context.options;
-  nlopt_set_lower_bounds1(opt.get(), 0.0);
-  nlopt_set_upper_bounds1(opt.get(), 1.0);
-  nlopt_set_max_objective(opt.get(), objective_callback, &context);
+  api.set_lower_bounds1(opt.get(), 0.0);
+  api.set_upper_bounds1(opt.get(), 1.0);
+  api.set_max_objective(opt.get(), objective_callback, &context);
   if (family.needs_window_constraint) {
-    nlopt_add_inequality_constraint(opt.get(), window_callback, &context, 1e-9);
+    api.add_inequality_constraint(opt.get(), window_callback, &context, 1e-9);
   }
   if (options.no_tipover) {
-    nlopt_add_inequality_constraint(opt.get(), tipover_callback, &context, 0.0);
+    api.add_inequality_constraint(opt.get(), tipover_callback, &context, 0.0);
   }
   if (options.no_collision) {
-    nlopt_add_inequality_constraint(opt.get(), collision_callback, &context, 0.0);
+    api.add_inequality_constraint(opt.get(), collision_callback, &context, 0.0);
   }
-  nlopt_set_xtol_abs1(opt.get(), tolerances.xtol);
-  nlopt_set_ftol_rel(opt.get(), tolerances.ftol_rel);
-  nlopt_set_maxeval(opt.get(), tolerances.max_evaluations);
-  nlopt_set_initial_step1(opt.get(), tolerances.initial_step);
+  api.set_xtol_abs1(opt.get(), tolerances.xtol);
+  api.set_ftol_rel(opt.get(), tolerances.ftol_rel);
+  api.set_maxeval(opt.get(), tolerances.max_evaluations);
+  api.set_initial_step1(opt.get(), tolerances.initial_step);
 
   std::vector<double> u(u0.data(), u0.data() + u0.size());
   for (double& value : u) value = std::clamp(value, 0.0, 1.0);
   double f = 0.0;
-  const nlopt_result code = nlopt_optimize(opt.get(), u.data(), &f);
+  const nlopt_result code = api.optimize(opt.get(), u.data(), &f);
 
   OptimizeRun run;
   run.clockwise = context.clockwise;
