@@ -13,7 +13,8 @@ function(undulate_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-undulate_test(core_test core/se2_test.cpp core/lie_integrator_test.cpp core/error_test.cpp)
+undulate_test(core_test core/se2_test.cpp core/lie_integrator_test.cpp core/error_test.cpp
+              core/runtime_library_test.cpp)
 undulate_test(io_test io/config_test.cpp io/results_test.cpp io/csv_reader_test.cpp io/tracks_test.cpp
               io/hostile_input_test.cpp io/output_set_test.cpp io/task_runner_test.cpp)
 target_link_libraries(io_test PRIVATE HDF5::HDF5)

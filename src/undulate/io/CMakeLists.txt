@@ -3,7 +3,7 @@ add_library(undulate_io config.cpp atomic_file.cpp results.cpp progress.cpp csv_
 add_library(undulate::io ALIAS undulate_io)
 target_link_libraries(undulate_io PUBLIC undulate::core tomlplusplus::tomlplusplus
                                          nlohmann_json::nlohmann_json PRIVATE undulate_options
-                                         OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+                                         OpenMP::OpenMP_CXX)
 
 # HDF5 is loaded when a tracker's .h5 file is first read (hdf5_file.cpp), not linked: the build
 # compiles against the headers of the HDF5 it found and loads that library by its soname.

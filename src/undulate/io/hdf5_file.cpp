@@ -1,6 +1,5 @@
 #include "undulate/io/hdf5_file.hpp"
 
-#include <dlfcn.h>
 #include <hdf5.h>
 
 #include <filesystem>
@@ -10,6 +9,7 @@
 #include <type_traits>
 
 #include "undulate/core/error.hpp"
+#include "undulate/core/runtime_library.hpp"
 
 namespace undulate::io {
 namespace {
@@ -57,20 +57,16 @@ const Hdf5Api& hdf5(const std::string& path) {
   static bool loaded = false;
   const std::lock_guard lock(mutex);
   if (loaded) return api;
-  void* library = dlopen(UNDULATE_HDF5_LIBRARY, RTLD_NOW | RTLD_LOCAL);
+  std::string error;
+  const auto library = RuntimeLibrary::open(UNDULATE_HDF5_LIBRARY, false, error);
   auto fail = [&](const std::string& what) {
-    if (library != nullptr) dlclose(library);
     throw InputError(path + ": reading HDF5 needs " + UNDULATE_HDF5_LIBRARY +
                      " (Debian's libhdf5-dev, scripts/setup): " + what);
   };
-  if (library == nullptr) {
-    const char* error = dlerror();
-    fail(error != nullptr ? error : "dlopen failed");
-  }
+  if (!library) fail(error);
   auto symbol = [&](auto& target, const char* name) {
-    void* address = dlsym(library, name);
-    if (address == nullptr) fail(std::string("no symbol ") + name);
-    target = reinterpret_cast<std::remove_reference_t<decltype(target)>>(address);
+    target = library->find<std::remove_reference_t<decltype(target)>>(name);
+    if (target == nullptr) fail(std::string("no symbol ") + name);
   };
   // The library must be the major.minor release the headers describe (H5check_version() would
   // abort instead).
@@ -107,10 +103,10 @@ const Hdf5Api& hdf5(const std::string& path) {
   // variables' live copies (copy relocations), found first in the global scope; else the
   // library's own are.
   auto variable = [&](const char* name) {
-    void* address = dlsym(RTLD_DEFAULT, name);
-    if (address == nullptr) address = dlsym(library, name);
+    auto address = RuntimeLibrary::find_in_process<const hid_t*>(name);
+    if (address == nullptr) address = library->find<const hid_t*>(name);
     if (address == nullptr) fail(std::string("no symbol ") + name);
-    return static_cast<const hid_t*>(address);
+    return address;
   };
   api.native_double_variable = variable("H5T_NATIVE_DOUBLE_g");
   api.c_string_variable = variable("H5T_C_S1_g");

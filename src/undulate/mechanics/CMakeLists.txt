@@ -5,7 +5,7 @@ add_library(undulate_mechanics body.cpp force_law.cpp segment_integral.cpp vecto
                                optimize.cpp)
 add_library(undulate::mechanics ALIAS undulate_mechanics)
 target_link_libraries(undulate_mechanics PUBLIC undulate::core
-                                         PRIVATE undulate_options OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+                                         PRIVATE undulate_options OpenMP::OpenMP_CXX)
 # NLopt is loaded when an optimisation first runs (optimize.cpp), not linked: compiled against
 # the headers of the NLopt the build found, loaded by its soname.
 target_include_directories(undulate_mechanics SYSTEM PRIVATE

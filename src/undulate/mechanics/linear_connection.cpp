@@ -8,11 +8,11 @@
 
 #include <Eigen/LU>
 
+#include "undulate/core/runtime_library.hpp"
 #include "undulate/core/se2.hpp"
 #include "undulate/mechanics/detail/vector_copies.hpp"
 
 #if defined(__x86_64__) && defined(__GLIBC__)
-#include <dlfcn.h>
 #include <immintrin.h>
 #define UNDULATE_VECTOR_MATH 1
 #endif
@@ -135,10 +135,9 @@ struct VectorMath;
 
 #if UNDULATE_VECTOR_MATH
 // glibc's vector math library (libmvec, within 4 ulp), by the x86-64 vector function ABI: cos and
-// sin of 4 doubles (AVX2) or 8 (AVX-512). Loaded with the first LinearConnection rather than
-// linked: every shared library costs a process about 1 ms of its start on the development
-// machine (docs/performance.md ¹⁵), and only linear fields use these. Null where it cannot be
-// loaded: the copies then take the scalar cos and sin.
+// sin of 4 doubles (AVX2) or 8 (AVX-512). Loaded with the first LinearConnection
+// (core/runtime_library.hpp) rather than linked: only linear fields use these. Null where it
+// cannot be loaded: the copies then take the scalar cos and sin.
 struct VectorMath {
   __m256d (*cos4)(__m256d);
   __m256d (*sin4)(__m256d);
@@ -148,11 +147,12 @@ struct VectorMath {
 
 const VectorMath* vector_math() {
   static const VectorMath* const math = []() -> const VectorMath* {
-    void* library = dlopen("libmvec.so.1", RTLD_NOW | RTLD_LOCAL);
-    if (library == nullptr) return nullptr;
+    std::string error;
+    const auto library = RuntimeLibrary::open("libmvec.so.1", false, error);
+    if (!library) return nullptr;
     static VectorMath functions;
     const auto symbol = [&](auto& target, const char* name) {
-      target = reinterpret_cast<std::remove_reference_t<decltype(target)>>(dlsym(library, name));
+      target = library->find<std::remove_reference_t<decltype(target)>>(name);
       return target != nullptr;
     };
     if (symbol(functions.cos4, "_ZGVdN4v_cos") && symbol(functions.sin4, "_ZGVdN4v_sin") &&

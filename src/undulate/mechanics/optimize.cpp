@@ -9,19 +9,18 @@
 #include <numbers>
 #include <type_traits>
 
-#include <dlfcn.h>
 #include <nlopt.h>
 
 #include "undulate/core/error.hpp"
+#include "undulate/core/runtime_library.hpp"
 #include "undulate/mechanics/body.hpp"
 #include "undulate/mechanics/grid_interpolation.hpp"
 
 namespace undulate::mechanics {
 namespace {
 
-// NLopt's C API, loaded when an optimisation first runs (dlopen) rather than linked: every shared
-// library costs a process about 1 ms of its start on the development machine (docs/performance.md
-// ¹⁵), and only `undulate optimize` needs this one. UNDULATE_NLOPT_LIBRARY is the soname of the
+// NLopt's C API, loaded when an optimisation first runs (core/runtime_library.hpp) rather than
+// linked: only `undulate optimize` needs it. UNDULATE_NLOPT_LIBRARY is the soname of the
 // NLopt the build found (src/undulate/mechanics/CMakeLists.txt).
 struct NloptApi {
   decltype(&nlopt_create) create;
@@ -46,20 +45,16 @@ const NloptApi& nlopt() {
   static bool loaded = false;
   const std::lock_guard lock(mutex);
   if (loaded) return api;
-  void* library = dlopen(UNDULATE_NLOPT_LIBRARY, RTLD_NOW | RTLD_LOCAL);
+  std::string error;
+  const auto library = RuntimeLibrary::open(UNDULATE_NLOPT_LIBRARY, false, error);
   auto fail = [&](const std::string& what) {
-    if (library != nullptr) dlclose(library);
     throw ComputationError(std::string("optimising needs ") + UNDULATE_NLOPT_LIBRARY +
                            " (Debian's libnlopt-cxx-dev, scripts/setup): " + what);
   };
-  if (library == nullptr) {
-    const char* error = dlerror();
-    fail(error != nullptr ? error : "dlopen failed");
-  }
+  if (!library) fail(error);
   auto symbol = [&](auto& target, const char* name) {
-    void* address = dlsym(library, name);
-    if (address == nullptr) fail(std::string("no symbol ") + name);
-    target = reinterpret_cast<std::remove_reference_t<decltype(target)>>(address);
+    target = library->find<std::remove_reference_t<decltype(target)>>(name);
+    if (target == nullptr) fail(std::string("no symbol ") + name);
   };
   symbol(api.create, "nlopt_create");
   symbol(api.destroy, "nlopt_destroy");

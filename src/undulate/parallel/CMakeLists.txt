@@ -14,7 +14,7 @@ install(TARGETS undulate_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/undulat
 add_library(undulate_parallel job.cpp)
 add_library(undulate::parallel ALIAS undulate_parallel)
 add_dependencies(undulate_parallel undulate_mpi)
-target_link_libraries(undulate_parallel PUBLIC undulate::io PRIVATE undulate_options ${CMAKE_DL_LIBS})
+target_link_libraries(undulate_parallel PUBLIC undulate::io PRIVATE undulate_options)
 # Where the installed executable finds the plugin, and where the build made it.
 file(RELATIVE_PATH plugin_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
      ${CMAKE_INSTALL_FULL_LIBDIR}/undulate/libundulate_mpi.so)

@@ -1,14 +1,12 @@
 #include "undulate/parallel/job.hpp"
 
-#include <dlfcn.h>
-#include <unistd.h>
-
 #include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include "undulate/core/error.hpp"
+#include "undulate/core/runtime_library.hpp"
 #include "undulate/parallel/detail/mpi_job.hpp"
 
 namespace undulate::parallel {
@@ -31,19 +29,19 @@ std::array<std::filesystem::path, 2> plugin_candidates() {
       UNDULATE_MPI_PLUGIN_BUILT};
 }
 
-// The plugin's MpiJob for this rank. Global symbols: OpenMPI's own components, which it loads
-// in turn, resolve the library's symbols through them.
+// The plugin's MpiJob for this rank. Its symbols global: OpenMPI's own components, which it
+// loads in turn, resolve the library's symbols through them.
 detail::MpiJob* join_job() {
   std::string tried;
   for (const std::filesystem::path& candidate : plugin_candidates()) {
     if (candidate.empty() || !std::filesystem::exists(candidate)) continue;
-    void* plugin = dlopen(candidate.c_str(), RTLD_NOW | RTLD_GLOBAL);
-    if (plugin == nullptr) {
-      const char* why = dlerror();
-      tried += std::string(tried.empty() ? "" : "; ") + (why != nullptr ? why : candidate.string());
+    std::string error;
+    const auto plugin = RuntimeLibrary::open(candidate.string(), true, error);
+    if (!plugin) {
+      tried += (tried.empty() ? "" : "; ") + error;
       continue;
     }
-    auto* join = reinterpret_cast<detail::JoinJob*>(dlsym(plugin, detail::kJoinJob));
+    auto* join = plugin->find<detail::JoinJob*>(detail::kJoinJob);
     if (join == nullptr) {
       throw InputError(candidate.string() + ": not undulate's MPI plugin (no " + detail::kJoinJob +
                        ")");
