@@ -149,5 +149,16 @@ for ranks in 2 3; do
     { fail "job-np$ranks"; cat job/err.txt; }
 done
 
+# Started by mpirun (its environment) but with no plugin where an executable outside the build
+# tree looks for it: one line, exit 2, before any MPI.
+elsewhere=$(mktemp -d)
+cp "$undulate" "$elsewhere/undulate"
+OMPI_COMM_WORLD_SIZE=2 "$elsewhere/undulate" --version > elsewhere.out 2> elsewhere.err
+status=$?
+[ "$status" -eq 2 ] && [ "$(wc -l < elsewhere.err)" -eq 1 ] &&
+  grep -q "MPI plugin could not be loaded" elsewhere.err && ok ||
+  { fail "no plugin: exit $status"; cat elsewhere.err; }
+rm -rf "$elsewhere"
+
 echo "mpi_test: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -18,6 +18,14 @@ TEST(RuntimeLibrary, OpensALibraryAndFindsItsFunctions) {
   EXPECT_EQ(library->find<void*>("no_such_symbol_in_libm"), nullptr);
 }
 
+TEST(RuntimeLibrary, OpensALibraryIntoTheGlobalScopeWhenAsked) {
+  // libdl's dlopen is the same for every library: a glibc library this test does not link.
+  std::string error;
+  EXPECT_EQ(RuntimeLibrary::find_in_process<void*>("_ZGVbN2v_cos"), nullptr);
+  ASSERT_TRUE(RuntimeLibrary::open("libmvec.so.1", true, error).has_value()) << error;
+  EXPECT_NE(RuntimeLibrary::find_in_process<void*>("_ZGVbN2v_cos"), nullptr);
+}
+
 TEST(RuntimeLibrary, SaysWhyALibraryCannotBeOpened) {
   std::string error;
   EXPECT_FALSE(RuntimeLibrary::open("libundulate-no-such-library.so.7", true, error).has_value());

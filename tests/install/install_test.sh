@@ -23,4 +23,5 @@ export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none OMP
 LD_DEBUG=files timeout 120 mpirun --oversubscribe -np 1 "$work/prefix/bin/undulate" --version \
   > "$work/mpi.log" 2>&1
 grep -q "^undulate " "$work/mpi.log"
-grep -q "calling init: $work/prefix/bin/../lib/undulate/libundulate_mpi.so" "$work/mpi.log"
+grep -q "calling init: $(realpath "$work")/prefix/bin/../lib/undulate/libundulate_mpi.so" \
+  "$work/mpi.log"

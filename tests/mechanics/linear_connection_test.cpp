@@ -168,6 +168,15 @@ TEST(LinearConnection, TakesOnlyLimblessLinearModelsInAFrameWithoutOffset) {
   EXPECT_THROW(LinearConnection{offset}, std::invalid_argument);
 }
 
+TEST(LinearConnection, FindsGlibcsVectorFunctions) {
+#if defined(__x86_64__) && defined(__GLIBC__)
+  // Else the AVX copies would take the scalar cos and sin, still within the tests' tolerances.
+  EXPECT_TRUE(LinearConnection::has_vector_functions());
+#else
+  GTEST_SKIP() << "libmvec is glibc's on x86-64";
+#endif
+}
+
 TEST(LinearConnection, RefusesAShapeThatIsNotFinite) {
   const LinearConnection kernel(preset("serpenoid-viscous"));
   LinearConnection::Workspace workspace;

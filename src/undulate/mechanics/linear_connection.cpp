@@ -424,6 +424,10 @@ template <int W>
 
 }  // namespace
 
+bool LinearConnection::has_vector_functions() {
+  return vector_math() != nullptr;
+}
+
 bool LinearConnection::supports(const Model& model) {
   if (model.body.shape_dim() != 2 || !model.limbs.empty() || model.body.frame().offset) {
     return false;

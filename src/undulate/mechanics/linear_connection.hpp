@@ -23,6 +23,9 @@ class LinearConnection {
   /// linear with a drag diagonal in the tangent frame, −w (α (v·t) t + β (v·n) n) (the viscous
   /// law), and a body frame without an offset.
   static bool supports(const Model& model);
+  /// Whether glibc's vector cos and sin (libmvec) could be loaded: the AVX2 and AVX-512 copies use
+  /// them, else the scalar ones (the baseline copy always does).
+  static bool has_vector_functions();
   /// std::invalid_argument unless supports(model) and the processor supports `isa`; the default,
   /// vector_isa(), throws InputError for an unusable UNDULATE_VECTOR_ISA.
   explicit LinearConnection(const Model& model, VectorIsa isa = vector_isa());

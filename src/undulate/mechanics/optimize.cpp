@@ -658,6 +658,7 @@ OptimizeSummary optimize_gait(const Model& described, const OptimizeOptions& opt
   // fields' quadrature, so their numbers agree.
   const Model model = resolve_quadrature(described, Model::TrunkQuadrature::split_segments);
   check_options(model, options);
+  nlopt();  // a missing NLopt is found before the field is computed
   const Family family = make_family(options);
   OptimizeSummary summary;
   summary.parameters = family.names;

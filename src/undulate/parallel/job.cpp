@@ -1,6 +1,6 @@
 #include "undulate/parallel/job.hpp"
 
-#include <array>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -19,39 +19,37 @@ bool launched_by_mpi() {
   return false;
 }
 
-// Where `cmake --install` puts the plugin relative to the executable, else where the build made
-// it (an executable in the build tree, a test's included).
-std::array<std::filesystem::path, 2> plugin_candidates() {
+// Where `cmake --install` puts the plugin relative to the executable, where there is one; else,
+// for an executable in the build tree (a test's included), where the build made it.
+std::filesystem::path plugin_path() {
   std::error_code error;
   const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
-  return {
-      error ? std::filesystem::path() : executable.parent_path() / UNDULATE_MPI_PLUGIN_INSTALLED,
-      UNDULATE_MPI_PLUGIN_BUILT};
+  if (error) return UNDULATE_MPI_PLUGIN_BUILT;
+  const std::filesystem::path installed = executable.parent_path() / UNDULATE_MPI_PLUGIN_INSTALLED;
+  const std::filesystem::path build = UNDULATE_BUILD_DIR;
+  const bool in_build_tree =
+      std::mismatch(build.begin(), build.end(), executable.begin(), executable.end()).first ==
+      build.end();
+  return in_build_tree && !std::filesystem::exists(installed, error) ? UNDULATE_MPI_PLUGIN_BUILT
+                                                                     : installed;
 }
 
 // The plugin's MpiJob for this rank. Its symbols global: OpenMPI's own components, which it
 // loads in turn, resolve the library's symbols through them.
 detail::MpiJob* join_job() {
-  std::string tried;
-  for (const std::filesystem::path& candidate : plugin_candidates()) {
-    if (candidate.empty() || !std::filesystem::exists(candidate)) continue;
-    std::string error;
-    const auto plugin = RuntimeLibrary::open(candidate.string(), true, error);
-    if (!plugin) {
-      tried += (tried.empty() ? "" : "; ") + error;
-      continue;
-    }
-    auto* join = plugin->find<detail::JoinJob*>(detail::kJoinJob);
-    if (join == nullptr) {
-      throw InputError(candidate.string() + ": not undulate's MPI plugin (no " + detail::kJoinJob +
-                       ")");
-    }
-    return join();
+  const std::filesystem::path path = plugin_path();
+  std::string error;
+  const auto plugin = RuntimeLibrary::open(path.string(), true, error);
+  if (!plugin) {
+    throw InputError("started by mpirun or srun, but undulate's MPI plugin could not be loaded: " +
+                     error);
   }
-  throw InputError(
-      "started by mpirun or srun, but undulate's MPI plugin libundulate_mpi.so could not be "
-      "loaded (" +
-      (tried.empty() ? "not found beside the executable or in the build tree" : tried) + ")");
+  auto* join = plugin->find<detail::JoinJob*>(detail::kJoinJob);
+  if (join == nullptr) {
+    throw InputError(path.string() + ": not this undulate's MPI plugin (no " + detail::kJoinJob +
+                     ")");
+  }
+  return join();
 }
 
 }  // namespace

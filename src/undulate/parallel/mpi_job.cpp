@@ -270,6 +270,6 @@ int Ranks::finish(int code, const std::string& error) {
 }  // namespace
 }  // namespace undulate::parallel
 
-extern "C" undulate::parallel::detail::MpiJob* undulate_join_mpi_job() {
+extern "C" undulate::parallel::detail::MpiJob* UNDULATE_MPI_JOIN() {
   return new undulate::parallel::Ranks();
 }

@@ -16,10 +16,13 @@ class MpiJob : public io::TaskRunner {
   virtual int finish(int code, const std::string& error) = 0;
 };
 
-/// The plugin's entry point, by this name: joins the job (MPI_Init_thread with
-/// MPI_THREAD_SERIALIZED, aborting it with one line if the library lacks that) and returns the
-/// rank's MpiJob, whose deletion leaves MPI.
+/// The plugin's entry point: joins the job (MPI_Init_thread with MPI_THREAD_SERIALIZED, aborting it
+/// with one line if the library lacks that) and returns the rank's MpiJob, whose deletion leaves
+/// MPI. Its name carries the project's version (UNDULATE_MPI_JOIN, parallel/CMakeLists.txt), so
+/// that an executable never runs another version's plugin.
 using JoinJob = MpiJob*();
-inline constexpr const char* kJoinJob = "undulate_join_mpi_job";
+#define UNDULATE_QUOTED(name) #name
+#define UNDULATE_SYMBOL_NAME(name) UNDULATE_QUOTED(name)
+inline constexpr const char* kJoinJob = UNDULATE_SYMBOL_NAME(UNDULATE_MPI_JOIN);
 
 }  // namespace undulate::parallel::detail
