@@ -131,18 +131,17 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
       std::string& block = blocks[static_cast<std::size_t>(b)];
       try {
         std::vector<double> values(columns.size());
+        std::vector<char> line(width);
         block.clear();
         for (std::size_t r = first; r < last; ++r) {
           fill_row(r, values);
-          const std::size_t used = block.size();
-          block.resize(used + width);
-          char* p = block.data() + used;
+          char* p = line.data();
           for (std::size_t j = 0; j < values.size(); ++j) {
             if (j > 0) *p++ = ',';
             p = put_double(p, values[j]);
           }
           *p++ = '\n';
-          block.resize(static_cast<std::size_t>(p - block.data()));
+          block.append(line.data(), p);
         }
       } catch (...) {
         failures[static_cast<std::size_t>(b)] = std::current_exception();

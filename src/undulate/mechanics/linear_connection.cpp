@@ -77,6 +77,8 @@ enum PointSlot : int {
 struct Frame {
   double x = 0.0, y = 0.0, heading = 0.0;
   double dx[2] = {0.0, 0.0}, dy[2] = {0.0, 0.0}, dheading[2] = {0.0, 0.0};
+  // cos φ and sin φ, once the chain has set φ.
+  double cos = 1.0, sin = 0.0;
 };
 
 // K's upper triangle (00, 01, 02, 11, 12, 22) and C's columns, as sums over the points.
@@ -330,7 +332,7 @@ template <int W>
 [[gnu::always_inline]] inline void stiffness_lanes(const Layout& l, const Arrays& a,
                                                    const PointInputs& in, const Frame& frame,
                                                    Sums& out) {
-  const double c = std::cos(frame.heading), s = std::sin(frame.heading);
+  const double c = frame.cos, s = frame.sin;
   const double along = l.along, across = l.across;
   Lanes<W> k00{}, k01{}, k02{}, k11{}, k12{}, k22{}, c0[2]{}, c1[2]{}, c2[2]{};
   for (int i = 0; i < l.padded_points; i += W) {
@@ -537,6 +539,8 @@ void LinearConnection::evaluate(const Eigen::Vector2d& r, Workspace& workspace,
                                                               vector_math());
   Frame frame;
   detail::run_on<&chain<4>, &chain<4>, &chain<8>>(isa_, l, a, frame);
+  frame.cos = std::cos(frame.heading);
+  frame.sin = std::sin(frame.heading);
   const PointInputs inputs = point_inputs(l, a);
   Sums sums;
   detail::run_on<&stiffness_lanes<4>, &stiffness_lanes<4>, &stiffness_lanes<8>>(isa_, l, a, inputs,
@@ -562,7 +566,7 @@ void LinearConnection::evaluate(const Eigen::Vector2d& r, Workspace& workspace,
   // The segments' end points and headings in the body frame.
   workspace.nodes.resize(2, n + 1);
   workspace.heading.resize(n);
-  const double c = std::cos(frame.heading), s = std::sin(frame.heading);
+  const double c = frame.cos, s = frame.sin;
   for (int k = 0; k <= n; ++k) {
     const double dx = a(node_x)[k] - frame.x, dy = a(node_y)[k] - frame.y;
     workspace.nodes(0, k) = c * dx + s * dy;

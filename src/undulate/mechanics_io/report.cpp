@@ -1,5 +1,6 @@
 #include "undulate/mechanics_io/report.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <type_traits>
@@ -133,20 +134,32 @@ io::CsvRowFiller field_row_filler(const Model& model, const Field& field) {
     const auto& p = field.points[r];
     const auto& a = p.connection;
     const auto& h = p.height;
+    const std::array<double, 17> fixed = {p.shape.x(),
+                                          p.shape.y(),
+                                          a(0, 0),
+                                          a(0, 1),
+                                          a(1, 0),
+                                          a(1, 1),
+                                          a(2, 0),
+                                          a(2, 1),
+                                          h.total.x(),
+                                          h.total.y(),
+                                          h.total.z(),
+                                          h.exterior_derivative.x(),
+                                          h.exterior_derivative.y(),
+                                          h.exterior_derivative.z(),
+                                          h.bracket.x(),
+                                          h.bracket.y(),
+                                          p.linearity_error};
     const auto legs = static_cast<std::size_t>(p.contact.size());
-    UNDULATE_ASSERT(values.size() == 18 + (model.limbs.empty() || legs == 0 ? 0 : legs + 1),
+    const std::size_t contacts = model.limbs.empty() || legs == 0 ? 0 : legs + 1;
+    UNDULATE_ASSERT(values.size() == fixed.size() + contacts + 1,
                     "field.csv row width differs from its columns");
     std::size_t c = 0;
-    for (const double value :
-         {p.shape.x(), p.shape.y(), a(0, 0), a(0, 1), a(1, 0), a(1, 1), a(2, 0), a(2, 1),
-          h.total.x(), h.total.y(), h.total.z(), h.exterior_derivative.x(),
-          h.exterior_derivative.y(), h.exterior_derivative.z(), h.bracket.x(), h.bracket.y(),
-          p.linearity_error}) {
-      values[c++] = value;
-    }
-    if (!model.limbs.empty()) {
+    for (const double value : fixed) values[c++] = value;
+    if (contacts > 0) {
       for (Eigen::Index leg = 0; leg < p.contact.size(); ++leg) values[c++] = p.contact(leg);
-      if (p.contact.size() != 0) values[c++] = p.tipover ? 1.0 : 0.0;
+      values[c++] = p.tipover ? 1.0 : 0.0;
     }
     values[c++] = p.collision ? 1.0 : 0.0;
   };
