@@ -1,7 +1,8 @@
 // The task protocol of undulate::parallel::Job under mpirun (tests/cli/mpi_test.sh runs it on 2
 // and 3 ranks): every task delivered once on rank 0 from several ranks; an exception on another
 // rank's evaluation, and one from rank 0's deliver, stop the run without a hang; a rank that
-// leaves before a run is left out of it, and its code and line end the job.
+// runs ahead into the next run while rank 0 waits for a slower one takes only that run's tasks;
+// a rank that leaves before a run is left out of it, and its code and line end the job.
 #include <atomic>
 #include <chrono>
 #include <iostream>
@@ -56,6 +57,38 @@ int main() {
     }
     expect(results.size() == 40, "every task delivered");
     expect(ranks.size() == static_cast<std::size_t>(job.size()), "every rank took tasks");
+  }
+
+  // The last rank is slow, so that (on 3 ranks) rank 1 asks in the next run while rank 0 still
+  // waits for the last: rank 1 must take part in that next run, and each run get its own
+  // results, every one.
+  for (const std::string run : {"the last rank slow", "the next run"}) {
+    const bool slow = run == "the last rank slow" && job.size() > 2 && job.rank() == job.size() - 1;
+    std::size_t count = 0;
+    std::atomic<int> evaluated = 0;
+    try {
+      tasks.run(
+          12, {},
+          [&](std::size_t) {
+            if (slow) {
+              std::this_thread::sleep_for(std::chrono::milliseconds(300));
+            } else {
+              nap(job.root());
+            }
+            ++evaluated;
+            return run;
+          },
+          [&](std::size_t, std::string r) {
+            expect(r == run, run + ": a result of another run (" + r + ")");
+            ++count;
+          });
+    } catch (const std::exception& e) {
+      expect(false, run + ": " + e.what());
+    }
+    if (job.root()) expect(count == 12, run + ": every task delivered");
+    if (run == "the next run" && job.size() > 2 && job.rank() == 1) {
+      expect(evaluated > 0, "rank 1 took no task of the run after the slow one");
+    }
   }
 
   // Another rank's evaluation throws: rank 0 gets a ComputationError naming it. (Should rank 0's

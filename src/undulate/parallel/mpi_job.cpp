@@ -6,12 +6,14 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <exception>
 #include <iostream>
 #include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "undulate/core/error.hpp"
@@ -91,6 +93,8 @@ class Ranks final : public detail::MpiJob {
   mutable std::vector<bool> finished;
   mutable std::vector<int> codes;
   mutable std::vector<std::string> errors;
+  // Requests from threads of the next run, received while this run waited for a slower rank.
+  mutable std::deque<Message> next_run;
 
   void record_finished(const Message& message) const {
     io::ByteReader in(message.bytes);
@@ -135,15 +139,28 @@ class Ranks final : public detail::MpiJob {
       const auto done = [&](std::size_t r) {
         return finished[r] || (threads[r] > 0 && stopped[r] == threads[r]);
       };
+      std::deque<Message> early = std::exchange(next_run, {});
       for (std::size_t r = 1; r < size;) {
         if (done(r)) {
           ++r;
           continue;
         }
-        const Message message = receive(MPI_ANY_SOURCE);
+        Message message;
+        if (early.empty()) {
+          message = receive(MPI_ANY_SOURCE);
+        } else {
+          message = std::move(early.front());
+          early.pop_front();
+        }
         const auto source = static_cast<std::size_t>(message.source);
         if (message.tag == kFinished) {  // ended before it asked (e.g. its own input error)
           record_finished(message);
+          continue;
+        }
+        // Every thread of that rank has stopped in this run (a rank sends in order), so this
+        // thread asks in the next: it waits for that run rather than taking this one's task.
+        if (done(source)) {
+          next_run.push_back(std::move(message));
           continue;
         }
         io::ByteReader in(message.bytes);
@@ -245,6 +262,8 @@ int Ranks::finish(int code, const std::string& error) {
     io::ByteReader in(reply.bytes);
     return static_cast<int>(in.count());
   }
+  // Threads that asked in a run this rank left: stopped.
+  for (const Message& message : std::exchange(next_run, {})) send(message.source, kStop, {});
   const auto size = static_cast<std::size_t>(size_);
   for (std::size_t r = 1; r < size;) {
     if (finished[r]) {
@@ -261,7 +280,7 @@ int Ranks::finish(int code, const std::string& error) {
   for (std::size_t r = 1; r < size && code == 0; ++r) {
     if (codes[r] == 0) continue;
     code = codes[r];
-    std::cerr << errors[r] << " (rank " << r << ")\n";
+    if (!errors[r].empty()) std::cerr << errors[r] << " (rank " << r << ")\n";
   }
   for (int r = 1; r < size_; ++r) send(r, kExit, word(static_cast<std::uint64_t>(code)));
   return code;
