@@ -39,6 +39,16 @@ undulate_test(mechanics_io_test mechanics_io/model_file_test.cpp mechanics_io/sw
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
+# The OpenMP team's placement for its start, linked as the executable is (src/undulate/cli).
+add_executable(thread_placement_test cli/thread_placement_test.cpp)
+target_link_libraries(thread_placement_test PRIVATE "-Wl,--push-state,--no-as-needed,-lgomp"
+                                                    undulate_thread_placement "-Wl,--pop-state"
+                                                    undulate::cli undulate_options OpenMP::OpenMP_CXX)
+add_test(NAME thread_placement_test COMMAND thread_placement_test placed)
+add_test(NAME thread_placement_test_user_binding COMMAND thread_placement_test unplaced)
+set_tests_properties(thread_placement_test_user_binding PROPERTIES ENVIRONMENT OMP_PROC_BIND=false)
+add_test(NAME thread_placement_test_one_thread COMMAND thread_placement_test unplaced)
+set_tests_properties(thread_placement_test_one_thread PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
 # undulate's serpenoid-viscous A and dA against an independent numpy implementation
 # (scripts/numpy_connection.py, Debian's numpy), on an 11 x 11 field; skipped without numpy.
 add_test(NAME numpy_connection_test

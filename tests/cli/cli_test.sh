@@ -36,6 +36,12 @@ check version 0 "undulate [0-9]+\.[0-9]+" -- "$undulate" --version
 if LD_DEBUG=files "$undulate" --version 2>&1 | grep -q "libhdf5"; then
   echo "FAIL lazy-hdf5: undulate --version loaded HDF5"; failed=$((failed + 1))
 else passed=$((passed + 1)); fi
+# The OpenMP team's placement (src/undulate/cli/thread_placement.hpp): its library initialised
+# before libgomp, which reads the variables it sets.
+inits=$(LD_DEBUG=files "$undulate" --version 2>&1 | sed -n 's/.*calling init: //p' |
+        grep "libundulate_thread_placement\|libgomp" | xargs -n1 basename | tr '\n' ' ')
+if [ "$inits" = "libundulate_thread_placement.so libgomp.so.1 " ]; then passed=$((passed + 1)); else
+  echo "FAIL thread-placement: initialisation order '$inits'"; failed=$((failed + 1)); fi
 sleap_h5=$shared_data/sleap_formats/predictions.analysis.h5
 if [ -f "$sleap_h5" ]; then
   check sleap-h5 0 '"xi"' -- "$undulate" -q analyze "$sleap_h5" --fps 30 --out sleap-h5

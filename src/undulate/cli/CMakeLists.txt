@@ -1,12 +1,26 @@
 add_library(undulate_cli command.cpp analyze_command.cpp batch_command.cpp field_command.cpp gait_command.cpp presets_command.cpp sweep_command.cpp
                          optimize_command.cpp paper_command.cpp
                          demo_command.cpp figures.cpp
-                         mechanics_output.cpp)
+                         mechanics_output.cpp thread_release.cpp)
 add_library(undulate::cli ALIAS undulate_cli)
 target_link_libraries(undulate_cli PUBLIC undulate::mechanics_io undulate::kinematics undulate::stats undulate::io
                                           CLI11::CLI11
                                    PRIVATE undulate_options OpenMP::OpenMP_CXX)
 
+# The OpenMP team's placement at the start (thread_placement.hpp): a library of its own, without
+# OpenMP, whose initialiser runs before libgomp's because the executable names it after libgomp
+# (the dynamic loader initialises libraries that do not depend on each other in the reverse of
+# their order; tests/cli/cli_test.sh checks the order).
+add_library(undulate_thread_placement SHARED thread_placement.cpp)
+target_link_libraries(undulate_thread_placement PRIVATE undulate_options)
+target_include_directories(undulate_thread_placement PRIVATE ${PROJECT_SOURCE_DIR}/src)
+set_target_properties(undulate_thread_placement PROPERTIES
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS undulate_thread_placement LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/undulate)
+
 add_executable(undulate main.cpp)
-target_link_libraries(undulate PRIVATE undulate::cli undulate::parallel undulate_options)
-set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(undulate PRIVATE "-Wl,--push-state,--no-as-needed,-lgomp"
+                                       undulate_thread_placement "-Wl,--pop-state" undulate::cli
+                                       undulate::parallel undulate_options)
+set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}/undulate")

@@ -12,6 +12,7 @@
 #include <unistd.h>
 #endif
 
+#include "undulate/cli/thread_placement.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/core/version.hpp"
 #include "undulate/io/atomic_file.hpp"
@@ -139,6 +140,7 @@ int run(int argc, char** argv, const Context& context) {
     }
   }
   io::install_cleanup_handlers();
+  release_thread_placement();
   try {
     // An unusable UNDULATE_VECTOR_ISA is named before any work starts.
     mechanics::vector_isa();

@@ -4,9 +4,11 @@
 #include <string>
 
 #include "undulate/cli/command.hpp"
+#include "undulate/cli/thread_placement.hpp"
 #include "undulate/parallel/job.hpp"
 
 int main(int argc, char** argv) {
+  undulate::cli::clear_thread_placement_variables();
   // Under mpirun or srun every rank runs the same command line; alone, a job of one process.
   std::optional<undulate::parallel::Job> job;
   try {
