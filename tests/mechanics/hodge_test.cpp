@@ -1,5 +1,6 @@
 #include "undulate/mechanics/hodge.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -114,21 +115,25 @@ TEST(Hodge, NaturalDecompositionRecoversAnalyticParts) {
   EXPECT_GT(order(coarse.divergence_free, fine.divergence_free), 1.5);
 }
 
-TEST(Hodge, TheConvolutionByFftEqualsTheSumOverEveryNode) {
-  // The decomposition's sums Σ_k' ∇G(r_k − r_k') w_k' s_k' (trapezoid weights w, s the grid
-  // divergence or curl; the own cell in closed form) written out node by node, on a grid of
-  // unequal, odd and even sizes and spacings.
+// The decomposition's sums Σ_k' ∇G(r_k − r_k') w_k' s_k' (trapezoid weights w, s the grid
+// divergence or curl; the own cell in closed form) written out node by node, on grids of
+// unequal, odd and even sizes and spacings: 13 × 8 (periods 25 × 15, the smallest 2^a 3^b 5^c of
+// at least 2n − 1) and 12 × 11 (periods 25 × 25 where 24 would be the smallest: the cheaper
+// transform length).
+class HodgeOnGrid : public ::testing::TestWithParam<std::array<int, 2>> {};
+
+TEST_P(HodgeOnGrid, TheConvolutionByFftEqualsTheSumOverEveryNode) {
   FieldGrid grid;
   grid.r1 = {-1.0, 2.0};
   grid.r2 = {-0.5, 0.5};
-  grid.points1 = 13;
-  grid.points2 = 8;
+  grid.points1 = GetParam()[0];
+  grid.points2 = GetParam()[1];
   const GridVectorField field = sample(grid, [](const Eigen::Vector2d& r) {
     return Eigen::Vector2d(std::sin(2.0 * r.x() + r.y()), r.x() * r.y() * r.y() - std::cos(r.y()));
   });
   const Eigen::VectorXd divergence = grid_divergence(grid, field);
   const Eigen::VectorXd curl = grid_curl(grid, field);
-  const double h1 = 3.0 / 12, h2 = 1.0 / 7;
+  const double h1 = 3.0 / (grid.points1 - 1), h2 = 1.0 / (grid.points2 - 1);
   auto corner = [](double a, double b) {  // ∫₀ᵃ∫₀ᵇ x / (x² + y²) dy dx
     return a <= 0.0 || b <= 0.0 ? 0.0
                                 : a * std::atan(b / a) + 0.5 * b * std::log1p(a * a / (b * b));
@@ -166,6 +171,9 @@ TEST(Hodge, TheConvolutionByFftEqualsTheSumOverEveryNode) {
   EXPECT_GT(scale, 0.1);
   EXPECT_LT(worst, 1e-13 * scale);
 }
+
+INSTANTIATE_TEST_SUITE_P(Grids, HodgeOnGrid,
+                         ::testing::Values(std::array<int, 2>{13, 8}, std::array<int, 2>{12, 11}));
 
 // V = ∇φ₀ + r, r divergence-free and tangent to the boundary: the Neumann potential is φ₀.
 TEST(Hodge, NeumannPotentialRecoversTheGradientPart) {

@@ -1,5 +1,7 @@
 #include "undulate/mechanics/hodge.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -69,50 +71,85 @@ double corner_integral(double a, double b) {
   return a * std::atan(b / a) + 0.5 * b * std::log1p(a * a / (b * b));
 }
 
-// The smallest 2^a 3^b 5^c at or above `minimum` (sizes the FFT factors into its fast radices).
-int transform_size(int minimum) {
-  for (int n = minimum;; ++n) {
+// Time per point of one Eigen (kissfft) transform of length n = 2^a 3^b 5^c, in ns on the
+// machine of docs/performance.md: a constant and a term per butterfly stage (kissfft takes
+// radix 4 first, then 2, 3, 5). Fitted to the 134 such lengths 8…4500 (median error 4 %).
+double transform_cost(int n) {
+  int twos = 0, threes = 0, fives = 0;
+  int rest = n;
+  for (; rest % 2 == 0; rest /= 2) ++twos;
+  for (; rest % 3 == 0; rest /= 3) ++threes;
+  for (; rest % 5 == 0; rest /= 5) ++fives;
+  UNDULATE_ASSERT(rest == 1, "transform_cost: a length with a factor other than 2, 3, 5");
+  return n * (1.73 + 1.66 * (twos / 2) + 1.19 * (twos % 2) + 1.12 * threes + 1.18 * fives);
+}
+
+// The period per axis for a grid axis of `points` nodes: a 2^a 3^b 5^c of at least 2·points − 1,
+// the one of least modelled cost for the `points` + n lines a field's transforms take along it
+// and across it (216 for 101 nodes would cost 12 % more than the 225 chosen).
+int transform_size(int points) {
+  const int minimum = 2 * points - 1;
+  int best = 0;
+  double best_cost = 0.0;
+  for (int n = minimum; n <= 2 * minimum; ++n) {
     int rest = n;
     for (int p : {2, 3, 5}) {
       while (rest % p == 0) rest /= p;
     }
-    if (rest == 1) return n;
+    if (rest != 1) continue;
+    const double cost = (points + n) * transform_cost(n);
+    if (best == 0 || cost < best_cost) {
+      best = n;
+      best_cost = cost;
+    }
   }
+  return best;
 }
 
 // 2-D discrete Fourier transform of a periodic p1 × p2 array (row-major: p2 rows of p1), by
 // Eigen's FFT along each axis in turn, lines in parallel; the inverse unscaled. Only the first
 // `rows` rows are nonzero (forward) or wanted (inverse): the others' row transforms are skipped.
-void transform(std::vector<std::complex<double>>& values, int p1, int p2, int rows, bool inverse) {
+// Columns are gathered four at a time, each row's four values from one cache line.
+void transform(std::complex<double>* values, int p1, int p2, int rows, bool inverse) {
+  constexpr int kColumns = 4;
 #pragma omp parallel
   {
     Eigen::FFT<double> fft;
     fft.SetFlag(Eigen::FFT<double>::Unscaled);
-    std::vector<std::complex<double>> line, out;
-    auto along = [&](int count, int stride, int start) {
-      line.resize(static_cast<std::size_t>(count));
-      for (int k = 0; k < count; ++k) {
-        line[static_cast<std::size_t>(k)] = values[static_cast<std::size_t>(start + k * stride)];
-      }
+    std::array<std::vector<std::complex<double>>, kColumns> lines, outs;
+    for (auto* buffers : {&lines, &outs}) {
+      for (auto& buffer : *buffers) buffer.resize(static_cast<std::size_t>(std::max(p1, p2)));
+    }
+    const auto run = [&](std::complex<double>* out, const std::complex<double>* in, int count) {
       if (inverse) {
-        fft.inv(out, line);
+        fft.inv(out, in, count);
       } else {
-        fft.fwd(out, line);
-      }
-      for (int k = 0; k < count; ++k) {
-        values[static_cast<std::size_t>(start + k * stride)] = out[static_cast<std::size_t>(k)];
+        fft.fwd(out, in, count);
       }
     };
-    if (!inverse) {
+    const auto along_rows = [&] {
 #pragma omp for schedule(static)
-      for (int j = 0; j < rows; ++j) along(p1, 1, j * p1);
+      for (int j = 0; j < rows; ++j) {
+        std::complex<double>* row = values + static_cast<std::size_t>(j) * p1;
+        run(outs[0].data(), row, p1);
+        std::copy_n(outs[0].data(), p1, row);
+      }
+    };
+    if (!inverse) along_rows();
+#pragma omp for schedule(static)
+    for (int first = 0; first < p1; first += kColumns) {
+      const int count = std::min(kColumns, p1 - first);
+      for (int k = 0; k < p2; ++k) {
+        const std::complex<double>* at = values + static_cast<std::size_t>(k) * p1 + first;
+        for (int c = 0; c < count; ++c) lines[c][k] = at[c];
+      }
+      for (int c = 0; c < count; ++c) run(outs[c].data(), lines[c].data(), p2);
+      for (int k = 0; k < p2; ++k) {
+        std::complex<double>* at = values + static_cast<std::size_t>(k) * p1 + first;
+        for (int c = 0; c < count; ++c) at[c] = outs[c][k];
+      }
     }
-#pragma omp for schedule(static)
-    for (int i = 0; i < p1; ++i) along(p2, p1, i);
-    if (inverse) {
-#pragma omp for schedule(static)
-      for (int j = 0; j < rows; ++j) along(p1, 1, j * p1);
-    }
+    if (inverse) along_rows();
   }
 }
 
@@ -165,22 +202,43 @@ NaturalHodge::NaturalHodge(const FieldGrid& grid) : grid_(grid) {
   // periodic one, with a period ≥ 2n − 1 per axis that holds every node offset Δ = (di·h1, dj·h2)
   // once, they cost three FFTs per field: O(N log N) instead of N² terms. The kernels ∇G(Δ) =
   // Δ / (2π|Δ|²) are transformed here, once per grid.
-  p1_ = transform_size(2 * n1 - 1);
-  p2_ = transform_size(2 * n2 - 1);
-  kernel_1_.assign(static_cast<std::size_t>(p1_) * p2_, 0.0);
-  kernel_2_ = kernel_1_;
-  for (int dj = -(n2 - 1); dj < n2; ++dj) {
-    for (int di = -(n1 - 1); di < n1; ++di) {
-      if (di == 0 && dj == 0) continue;
+  p1_ = transform_size(n1);
+  p2_ = transform_size(n2);
+  // Both kernels are real: one complex transform of K₁ + iK₂ carries them, split by the
+  // symmetry of a real array's transform, F(K₁)(k) = (Z(k) + Z(−k)*)/2 and
+  // F(K₂)(k) = (Z(k) − Z(−k)*)/2i.
+  Eigen::VectorXcd kernels(static_cast<Eigen::Index>(p1_) * p2_);
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < p2_; ++j) {
+    // Row j holds the offsets dj = j and, past the middle, dj = j − p2 (likewise along i).
+    const int dj = j < n2 ? j : j - p2_;
+    for (int i = 0; i < p1_; ++i) {
+      const int di = i < n1 ? i : i - p1_;
+      std::complex<double>& value = kernels(static_cast<Eigen::Index>(j) * p1_ + i);
+      if ((di == 0 && dj == 0) || di <= -n1 || dj <= -n2) {
+        value = 0.0;
+        continue;
+      }
       const double x = di * h1;
       const double y = dj * h2;
       const double scale = 1.0 / (2.0 * std::numbers::pi * (x * x + y * y));
-      kernel_1_[periodic(di, dj)] = x * scale;
-      kernel_2_[periodic(di, dj)] = y * scale;
+      value = {x * scale, y * scale};
     }
   }
-  transform(kernel_1_, p1_, p2_, p2_, false);
-  transform(kernel_2_, p1_, p2_, p2_, false);
+  transform(kernels.data(), p1_, p2_, p2_, false);
+  kernel_1_.resize(kernels.size());
+  kernel_2_.resize(kernels.size());
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < p2_; ++j) {
+    const Eigen::Index row = static_cast<Eigen::Index>(j) * p1_;
+    const Eigen::Index mirrored_row = static_cast<Eigen::Index>((p2_ - j) % p2_) * p1_;
+    for (int i = 0; i < p1_; ++i) {
+      const std::complex<double> z = kernels(row + i);
+      const std::complex<double> mirrored = std::conj(kernels(mirrored_row + (p1_ - i) % p1_));
+      kernel_1_(row + i) = 0.5 * (z + mirrored);
+      kernel_2_(row + i) = std::complex<double>(0.0, -0.5) * (z - mirrored);
+    }
+  }
   // A node's own cell, [−left, right] × [−down, up] about it: ∫ ∇G(−s) ds in closed form, which
   // depends only on which edges the node lies on.
   for (int side_j = 0; side_j < 3; ++side_j) {
@@ -199,10 +257,6 @@ NaturalHodge::NaturalHodge(const FieldGrid& grid) : grid_(grid) {
   }
 }
 
-std::size_t NaturalHodge::periodic(int i, int j) const {
-  return static_cast<std::size_t>(((j + p2_) % p2_) * p1_ + (i + p1_) % p1_);
-}
-
 HodgeDecomposition natural_hodge_decomposition(const FieldGrid& grid,
                                                const GridVectorField& field) {
   return NaturalHodge(grid).decompose(field);
@@ -219,31 +273,45 @@ HodgeDecomposition NaturalHodge::decompose(const GridVectorField& field) const {
   // One complex transform carries both sources, weighted by their trapezoid cells:
   // z = w·div + i w·curl. The kernels are real, so Re and Im of each product's inverse are the
   // two sums.
-  std::vector<std::complex<double>> sources(kernel_1_.size(), 0.0);
-  for (int k = 0; k < grid.size(); ++k) {
-    const double weight = trapezoid(k % n1, n1, h1) * trapezoid(k / n1, n2, h2);
-    sources[periodic(k % n1, k / n1)] = weight * std::complex<double>(divergence(k), curl(k));
+  // The arrays are left uninitialised and filled by the parallel loops.
+  Eigen::VectorXcd sources(kernel_1_.size());
+#pragma omp parallel for schedule(static)
+  for (int j = 0; j < p2_; ++j) {
+    std::complex<double>* row = sources.data() + static_cast<std::size_t>(j) * p1_;
+    const int filled = j < n2 ? n1 : 0;
+    for (int i = 0; i < filled; ++i) {
+      const int k = j * n1 + i;
+      const double weight = trapezoid(i, n1, h1) * trapezoid(j, n2, h2);
+      row[i] = weight * std::complex<double>(divergence(k), curl(k));
+    }
+    std::fill(row + filled, row + p1_, std::complex<double>(0.0));
   }
-  transform(sources, p1_, p2_, n2, false);
+  transform(sources.data(), p1_, p2_, n2, false);
+  // The products, the first kernel's in place of the sources.
   const double normalisation = 1.0 / (static_cast<double>(p1_) * p2_);
-  std::vector<std::complex<double>> sums_1(sources.size()), sums_2(sources.size());
-  for (std::size_t k = 0; k < sources.size(); ++k) {
-    sums_1[k] = kernel_1_[k] * sources[k] * normalisation;
-    sums_2[k] = kernel_2_[k] * sources[k] * normalisation;
+  Eigen::VectorXcd& sums_1 = sources;
+  Eigen::VectorXcd sums_2(sources.size());
+#pragma omp parallel for schedule(static)
+  for (Eigen::Index k = 0; k < sources.size(); ++k) {
+    const std::complex<double> source = sources(k) * normalisation;
+    sums_1(k) = kernel_1_(k) * source;
+    sums_2(k) = kernel_2_(k) * source;
   }
-  transform(sums_1, p1_, p2_, n2, true);
-  transform(sums_2, p1_, p2_, n2, true);
+  transform(sums_1.data(), p1_, p2_, n2, true);
+  transform(sums_2.data(), p1_, p2_, n2, true);
 
   HodgeDecomposition out;
   for (GridVectorField* part : {&out.curl_free, &out.divergence_free, &out.harmonic}) {
-    part->u.setZero(grid.size());
-    part->v.setZero(grid.size());
+    part->u.resize(grid.size());
+    part->v.resize(grid.size());
   }
+#pragma omp parallel for schedule(static)
   for (int k = 0; k < grid.size(); ++k) {
     const int i = k % n1;
     const int j = k / n1;
-    const std::complex<double> sum_1 = sums_1[periodic(i, j)];
-    const std::complex<double> sum_2 = sums_2[periodic(i, j)];
+    const Eigen::Index at = static_cast<Eigen::Index>(j) * p1_ + i;
+    const std::complex<double> sum_1 = sums_1(at);
+    const std::complex<double> sum_2 = sums_2(at);
     double d1 = sum_1.real();
     double d2 = sum_2.real();
     double q1 = sum_1.imag();

@@ -62,11 +62,9 @@ class NaturalHodge {
   HodgeDecomposition decompose(const GridVectorField& field) const;
 
  private:
-  std::size_t periodic(int i, int j) const;
-
   FieldGrid grid_;
   int p1_ = 0, p2_ = 0;
-  std::vector<std::complex<double>> kernel_1_, kernel_2_;
+  Eigen::VectorXcd kernel_1_, kernel_2_;
   // The own cell's ∇G integrals (each over −2π) by the edges a node lies on, 3 · side_j + side_i
   // (side 0: first node of the axis, 1: inside, 2: last).
   std::array<std::array<double, 2>, 9> own_cell_{};
