@@ -33,9 +33,12 @@ presets = ["serpenoid-viscous", "serpenoid-granular", "lizard-kadwa"]
 builds = {"undulate": exe, **({"baseline": baseline} if baseline else {})}
 times = {(b, p): [] for p in presets for b in builds}
 numpy = []
-for _ in range(runs):
-    for preset in presets:
-        for build, path in builds.items():
+# The first process after the numpy script runs slower (up to 10 ms here, whichever build it is):
+# the short viscous runs come after the long ones, and the builds take turns at going first.
+for run in range(runs):
+    for preset in presets[1:] + presets[:1]:
+        order = list(builds.items())
+        for build, path in order if run % 2 == 0 else order[::-1]:
             start = time.perf_counter()
             subprocess.run([path, "-q", "field", preset, "--grid", "101", "--out", out + "/f"],
                            check=True, stdout=subprocess.DEVNULL)
