@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "undulate/core/error.hpp"
 
@@ -395,13 +396,24 @@ struct ChainPiece {
 class CollisionSearch {
  public:
   CollisionSearch(const Eigen::Matrix2Xd& nodes, const Eigen::VectorXd& heading)
-      : nodes_(nodes), heading_(heading), arc_(nodes.cols()) {
-    arc_(0) = 0.0;
+      : nodes_(nodes), heading_(heading) {}
+
+  // Whether two non-adjacent segments of the chain cross. A chain whose headings stay within π
+  // is settled before any arc length is needed.
+  bool anywhere() {
+    const ChainPiece chain{0, nodes_.cols() - 1};
+    if (chain.last <= 2 || monotone(chain)) return false;
+    thread_local std::vector<double> arc;  // reused: a field evaluates one shape after another
+    arc.resize(static_cast<std::size_t>(nodes_.cols()));
+    arc[0] = 0.0;
     for (Eigen::Index k = 1; k < nodes_.cols(); ++k) {
-      arc_(k) = arc_(k - 1) + (nodes_.col(k) - nodes_.col(k - 1)).norm();
+      arc[k] = arc[k - 1] + (nodes_.col(k) - nodes_.col(k - 1)).norm();
     }
+    arc_ = arc.data();
+    return within(chain);
   }
 
+ private:
   // Whether two non-adjacent segments within `piece` cross.
   bool within(const ChainPiece& piece) const {
     if (piece.last - piece.first <= 2 || monotone(piece)) return false;
@@ -410,7 +422,6 @@ class CollisionSearch {
     return within(head) || within(tail) || between(head, tail);
   }
 
- private:
   // Whether a segment of `a` crosses a non-adjacent one of `b`, which follows it along the chain.
   bool between(const ChainPiece& a, const ChainPiece& b) const {
     if (monotone({a.first, b.last})) return false;
@@ -442,8 +453,8 @@ class CollisionSearch {
     const Eigen::Index low = (piece.first + piece.last) / 2;
     const Eigen::Index high = (piece.first + piece.last + 1) / 2;
     centre = 0.5 * (nodes_.col(low) + nodes_.col(high));
-    return std::max(arc_(low) - arc_(piece.first), arc_(piece.last) - arc_(high)) +
-           0.5 * (arc_(high) - arc_(low));
+    return std::max(arc_[low] - arc_[piece.first], arc_[piece.last] - arc_[high]) +
+           0.5 * (arc_[high] - arc_[low]);
   }
 
   bool crosses(Eigen::Index i, Eigen::Index j) const {
@@ -455,7 +466,7 @@ class CollisionSearch {
 
   const Eigen::Matrix2Xd& nodes_;
   const Eigen::VectorXd& heading_;
-  Eigen::VectorXd arc_;
+  const double* arc_ = nullptr;  // arc length from the head to each node
 };
 
 }  // namespace
@@ -464,7 +475,7 @@ bool self_collides(const BodyState& body) {
   UNDULATE_ASSERT(body.heading.size() + 1 == body.nodes.cols(), "one heading per segment");
   // A hierarchy along the chain: pieces that turn by less than π, or lie far apart in the plane,
   // are never split further (against n² pairs of segments).
-  return CollisionSearch(body.nodes, body.heading).within({0, body.nodes.cols() - 1});
+  return CollisionSearch(body.nodes, body.heading).anywhere();
 }
 
 bool self_collides(const Eigen::Matrix2Xd& nodes, const Eigen::VectorXd& heading) {
@@ -473,7 +484,7 @@ bool self_collides(const Eigen::Matrix2Xd& nodes, const Eigen::VectorXd& heading
                                 " end points for " + std::to_string(heading.size()) +
                                 " segment headings (expected one more)");
   }
-  return CollisionSearch(nodes, heading).within({0, nodes.cols() - 1});
+  return CollisionSearch(nodes, heading).anywhere();
 }
 
 bool tips_over(const Limbs& limbs, const BodyState& body, const Eigen::Matrix2Xd& feet,
