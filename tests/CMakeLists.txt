@@ -44,6 +44,7 @@ add_executable(thread_placement_test cli/thread_placement_test.cpp)
 target_link_libraries(thread_placement_test PRIVATE "-Wl,--push-state,--no-as-needed,-lgomp"
                                                     undulate_thread_placement "-Wl,--pop-state"
                                                     undulate::cli undulate_options OpenMP::OpenMP_CXX)
+target_include_directories(thread_placement_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME thread_placement_test COMMAND thread_placement_test placed)
 add_test(NAME thread_placement_test_user_binding COMMAND thread_placement_test unplaced)
 set_tests_properties(thread_placement_test_user_binding PROPERTIES ENVIRONMENT OMP_PROC_BIND=false)
@@ -64,6 +65,7 @@ set_tests_properties(numpy_connection_test PROPERTIES SKIP_RETURN_CODE 77)
 if(NOT UNDULATE_SANITIZE)
   add_executable(parallel_job_test parallel/job_test.cpp)
   target_link_libraries(parallel_job_test PRIVATE undulate::parallel undulate::core undulate_options)
+  target_include_directories(parallel_job_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME mpi_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_test.sh
                                  $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/mpi_work
                                  ${UNDULATE_DATA_DIR} $<TARGET_FILE:parallel_job_test>)

@@ -13,18 +13,12 @@
 #include <string>
 #include <vector>
 
+#include "support/expectations.hpp"
 #include "undulate/cli/thread_placement.hpp"
 
 namespace {
 
-int failures = 0;
-
-void expect(bool condition, const std::string& what) {
-  if (!condition) {
-    std::cerr << "FAIL " << what << '\n';
-    ++failures;
-  }
-}
+undulate::testing::Expectations expect;
 
 // Each team thread's CPUs.
 std::vector<cpu_set_t> team_cpus() {
@@ -50,7 +44,7 @@ int main(int argc, char** argv) {
     if (const char* bind = std::getenv("OMP_PROC_BIND")) {
       expect(std::string(bind) == "false", "the user's OMP_PROC_BIND changed");
     }
-    return failures > 0 ? 1 : 0;
+    return expect.failures() > 0 ? 1 : 0;
   }
   expect(std::getenv("OMP_PLACES") != nullptr && std::getenv("OMP_PROC_BIND") != nullptr,
          "the variables are not set");
@@ -77,5 +71,5 @@ int main(int argc, char** argv) {
   for (const cpu_set_t& cpus : team_cpus()) {
     expect(CPU_EQUAL(&cpus, &process), "a thread is still bound after the release");
   }
-  return failures > 0 ? 1 : 0;
+  return expect.failures() > 0 ? 1 : 0;
 }

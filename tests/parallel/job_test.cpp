@@ -12,19 +12,13 @@
 #include <string>
 #include <thread>
 
+#include "support/expectations.hpp"
 #include "undulate/core/error.hpp"
 #include "undulate/parallel/job.hpp"
 
 namespace {
 
-int failures = 0;
-
-void expect(bool condition, const std::string& what) {
-  if (!condition) {
-    std::cerr << "FAIL " << what << '\n';
-    ++failures;
-  }
-}
+undulate::testing::Expectations expect;
 
 // Rank 0's own threads take longer, so that the other ranks surely ask for tasks even when the
 // machine is busy.
@@ -145,7 +139,8 @@ int main() {
         [&](std::size_t, std::string) { ++count; });
     if (job.root()) expect(count == 10, "the remaining ranks did every task");
   }
-  const int code = job.finish(failures > 0 ? 1 : leaves ? 3 : 0, leaves ? "left early" : "");
+  const int own_code = expect.failures() > 0 ? 1 : leaves ? 3 : 0;
+  const int code = job.finish(own_code, leaves ? "left early" : "");
   if (job.root()) std::cerr << "job_test: exit " << code << '\n';
   return code;
 }
