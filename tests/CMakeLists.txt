@@ -39,17 +39,27 @@ undulate_test(mechanics_io_test mechanics_io/model_file_test.cpp mechanics_io/sw
 add_test(NAME cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh
                                $<TARGET_FILE:undulate> ${CMAKE_CURRENT_BINARY_DIR}/cli_work)
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
-# The OpenMP team's placement for its start, linked as the executable is (src/undulate/cli).
-add_executable(thread_placement_test cli/thread_placement_test.cpp)
-target_link_libraries(thread_placement_test PRIVATE "-Wl,--push-state,--no-as-needed,-lgomp"
-                                                    undulate_thread_placement "-Wl,--pop-state"
-                                                    undulate::cli undulate_options OpenMP::OpenMP_CXX)
-target_include_directories(thread_placement_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-add_test(NAME thread_placement_test COMMAND thread_placement_test placed)
-add_test(NAME thread_placement_test_user_binding COMMAND thread_placement_test unplaced)
-set_tests_properties(thread_placement_test_user_binding PROPERTIES ENVIRONMENT OMP_PROC_BIND=false)
-add_test(NAME thread_placement_test_one_thread COMMAND thread_placement_test unplaced)
-set_tests_properties(thread_placement_test_one_thread PROPERTIES ENVIRONMENT OMP_NUM_THREADS=1)
+# The OpenMP team's placement for its start, linked as the executable is (src/undulate/cli); the
+# placed run without the variables a CI image or an HPC module may set.
+if(TARGET undulate_thread_placement)
+  add_executable(thread_placement_test cli/thread_placement_test.cpp)
+  target_link_libraries(thread_placement_test PRIVATE "-Wl,--push-state,--no-as-needed,-lgomp"
+                                                      undulate_thread_placement "-Wl,--pop-state"
+                                                      undulate::cli undulate_options
+                                                      OpenMP::OpenMP_CXX)
+  target_include_directories(thread_placement_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME thread_placement_test COMMAND thread_placement_test placed)
+  set(placement_variables OMP_PROC_BIND OMP_PLACES GOMP_CPU_AFFINITY OMP_DYNAMIC OMP_NESTED
+                          OMP_MAX_ACTIVE_LEVELS OMP_NUM_THREADS)
+  list(TRANSFORM placement_variables APPEND "=unset:")
+  set_tests_properties(thread_placement_test PROPERTIES
+                       ENVIRONMENT_MODIFICATION "${placement_variables}")
+  foreach(setting OMP_PROC_BIND=false OMP_NUM_THREADS=1 OMP_DYNAMIC=true)
+    string(REGEX REPLACE "=.*" "" name ${setting})
+    add_test(NAME thread_placement_test_${name} COMMAND thread_placement_test unplaced)
+    set_tests_properties(thread_placement_test_${name} PROPERTIES ENVIRONMENT ${setting})
+  endforeach()
+endif()
 # undulate's serpenoid-viscous A and dA against an independent numpy implementation
 # (scripts/numpy_connection.py, Debian's numpy), on an 11 x 11 field; skipped without numpy.
 add_test(NAME numpy_connection_test

@@ -149,6 +149,12 @@ for ranks in 2 3; do
     { fail "job-np$ranks"; cat job/err.txt; }
 done
 
+# Rank 0 ends the job while another rank asks in a run that rank 0 never makes: stopped, code 5.
+for ranks in 2 3; do
+  run job-root-leaves-np$ranks 5 job mpi $ranks 2 "$job_test" root-leaves-ahead
+  ! grep -q FAIL job/err.txt && ok || { fail "job-root-leaves-np$ranks"; cat job/err.txt; }
+done
+
 # Started by mpirun (its environment) but with no plugin where an executable outside the build
 # tree looks for it: one line, exit 2, before any MPI.
 elsewhere=$(mktemp -d)

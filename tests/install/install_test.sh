@@ -20,7 +20,9 @@ cmake --build "$work/consumer" > "$work/build.log"
 test -f "$work/prefix/lib/undulate/libundulate_mpi.so"
 # The thread placement library beside it, found by the installed executable (its RUNPATH).
 test -f "$work/prefix/lib/undulate/libundulate_thread_placement.so"
-ldd "$work/prefix/bin/undulate" | grep -q "libundulate_thread_placement.so => $(realpath "$work")/prefix/bin/../lib/undulate/"
+ldd "$work/prefix/bin/undulate" > "$work/ldd.log"
+grep -q "libundulate_thread_placement.so => .*/lib/undulate/libundulate_thread_placement.so" "$work/ldd.log"
+if grep -q "not found" "$work/ldd.log"; then cat "$work/ldd.log"; exit 1; fi
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_plm=isolated
 LD_DEBUG=files timeout 120 mpirun --oversubscribe -np 1 "$work/prefix/bin/undulate" --version \

@@ -118,8 +118,9 @@ TEST(Hodge, NaturalDecompositionRecoversAnalyticParts) {
 // The decomposition's sums Σ_k' ∇G(r_k − r_k') w_k' s_k' (trapezoid weights w, s the grid
 // divergence or curl; the own cell in closed form) written out node by node, on grids of
 // unequal, odd and even sizes and spacings: 13 × 8 (periods 25 × 15, the smallest 2^a 3^b 5^c of
-// at least 2n − 1) and 12 × 11 (periods 25 × 25 where 24 would be the smallest: the cheaper
-// transform length).
+// at least 2n − 1), 12 × 11 (periods 25 × 25 where 24 would be the smallest: the cheaper
+// transform length) and 9 × 9 (periods 18 × 18: even, whose middle frequency is its own mirror
+// in the kernels' split).
 class HodgeOnGrid : public ::testing::TestWithParam<std::array<int, 2>> {};
 
 TEST_P(HodgeOnGrid, TheConvolutionByFftEqualsTheSumOverEveryNode) {
@@ -173,7 +174,8 @@ TEST_P(HodgeOnGrid, TheConvolutionByFftEqualsTheSumOverEveryNode) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Grids, HodgeOnGrid,
-                         ::testing::Values(std::array<int, 2>{13, 8}, std::array<int, 2>{12, 11}));
+                         ::testing::Values(std::array<int, 2>{13, 8}, std::array<int, 2>{12, 11},
+                                           std::array<int, 2>{9, 9}));
 
 // V = ∇φ₀ + r, r divergence-free and tangent to the boundary: the Neumann potential is φ₀.
 TEST(Hodge, NeumannPotentialRecoversTheGradientPart) {

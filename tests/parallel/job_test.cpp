@@ -26,12 +26,51 @@ void nap(bool root) {
   std::this_thread::sleep_for(std::chrono::milliseconds(root ? 25 : 5));
 }
 
+// A run of 12 tasks named `run` that delivers each task's result once, from this run; the last
+// of 3 or more ranks is slow in it where `slow_last`. Returns how many tasks this rank evaluated.
+int named_run(const undulate::parallel::Job& job, const std::string& run, bool slow_last) {
+  const bool slow = slow_last && job.size() > 2 && job.rank() == job.size() - 1;
+  std::size_t count = 0;
+  std::atomic<int> evaluated = 0;
+  try {
+    job.tasks().run(
+        12, {},
+        [&](std::size_t) {
+          if (slow) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(300));
+          } else {
+            nap(job.root());
+          }
+          ++evaluated;
+          return run;
+        },
+        [&](std::size_t, std::string r) {
+          expect(r == run, run + ": a result of another run (" + r + ")");
+          ++count;
+        });
+  } catch (const std::exception& e) {
+    expect(false, run + ": " + e.what());
+  }
+  if (job.root()) expect(count == 12, run + ": every task delivered");
+  return evaluated;
+}
+
 }  // namespace
 
-int main() {
+// Usage: parallel_job_test [root-leaves-ahead]. The mode: rank 0 ends the job while another rank
+// already asks in a run that rank 0 never makes (a request kept from the slow run before): it is
+// stopped, no rank hangs, and every rank returns rank 0's code, 5.
+int main(int argc, char** argv) {
   undulate::parallel::Job job;
   const auto& tasks = job.tasks();
   const std::string rank = std::to_string(job.rank());
+  if (argc > 1 && std::string(argv[1]) == "root-leaves-ahead") {
+    named_run(job, "the last rank slow", true);
+    if (!job.root()) tasks.run(12, {}, [](std::size_t) { return std::string(); }, {});
+    const int code = job.finish(job.root() ? 5 : 0, "");
+    if (job.root()) std::cerr << "job_test: exit " << code << '\n';
+    return expect.failures() > 0 ? 1 : code;
+  }
 
   // Every task once, in any order, from more than one rank.
   std::map<std::size_t, std::string> results;
@@ -54,35 +93,11 @@ int main() {
   }
 
   // The last rank is slow, so that (on 3 ranks) rank 1 asks in the next run while rank 0 still
-  // waits for the last: rank 1 must take part in that next run, and each run get its own
-  // results, every one.
-  for (const std::string run : {"the last rank slow", "the next run"}) {
-    const bool slow = run == "the last rank slow" && job.size() > 2 && job.rank() == job.size() - 1;
-    std::size_t count = 0;
-    std::atomic<int> evaluated = 0;
-    try {
-      tasks.run(
-          12, {},
-          [&](std::size_t) {
-            if (slow) {
-              std::this_thread::sleep_for(std::chrono::milliseconds(300));
-            } else {
-              nap(job.root());
-            }
-            ++evaluated;
-            return run;
-          },
-          [&](std::size_t, std::string r) {
-            expect(r == run, run + ": a result of another run (" + r + ")");
-            ++count;
-          });
-    } catch (const std::exception& e) {
-      expect(false, run + ": " + e.what());
-    }
-    if (job.root()) expect(count == 12, run + ": every task delivered");
-    if (run == "the next run" && job.size() > 2 && job.rank() == 1) {
-      expect(evaluated > 0, "rank 1 took no task of the run after the slow one");
-    }
+  // waits for the last: rank 1 must take part in that next run.
+  named_run(job, "the last rank slow", true);
+  const int evaluated = named_run(job, "the next run", false);
+  if (job.size() > 2 && job.rank() == 1) {
+    expect(evaluated > 0, "rank 1 took no task of the run after the slow one");
   }
 
   // Another rank's evaluation throws: rank 0 gets a ComputationError naming it. (Should rank 0's

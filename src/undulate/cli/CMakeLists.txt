@@ -7,20 +7,26 @@ target_link_libraries(undulate_cli PUBLIC undulate::mechanics_io undulate::kinem
                                           CLI11::CLI11
                                    PRIVATE undulate_options OpenMP::OpenMP_CXX)
 
-# The OpenMP team's placement at the start (thread_placement.hpp): a library of its own, without
-# OpenMP, whose initialiser runs before libgomp's because the executable names it after libgomp
-# (the dynamic loader initialises libraries that do not depend on each other in the reverse of
-# their order; tests/cli/cli_test.sh checks the order).
-add_library(undulate_thread_placement SHARED thread_placement.cpp)
-target_link_libraries(undulate_thread_placement PRIVATE undulate_options)
-target_include_directories(undulate_thread_placement PRIVATE ${PROJECT_SOURCE_DIR}/src)
-set_target_properties(undulate_thread_placement PROPERTIES
-                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-install(TARGETS undulate_thread_placement LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/undulate)
+# The OpenMP team's placement at the start (thread_placement.hpp), for GCC's libgomp: a library
+# of its own, without OpenMP, whose initialiser runs before libgomp's because the executable names
+# it after libgomp (the dynamic loader initialises libraries that do not depend on each other in
+# the reverse of their order; tests/cli/cli_test.sh checks the order). Without it (another
+# compiler's OpenMP) the team starts where the runtime puts it.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_library(undulate_thread_placement SHARED thread_placement.cpp)
+  target_link_libraries(undulate_thread_placement PRIVATE undulate_options)
+  target_include_directories(undulate_thread_placement PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  set_target_properties(undulate_thread_placement PROPERTIES
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  install(TARGETS undulate_thread_placement LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/undulate)
+  set(thread_placement "-Wl,--push-state,--no-as-needed,-lgomp" undulate_thread_placement
+                       "-Wl,--pop-state")
+endif()
 
 add_executable(undulate main.cpp)
-target_link_libraries(undulate PRIVATE "-Wl,--push-state,--no-as-needed,-lgomp"
-                                       undulate_thread_placement "-Wl,--pop-state" undulate::cli
-                                       undulate::parallel undulate_options)
+target_link_libraries(undulate PRIVATE ${thread_placement} undulate::cli undulate::parallel
+                                       undulate_options)
+file(RELATIVE_PATH libraries_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR}/undulate)
 set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
-                      INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}/undulate")
+                      INSTALL_RPATH "$ORIGIN/${libraries_from_bin}")

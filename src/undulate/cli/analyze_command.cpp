@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -218,12 +219,18 @@ Command analyze_command() {
           fit.advance = [&progress](std::size_t n) {
             if (progress) progress->advance(n);
           };
-          // Unless a thread count is asked for, OpenMP may run fewer threads than cores when the
-          // machine is busy (dyn-var: libgomp takes off the load average): on a shared machine,
-          // threads that wait for a core slow the frames' parallel loops (docs/performance.md).
+          // Unless a thread count is asked for, fewer threads than cores on a busy machine: the
+          // cores minus the 15-minute load average, at least one, fixed once (on a shared
+          // machine, threads that wait for a core slow the frames' parallel loops;
+          // docs/performance.md). Fixed rather than OpenMP's dynamic adjustment, whose growing
+          // team would start new threads bound by the start's placement (thread_placement.hpp).
           // The output is the same for any thread count.
           if (std::getenv("OMP_NUM_THREADS") == nullptr && std::getenv("OMP_DYNAMIC") == nullptr) {
-            omp_set_dynamic(1);
+            std::array<double, 3> load{};
+            if (getloadavg(load.data(), 3) == 3) {
+              const int busy = static_cast<int>(std::floor(load[2]));
+              omp_set_num_threads(std::max(1, omp_get_max_threads() - busy));
+            }
           }
           grow_heap_in_huge_pages();
           const kinematics::TrialReport report = kinematics::run_trial(args->tracks, config, fit);

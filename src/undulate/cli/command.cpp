@@ -140,7 +140,7 @@ int run(int argc, char** argv, const Context& context) {
     }
   }
   io::install_cleanup_handlers();
-  release_thread_placement();
+  release_thread_team();
   try {
     // An unusable UNDULATE_VECTOR_ISA is named before any work starts.
     mechanics::vector_isa();

@@ -8,7 +8,7 @@
 #include "undulate/parallel/job.hpp"
 
 int main(int argc, char** argv) {
-  undulate::cli::clear_thread_placement_variables();
+  undulate::cli::release_main_thread();
   // Under mpirun or srun every rank runs the same command line; alone, a job of one process.
   std::optional<undulate::parallel::Job> job;
   try {

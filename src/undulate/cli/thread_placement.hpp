@@ -2,23 +2,30 @@
 
 #include <sched.h>
 
-// Where the OpenMP team of the undulate executable starts (docs/performance.md, "The OpenMP
-// team's start"). On a machine whose idle CPUs the kernel takes for busy (a paravirtualised guest
-// reports a halted vCPU as preempted), a new thread is placed on its creator's CPU and waits
-// there, often for milliseconds, before the other CPU takes it: the first parallel region of a
-// process then starts 1-8 ms late. Threads that libgomp creates bound to places start on their
-// own CPUs at once, but a binding that stays would pin concurrent processes to the same cores.
-// So the team is placed only for its start:
+// Where the OpenMP team of the undulate executable starts (docs/performance.md, ¹⁶). On a
+// machine whose idle CPUs the kernel takes for busy (a paravirtualised guest reports a halted
+// vCPU as preempted), a new thread is placed on its creator's CPU and waits there, often for
+// milliseconds, before the other CPU takes it: the first parallel region of a process then
+// starts 1-8 ms late. Threads that libgomp creates bound to places start on their own CPUs at
+// once, but a binding that stays would pin concurrent processes to the same cores. So the team
+// is placed only for its start:
 //  1. libundulate_thread_placement.so's initialiser, which runs before libgomp reads the
 //     environment (the executable lists it after libgomp, and the dynamic loader initialises
-//     independent libraries in reverse order), sets OMP_PLACES (this CPU first, then the rest
-//     of the process's CPUs) and OMP_PROC_BIND=true, unless the user set any of OMP_PROC_BIND,
-//     OMP_PLACES or GOMP_CPU_AFFINITY, the process may run on one CPU only, or OMP_NUM_THREADS
-//     is 1;
-//  2. clear_thread_placement_variables(), first thing in main() while the process has one
-//     thread, unsets both, so that no child process sees them;
-//  3. release_thread_placement(), before a command's work (not for --help or --version), starts
-//     the team and gives each of its threads the CPUs the process had.
+//     independent libraries in reverse order), sets OMP_PLACES (this CPU, then the process's
+//     others in turn, wrapping round) and OMP_PROC_BIND=true. It does nothing where the user set
+//     OMP_PROC_BIND, OMP_PLACES or GOMP_CPU_AFFINITY, where the team could grow after its start
+//     (OMP_DYNAMIC, OMP_NESTED, OMP_MAX_ACTIVE_LEVELS, a list in OMP_NUM_THREADS), where
+//     OMP_NUM_THREADS is 1, or where the process may run on one CPU only;
+//  2. release_main_thread(), first thing in main() while the process has one thread (before
+//     MPI starts its own), unsets both and gives the main thread, which libgomp bound to the
+//     first place, the CPUs the process had;
+//  3. release_thread_team(), before a command's work (not for --help or --version), starts the
+//     team and gives each of its threads the same.
+// libgomp keeps its places for the process's life: a thread it creates after the release, for a
+// team larger than any before, starts bound and stays so. Hence no code of the executable may
+// grow the team after the release (no OpenMP dynamic adjustment, no num_threads above the
+// default, no nested teams). The executable needs the library at start: it is installed beside
+// the MPI plugin, in lib/undulate/, and found there through the executable's RUNPATH.
 
 /// Whether the initialiser placed the team; if so, `cpus` receives the process's CPUs before it.
 /// Weak: a program without the library (the tests, linked to undulate::cli) leaves its team as
@@ -27,11 +34,12 @@ extern "C" bool undulate_thread_placement(cpu_set_t* cpus) __attribute__((weak))
 
 namespace undulate::cli {
 
-/// Unsets OMP_PLACES and OMP_PROC_BIND where the initialiser set them. Not thread-safe (unsetenv).
-void clear_thread_placement_variables();
+/// Unsets OMP_PLACES and OMP_PROC_BIND and frees the main thread, where the initialiser placed
+/// the team. Not thread-safe (unsetenv).
+void release_main_thread();
 
 /// Starts the OpenMP team and frees each of its threads to run on any of the process's CPUs,
 /// where the initialiser placed it; nothing where it did not.
-void release_thread_placement();
+void release_thread_team();
 
 }  // namespace undulate::cli

@@ -1,3 +1,5 @@
+#include <omp.h>
+
 #include <cstdlib>
 
 #include "undulate/cli/thread_placement.hpp"
@@ -11,18 +13,19 @@ bool placed(cpu_set_t& cpus) {
 
 }  // namespace
 
-void clear_thread_placement_variables() {
+void release_main_thread() {
   cpu_set_t cpus;
   if (!placed(cpus)) return;
   unsetenv("OMP_PLACES");
   unsetenv("OMP_PROC_BIND");
+  sched_setaffinity(0, sizeof cpus, &cpus);  // 0: the calling thread
 }
 
-void release_thread_placement() {
+void release_thread_team() {
   cpu_set_t cpus;
   if (!placed(cpus)) return;
 #pragma omp parallel
-  sched_setaffinity(0, sizeof cpus, &cpus);  // 0: the calling thread
+  if (omp_get_thread_num() > 0) sched_setaffinity(0, sizeof cpus, &cpus);
 }
 
 }  // namespace undulate::cli

@@ -71,9 +71,9 @@ double corner_integral(double a, double b) {
   return a * std::atan(b / a) + 0.5 * b * std::log1p(a * a / (b * b));
 }
 
-// Time per point of one Eigen (kissfft) transform of length n = 2^a 3^b 5^c, in ns on the
-// machine of docs/performance.md: a constant and a term per butterfly stage (kissfft takes
-// radix 4 first, then 2, 3, 5). Fitted to the 134 such lengths 8…4500 (median error 4 %).
+// Time of one Eigen (kissfft) transform of length n = 2^a 3^b 5^c, in ns on the machine of
+// docs/performance.md: n times a constant and a term per butterfly stage (kissfft takes radix 4
+// first, then 2, 3, 5), fitted to the 134 such lengths 8…4500 (median error 4 %).
 double transform_cost(int n) {
   int twos = 0, threes = 0, fives = 0;
   int rest = n;
@@ -84,9 +84,10 @@ double transform_cost(int n) {
   return n * (1.73 + 1.66 * (twos / 2) + 1.19 * (twos % 2) + 1.12 * threes + 1.18 * fives);
 }
 
-// The period per axis for a grid axis of `points` nodes: a 2^a 3^b 5^c of at least 2·points − 1,
-// the one of least modelled cost for the `points` + n lines a field's transforms take along it
-// and across it (216 for 101 nodes would cost 12 % more than the 225 chosen).
+// The period for a grid axis of `points` nodes: a 2^a 3^b 5^c of at least 2·points − 1, the one
+// of least modelled cost for `points` + n lines of its length, as a field's transforms take on a
+// square grid (216 for 101 nodes would cost 12 % more than the 225 chosen). Chosen per axis, so
+// on a grid far from square not always the cheapest pair; the sums change only in rounding.
 int transform_size(int points) {
   const int minimum = 2 * points - 1;
   int best = 0;
@@ -109,7 +110,7 @@ int transform_size(int points) {
 // 2-D discrete Fourier transform of a periodic p1 × p2 array (row-major: p2 rows of p1), by
 // Eigen's FFT along each axis in turn, lines in parallel; the inverse unscaled. Only the first
 // `rows` rows are nonzero (forward) or wanted (inverse): the others' row transforms are skipped.
-// Columns are gathered four at a time, each row's four values from one cache line.
+// Columns are gathered four at a time: each row's four values lie in one or two cache lines.
 void transform(std::complex<double>* values, int p1, int p2, int rows, bool inverse) {
   constexpr int kColumns = 4;
 #pragma omp parallel
