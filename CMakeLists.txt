@@ -45,6 +45,11 @@ set(UNDULATE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 set(UNDULATE_PYTHON "/usr/bin/python3" CACHE FILEPATH "Debian's Python, with numpy and matplotlib")
 
 include(GNUInstallDirs)
+# Where the executable's own shared libraries are installed (the MPI plugin, the thread placement:
+# not for other projects), and that folder as seen from the installed executable's.
+set(UNDULATE_PRIVATE_LIBDIR ${CMAKE_INSTALL_LIBDIR}/undulate)
+file(RELATIVE_PATH UNDULATE_PRIVATE_LIBDIR_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR}/undulate)
 add_subdirectory(src/undulate)
 
 # `cmake --install`: the libraries, their headers and an exported CMake package, so that another

@@ -18,7 +18,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_include_directories(undulate_thread_placement PRIVATE ${PROJECT_SOURCE_DIR}/src)
   set_target_properties(undulate_thread_placement PROPERTIES
                         LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-  install(TARGETS undulate_thread_placement LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/undulate)
+  install(TARGETS undulate_thread_placement LIBRARY DESTINATION ${UNDULATE_PRIVATE_LIBDIR})
   set(thread_placement "-Wl,--push-state,--no-as-needed,-lgomp" undulate_thread_placement
                        "-Wl,--pop-state")
 endif()
@@ -26,7 +26,5 @@ endif()
 add_executable(undulate main.cpp)
 target_link_libraries(undulate PRIVATE ${thread_placement} undulate::cli undulate::parallel
                                        undulate_options)
-file(RELATIVE_PATH libraries_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
-     ${CMAKE_INSTALL_FULL_LIBDIR}/undulate)
 set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
-                      INSTALL_RPATH "$ORIGIN/${libraries_from_bin}")
+                      INSTALL_RPATH "$ORIGIN/${UNDULATE_PRIVATE_LIBDIR_FROM_BIN}")

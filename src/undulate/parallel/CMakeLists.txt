@@ -18,7 +18,7 @@ target_link_libraries(undulate_mpi PRIVATE undulate::io undulate::core undulate_
 target_compile_definitions(undulate_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX
                                                 UNDULATE_MPI_JOIN=${plugin_join})
 set_target_properties(undulate_mpi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-install(TARGETS undulate_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/undulate)
+install(TARGETS undulate_mpi LIBRARY DESTINATION ${UNDULATE_PRIVATE_LIBDIR})
 
 add_library(undulate_parallel job.cpp)
 add_library(undulate::parallel ALIAS undulate_parallel)
@@ -26,8 +26,7 @@ add_dependencies(undulate_parallel undulate_mpi)
 target_link_libraries(undulate_parallel PUBLIC undulate::io PRIVATE undulate_options)
 # Where the build made the plugin (for an executable in the build tree), and where the installed
 # executable finds it.
-file(RELATIVE_PATH plugin_from_bin ${CMAKE_INSTALL_FULL_BINDIR}
-     ${CMAKE_INSTALL_FULL_LIBDIR}/undulate/libundulate_mpi.so)
+set(plugin_from_bin "${UNDULATE_PRIVATE_LIBDIR_FROM_BIN}/libundulate_mpi.so")
 target_compile_definitions(undulate_parallel
                            PRIVATE UNDULATE_MPI_PLUGIN_INSTALLED="${plugin_from_bin}"
                                    UNDULATE_MPI_PLUGIN_BUILT="$<TARGET_FILE:undulate_mpi>"
