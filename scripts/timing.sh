@@ -33,7 +33,7 @@ presets = ["serpenoid-viscous", "serpenoid-granular", "lizard-kadwa"]
 builds = {"undulate": exe, **({"baseline": baseline} if baseline else {})}
 times = {(b, p): [] for p in presets for b in builds}
 numpy = []
-# The first process after the numpy script runs slower (up to 10 ms here, whichever build it is):
+# The first process after the numpy script runs slower (4–12 ms in medians here, whichever build):
 # the short viscous runs come after the long ones, and the builds take turns at going first.
 for run in range(runs):
     for preset in presets[1:] + presets[:1]:

@@ -2,9 +2,9 @@
 
 #include <sched.h>
 
-// Where the OpenMP team of the undulate executable starts (docs/performance.md, ¹⁶). On a
-// machine whose idle CPUs the kernel takes for busy (a paravirtualised guest reports a halted
-// vCPU as preempted), a new thread is placed on its creator's CPU and waits there, often for
+// Where the OpenMP team of the undulate executable starts (docs/performance.md, ¹⁶). On some
+// machines (the development VM, a paravirtualised guest: most likely its kernel takes the halted
+// vCPU for busy) a new thread is placed on its creator's CPU and waits there, often for
 // milliseconds, before the other CPU takes it: the first parallel region of a process then
 // starts 1-8 ms late. Threads that libgomp creates bound to places start on their own CPUs at
 // once, but a binding that stays would pin concurrent processes to the same cores. So the team
