@@ -177,6 +177,47 @@ INSTANTIATE_TEST_SUITE_P(Grids, HodgeOnGrid,
                          ::testing::Values(std::array<int, 2>{13, 8}, std::array<int, 2>{12, 11},
                                            std::array<int, 2>{9, 9}));
 
+// Several fields decomposed in one call (as connection_shares does the three rows) give each
+// field's decomposition alone, to the bit.
+TEST(Hodge, SeveralFieldsAtOnceAreDecomposedAsEachAlone) {
+  FieldGrid grid;
+  grid.r1 = {-1.0, 2.0};
+  grid.r2 = {-0.5, 0.5};
+  grid.points1 = 13;
+  grid.points2 = 8;
+  std::vector<GridVectorField> fields;
+  for (double a : {0.3, -1.1, 2.0}) {
+    fields.push_back(sample(grid, [a](const Eigen::Vector2d& r) {
+      return Eigen::Vector2d(std::sin(a * r.x()) + r.y() * r.y(), a * r.x() * r.y());
+    }));
+  }
+  const NaturalHodge hodge(grid);
+  const std::vector<HodgeDecomposition> together = hodge.decompose(fields);
+  ASSERT_EQ(together.size(), fields.size());
+  for (std::size_t f = 0; f < fields.size(); ++f) {
+    const HodgeDecomposition alone = hodge.decompose(fields[f]);
+    EXPECT_EQ(together[f].curl_free.u, alone.curl_free.u);
+    EXPECT_EQ(together[f].curl_free.v, alone.curl_free.v);
+    EXPECT_EQ(together[f].divergence_free.u, alone.divergence_free.u);
+    EXPECT_EQ(together[f].divergence_free.v, alone.divergence_free.v);
+    EXPECT_EQ(together[f].harmonic.u, alone.harmonic.u);
+    EXPECT_EQ(together[f].harmonic.v, alone.harmonic.v);
+  }
+}
+
+// The trapezoid rule is exact where |V|² is linear: V = (√(x + 1), 2) over [−1, 2] × [−0.5, 0.5]
+// has ‖V‖² = ∫(x + 1) dx + 4 · 3 = 4.5 + 12.
+TEST(Hodge, TheL2NormIsExactWhereTheSquaredLengthIsLinear) {
+  FieldGrid grid;
+  grid.r1 = {-1.0, 2.0};
+  grid.r2 = {-0.5, 0.5};
+  grid.points1 = 13;
+  grid.points2 = 8;
+  const GridVectorField field = sample(
+      grid, [](const Eigen::Vector2d& r) { return Eigen::Vector2d(std::sqrt(r.x() + 1.0), 2.0); });
+  EXPECT_NEAR(grid_l2_norm(grid, field), std::sqrt(16.5), 1e-13);
+}
+
 // V = ∇φ₀ + r, r divergence-free and tangent to the boundary: the Neumann potential is φ₀.
 TEST(Hodge, NeumannPotentialRecoversTheGradientPart) {
   const auto phi0 = [](const Eigen::Vector2d& r) {

@@ -37,24 +37,6 @@ void check(const FieldGrid& grid, const GridVectorField* field, const Eigen::Vec
   }
 }
 
-// ∂f/∂r along one axis at node (i, j): `stride` steps one node along it, `count` nodes on it.
-double derivative(const Eigen::VectorXd& f, int k, int index, int count, int stride, double h) {
-  if (index == 0) return (-3.0 * f(k) + 4.0 * f(k + stride) - f(k + 2 * stride)) / (2.0 * h);
-  if (index == count - 1) {
-    return (3.0 * f(k) - 4.0 * f(k - stride) + f(k - 2 * stride)) / (2.0 * h);
-  }
-  return (f(k + stride) - f(k - stride)) / (2.0 * h);
-}
-
-double d_dr1(const FieldGrid& grid, const Eigen::VectorXd& f, int k) {
-  return derivative(f, k, k % grid.points1, grid.points1, 1, spacing(grid.r1, grid.points1));
-}
-
-double d_dr2(const FieldGrid& grid, const Eigen::VectorXd& f, int k) {
-  return derivative(f, k, k / grid.points1, grid.points2, grid.points1,
-                    spacing(grid.r2, grid.points2));
-}
-
 // 0 for the first node of an axis of `count` nodes, 2 for the last, 1 between.
 int edge_side(int index, int count) {
   return index == 0 ? 0 : index == count - 1 ? 2 : 1;
@@ -107,88 +89,123 @@ int transform_size(int points) {
   return best;
 }
 
-// 2-D discrete Fourier transform of a periodic p1 × p2 array (row-major: p2 rows of p1), by
-// Eigen's FFT along each axis in turn, lines in parallel; the inverse unscaled. Only the first
-// `rows` rows are nonzero (forward) or wanted (inverse): the others' row transforms are skipped.
-// Columns are gathered four at a time: each row's four values lie in one or two cache lines.
-void transform(std::complex<double>* values, int p1, int p2, int rows, bool inverse) {
-  constexpr int kColumns = 4;
-#pragma omp parallel
-  {
-    Eigen::FFT<double> fft;
-    fft.SetFlag(Eigen::FFT<double>::Unscaled);
-    std::array<std::vector<std::complex<double>>, kColumns> lines, outs;
-    for (auto* buffers : {&lines, &outs}) {
-      for (auto& buffer : *buffers) buffer.resize(static_cast<std::size_t>(std::max(p1, p2)));
-    }
-    const auto run = [&](std::complex<double>* out, const std::complex<double>* in, int count) {
-      if (inverse) {
-        fft.inv(out, in, count);
-      } else {
-        fft.fwd(out, in, count);
-      }
-    };
-    const auto along_rows = [&] {
-#pragma omp for schedule(static)
-      for (int j = 0; j < rows; ++j) {
-        std::complex<double>* row = values + static_cast<std::size_t>(j) * p1;
-        run(outs[0].data(), row, p1);
-        std::copy_n(outs[0].data(), p1, row);
-      }
-    };
-    if (!inverse) along_rows();
-#pragma omp for schedule(static)
-    for (int first = 0; first < p1; first += kColumns) {
-      const int count = std::min(kColumns, p1 - first);
-      for (int k = 0; k < p2; ++k) {
-        const std::complex<double>* at = values + static_cast<std::size_t>(k) * p1 + first;
-        for (int c = 0; c < count; ++c) lines[c][k] = at[c];
-      }
-      for (int c = 0; c < count; ++c) run(outs[c].data(), lines[c].data(), p2);
-      for (int k = 0; k < p2; ++k) {
-        std::complex<double>* at = values + static_cast<std::size_t>(k) * p1 + first;
-        for (int c = 0; c < count; ++c) at[c] = outs[c][k];
-      }
-    }
-    if (inverse) along_rows();
+// ∂f/∂r₁ (axis 0) or ∂f/∂r₂ (axis 1) times `sign` at the nodes of grid row j, added to
+// out[0 … points1): central differences inside, second-order one-sided at the edges.
+void add_derivative_row(const FieldGrid& grid, const Eigen::VectorXd& f, int j, int axis,
+                        double sign, double* out) {
+  const int n1 = grid.points1;
+  const double* row = f.data() + static_cast<std::ptrdiff_t>(j) * n1;
+  if (axis == 0) {
+    const double h = spacing(grid.r1, n1);
+    out[0] += sign * ((-3.0 * row[0] + 4.0 * row[1] - row[2]) / (2.0 * h));
+    for (int i = 1; i + 1 < n1; ++i) out[i] += sign * ((row[i + 1] - row[i - 1]) / (2.0 * h));
+    out[n1 - 1] += sign * ((3.0 * row[n1 - 1] - 4.0 * row[n1 - 2] + row[n1 - 3]) / (2.0 * h));
+    return;
+  }
+  const int n2 = grid.points2;
+  const double h = spacing(grid.r2, n2);
+  const auto at = [&](int offset) { return row + static_cast<std::ptrdiff_t>(offset) * n1; };
+  if (j == 0) {
+    const double *a = at(0), *b = at(1), *c = at(2);
+    for (int i = 0; i < n1; ++i) out[i] += sign * ((-3.0 * a[i] + 4.0 * b[i] - c[i]) / (2.0 * h));
+  } else if (j == n2 - 1) {
+    const double *a = at(0), *b = at(-1), *c = at(-2);
+    for (int i = 0; i < n1; ++i) out[i] += sign * ((3.0 * a[i] - 4.0 * b[i] + c[i]) / (2.0 * h));
+  } else {
+    const double *a = at(1), *b = at(-1);
+    for (int i = 0; i < n1; ++i) out[i] += sign * ((a[i] - b[i]) / (2.0 * h));
   }
 }
+
+// Grid row j of ∇·V into out[0 … points1).
+void divergence_row(const FieldGrid& grid, const GridVectorField& field, int j, double* out) {
+  std::fill_n(out, grid.points1, 0.0);
+  add_derivative_row(grid, field.u, j, 0, 1.0, out);
+  add_derivative_row(grid, field.v, j, 1, 1.0, out);
+}
+
+// Grid row j of ∇×V into out[0 … points1).
+void curl_row(const FieldGrid& grid, const GridVectorField& field, int j, double* out) {
+  std::fill_n(out, grid.points1, 0.0);
+  add_derivative_row(grid, field.v, j, 0, 1.0, out);
+  add_derivative_row(grid, field.u, j, 1, -1.0, out);
+}
+
+// One thread's transforms (Eigen's FFT, unscaled) and line buffers for the 2-D transforms below:
+// a p1 × p2 periodic array stored row-major, transformed along its rows, then along its columns
+// kColumns at a time (each row's kColumns values lie in one or two cache lines).
+constexpr int kColumns = 4;
+struct LineTransforms {
+  explicit LineTransforms(int length) {
+    fft.SetFlag(Eigen::FFT<double>::Unscaled);
+    for (auto* lines : {&in, &out, &back}) {
+      for (auto& line : *lines) line.resize(static_cast<std::size_t>(length));
+    }
+  }
+  // Columns first … first + count − 1 of the `stored` rows at `values` (row stride p1) into
+  // in[0 … count), the rows from `stored` to p2 zero.
+  void gather(const std::complex<double>* values, int p1, int stored, int p2, int first,
+              int count) {
+    for (int k = 0; k < stored; ++k) {
+      const std::complex<double>* at = values + static_cast<std::size_t>(k) * p1 + first;
+      for (int c = 0; c < count; ++c) in[c][static_cast<std::size_t>(k)] = at[c];
+    }
+    for (int c = 0; c < count; ++c) std::fill(in[c].begin() + stored, in[c].begin() + p2, 0.0);
+  }
+  using Lines = std::array<std::vector<std::complex<double>>, kColumns>;
+  // The first `stored` values of lines[0 … count) back into those columns.
+  static void scatter(const Lines& lines, std::complex<double>* values, int p1, int stored,
+                      int first, int count) {
+    for (int k = 0; k < stored; ++k) {
+      std::complex<double>* at = values + static_cast<std::size_t>(k) * p1 + first;
+      for (int c = 0; c < count; ++c) at[c] = lines[c][static_cast<std::size_t>(k)];
+    }
+  }
+  Eigen::FFT<double> fft;
+  Lines in, out, back;
+};
 
 }  // namespace
 
 Eigen::VectorXd grid_divergence(const FieldGrid& grid, const GridVectorField& field) {
   check(grid, &field, nullptr);
   Eigen::VectorXd out(grid.size());
-  for (int k = 0; k < grid.size(); ++k) out(k) = d_dr1(grid, field.u, k) + d_dr2(grid, field.v, k);
+  for (int j = 0; j < grid.points2; ++j)
+    divergence_row(grid, field, j, out.data() + j * grid.points1);
   return out;
 }
 
 Eigen::VectorXd grid_curl(const FieldGrid& grid, const GridVectorField& field) {
   check(grid, &field, nullptr);
   Eigen::VectorXd out(grid.size());
-  for (int k = 0; k < grid.size(); ++k) out(k) = d_dr1(grid, field.v, k) - d_dr2(grid, field.u, k);
+  for (int j = 0; j < grid.points2; ++j) curl_row(grid, field, j, out.data() + j * grid.points1);
   return out;
 }
 
 GridVectorField grid_gradient(const FieldGrid& grid, const Eigen::VectorXd& values) {
   check(grid, nullptr, &values);
-  GridVectorField out{Eigen::VectorXd(grid.size()), Eigen::VectorXd(grid.size())};
-  for (int k = 0; k < grid.size(); ++k) {
-    out.u(k) = d_dr1(grid, values, k);
-    out.v(k) = d_dr2(grid, values, k);
+  GridVectorField out{Eigen::VectorXd::Zero(grid.size()), Eigen::VectorXd::Zero(grid.size())};
+  for (int j = 0; j < grid.points2; ++j) {
+    add_derivative_row(grid, values, j, 0, 1.0, out.u.data() + j * grid.points1);
+    add_derivative_row(grid, values, j, 1, 1.0, out.v.data() + j * grid.points1);
   }
   return out;
 }
 
 double grid_l2_norm(const FieldGrid& grid, const GridVectorField& field) {
   check(grid, &field, nullptr);
-  const double h1 = spacing(grid.r1, grid.points1);
+  const int n1 = grid.points1;
+  const double h1 = spacing(grid.r1, n1);
   const double h2 = spacing(grid.r2, grid.points2);
+  // By rows: the inner sums have unit weights inside, half ones at the ends.
   double sum = 0.0;
-  for (int k = 0; k < grid.size(); ++k) {
-    const double w = trapezoid(k % grid.points1, grid.points1, h1) *
-                     trapezoid(k / grid.points1, grid.points2, h2);
-    sum += w * (field.u(k) * field.u(k) + field.v(k) * field.v(k));
+  for (int j = 0; j < grid.points2; ++j) {
+    const double* u = field.u.data() + j * n1;
+    const double* v = field.v.data() + j * n1;
+    double inside = 0.0;
+    for (int i = 1; i + 1 < n1; ++i) inside += u[i] * u[i] + v[i] * v[i];
+    const double ends = u[0] * u[0] + v[0] * v[0] + u[n1 - 1] * u[n1 - 1] + v[n1 - 1] * v[n1 - 1];
+    sum += trapezoid(j, grid.points2, h2) * h1 * (inside + 0.5 * ends);
   }
   return std::sqrt(sum);
 }
@@ -208,36 +225,54 @@ NaturalHodge::NaturalHodge(const FieldGrid& grid) : grid_(grid) {
   // Both kernels are real: one complex transform of K₁ + iK₂ carries them, split by the
   // symmetry of a real array's transform, F(K₁)(k) = (Z(k) + Z(−k)*)/2 and
   // F(K₂)(k) = (Z(k) − Z(−k)*)/2i.
+  // Both the fill and the row transforms go row by row; the split reads mirrored columns, so it
+  // waits for every column's transform. The kernels are kept column by column (the column
+  // transforms of decompose read them so).
   Eigen::VectorXcd kernels(static_cast<Eigen::Index>(p1_) * p2_);
-#pragma omp parallel for schedule(static)
-  for (int j = 0; j < p2_; ++j) {
-    // Row j holds the offsets dj = j and, past the middle, dj = j − p2 (likewise along i).
-    const int dj = j < n2 ? j : j - p2_;
-    for (int i = 0; i < p1_; ++i) {
-      const int di = i < n1 ? i : i - p1_;
-      std::complex<double>& value = kernels(static_cast<Eigen::Index>(j) * p1_ + i);
-      if ((di == 0 && dj == 0) || di <= -n1 || dj <= -n2) {
-        value = 0.0;
-        continue;
-      }
-      const double x = di * h1;
-      const double y = dj * h2;
-      const double scale = 1.0 / (2.0 * std::numbers::pi * (x * x + y * y));
-      value = {x * scale, y * scale};
-    }
-  }
-  transform(kernels.data(), p1_, p2_, p2_, false);
   kernel_1_.resize(kernels.size());
   kernel_2_.resize(kernels.size());
-#pragma omp parallel for schedule(static)
-  for (int j = 0; j < p2_; ++j) {
-    const Eigen::Index row = static_cast<Eigen::Index>(j) * p1_;
-    const Eigen::Index mirrored_row = static_cast<Eigen::Index>((p2_ - j) % p2_) * p1_;
-    for (int i = 0; i < p1_; ++i) {
-      const std::complex<double> z = kernels(row + i);
-      const std::complex<double> mirrored = std::conj(kernels(mirrored_row + (p1_ - i) % p1_));
-      kernel_1_(row + i) = 0.5 * (z + mirrored);
-      kernel_2_(row + i) = std::complex<double>(0.0, -0.5) * (z - mirrored);
+  const int p1 = p1_;
+  const int p2 = p2_;
+#pragma omp parallel
+  {
+    LineTransforms lines(std::max(p1, p2));
+#pragma omp for schedule(static)
+    for (int j = 0; j < p2; ++j) {
+      // Row j holds the offsets dj = j and, past the middle, dj = j − p2 (likewise along i).
+      const int dj = j < n2 ? j : j - p2;
+      std::vector<std::complex<double>>& row = lines.in[0];
+      for (int i = 0; i < p1; ++i) {
+        const int di = i < n1 ? i : i - p1;
+        if ((di == 0 && dj == 0) || di <= -n1 || dj <= -n2) {
+          row[static_cast<std::size_t>(i)] = 0.0;
+          continue;
+        }
+        const double x = di * h1;
+        const double y = dj * h2;
+        const double scale = 1.0 / (2.0 * std::numbers::pi * (x * x + y * y));
+        row[static_cast<std::size_t>(i)] = {x * scale, y * scale};
+      }
+      lines.fft.fwd(kernels.data() + static_cast<std::size_t>(j) * p1, row.data(), p1);
+    }
+#pragma omp for schedule(static)
+    for (int first = 0; first < p1; first += kColumns) {
+      const int count = std::min(kColumns, p1 - first);
+      lines.gather(kernels.data(), p1, p2, p2, first, count);
+      for (int c = 0; c < count; ++c) lines.fft.fwd(lines.out[c].data(), lines.in[c].data(), p2);
+      LineTransforms::scatter(lines.out, kernels.data(), p1, p2, first, count);
+    }
+#pragma omp for schedule(static)
+    for (int i = 0; i < p1; ++i) {
+      const int mirrored_i = (p1 - i) % p1;
+      for (int j = 0; j < p2; ++j) {
+        const int mirrored_j = (p2 - j) % p2;
+        const std::complex<double> z = kernels(static_cast<Eigen::Index>(j) * p1 + i);
+        const std::complex<double> mirrored =
+            std::conj(kernels(static_cast<Eigen::Index>(mirrored_j) * p1 + mirrored_i));
+        const Eigen::Index at = static_cast<Eigen::Index>(i) * p2 + j;
+        kernel_1_(at) = 0.5 * (z + mirrored);
+        kernel_2_(at) = std::complex<double>(0.0, -0.5) * (z - mirrored);
+      }
     }
   }
   // A node's own cell, [−left, right] × [−down, up] about it: ∫ ∇G(−s) ds in closed form, which
@@ -264,73 +299,110 @@ HodgeDecomposition natural_hodge_decomposition(const FieldGrid& grid,
 }
 
 HodgeDecomposition NaturalHodge::decompose(const GridVectorField& field) const {
+  return std::move(decompose(std::vector<GridVectorField>{field}).front());
+}
+
+std::vector<HodgeDecomposition> NaturalHodge::decompose(
+    const std::vector<GridVectorField>& fields) const {
   const FieldGrid& grid = grid_;
-  const Eigen::VectorXd divergence = grid_divergence(grid, field);
-  const Eigen::VectorXd curl = grid_curl(grid, field);
+  for (const auto& field : fields) check(grid, &field, nullptr);
   const int n1 = grid.points1;
   const int n2 = grid.points2;
+  const int p1 = p1_;
+  const int p2 = p2_;
   const double h1 = spacing(grid.r1, n1);
   const double h2 = spacing(grid.r2, n2);
-  // One complex transform carries both sources, weighted by their trapezoid cells:
+  // Per field, one complex transform carries both sources, weighted by their trapezoid cells:
   // z = w·div + i w·curl. The kernels are real, so Re and Im of each product's inverse are the
-  // two sums.
-  // The arrays are left uninitialised and filled by the parallel loops.
-  Eigen::VectorXcd sources(kernel_1_.size());
-#pragma omp parallel for schedule(static)
-  for (int j = 0; j < p2_; ++j) {
-    std::complex<double>* row = sources.data() + static_cast<std::size_t>(j) * p1_;
-    const int filled = j < n2 ? n1 : 0;
-    for (int i = 0; i < filled; ++i) {
-      const int k = j * n1 + i;
-      const double weight = trapezoid(i, n1, h1) * trapezoid(j, n2, h2);
-      row[i] = weight * std::complex<double>(divergence(k), curl(k));
+  // two sums. Only the first n2 rows of the p1 × p2 period hold sources, and only they are
+  // wanted back: n2 rows of p1 in `sums_1` (first the sources, replaced column by column by the
+  // first kernel's sums) and `sums_2`, left uninitialised and filled by the parallel loops. The
+  // fields take turns within one parallel region.
+  const Eigen::Index plane = static_cast<Eigen::Index>(n2) * p1;
+  Eigen::VectorXd divergence(grid.size());
+  Eigen::VectorXd curl(grid.size());
+  Eigen::VectorXcd sums_1(plane), sums_2(plane);
+  std::vector<HodgeDecomposition> out(fields.size());
+  for (auto& parts : out) {
+    for (GridVectorField* part : {&parts.curl_free, &parts.divergence_free, &parts.harmonic}) {
+      part->u.resize(grid.size());
+      part->v.resize(grid.size());
     }
-    std::fill(row + filled, row + p1_, std::complex<double>(0.0));
   }
-  transform(sources.data(), p1_, p2_, n2, false);
-  // The products, the first kernel's in place of the sources.
-  const double normalisation = 1.0 / (static_cast<double>(p1_) * p2_);
-  Eigen::VectorXcd& sums_1 = sources;
-  Eigen::VectorXcd sums_2(sources.size());
-#pragma omp parallel for schedule(static)
-  for (Eigen::Index k = 0; k < sources.size(); ++k) {
-    const std::complex<double> source = sources(k) * normalisation;
-    sums_1(k) = kernel_1_(k) * source;
-    sums_2(k) = kernel_2_(k) * source;
+  const double normalisation = 1.0 / (static_cast<double>(p1) * p2);
+  const int groups = (p1 + kColumns - 1) / kColumns;
+#pragma omp parallel
+  {
+    LineTransforms lines(std::max(p1, p2));
+    for (std::size_t f = 0; f < fields.size(); ++f) {
+      // Each row's divergence and curl, its weighted sources, transformed along the row.
+#pragma omp for schedule(static)
+      for (int j = 0; j < n2; ++j) {
+        double* row_divergence = divergence.data() + j * n1;
+        double* row_curl = curl.data() + j * n1;
+        divergence_row(grid, fields[f], j, row_divergence);
+        curl_row(grid, fields[f], j, row_curl);
+        std::vector<std::complex<double>>& row = lines.in[0];
+        for (int i = 0; i < n1; ++i) {
+          const double weight = trapezoid(i, n1, h1) * trapezoid(j, n2, h2);
+          row[static_cast<std::size_t>(i)] =
+              weight * std::complex<double>(row_divergence[i], row_curl[i]);
+        }
+        std::fill(row.begin() + n1, row.begin() + p1, 0.0);
+        lines.fft.fwd(sums_1.data() + j * p1, row.data(), p1);
+      }
+      // Along each column: the forward transform, the two kernels' products and back, the column
+      // never leaving the thread.
+#pragma omp for schedule(static)
+      for (int group = 0; group < groups; ++group) {
+        const int first = group * kColumns;
+        const int count = std::min(kColumns, p1 - first);
+        lines.gather(sums_1.data(), p1, n2, p2, first, count);
+        for (int c = 0; c < count; ++c) lines.fft.fwd(lines.out[c].data(), lines.in[c].data(), p2);
+        for (auto [kernel, sums] :
+             {std::pair{&kernel_1_, &sums_1}, std::pair{&kernel_2_, &sums_2}}) {
+          for (int c = 0; c < count; ++c) {
+            const std::complex<double>* column =
+                kernel->data() + static_cast<std::size_t>(first + c) * p2;
+            const std::complex<double>* spectrum = lines.out[c].data();
+            std::complex<double>* product = lines.in[c].data();
+            for (int k = 0; k < p2; ++k) product[k] = column[k] * (spectrum[k] * normalisation);
+            lines.fft.inv(lines.back[c].data(), product, p2);
+          }
+          LineTransforms::scatter(lines.back, sums->data(), p1, n2, first, count);
+        }
+      }
+      // Back along each row; then the parts at its nodes.
+#pragma omp for schedule(static)
+      for (int j = 0; j < n2; ++j) {
+        const Eigen::Index at = static_cast<Eigen::Index>(j) * p1;
+        lines.fft.inv(lines.out[0].data(), sums_1.data() + at, p1);
+        lines.fft.inv(lines.out[1].data(), sums_2.data() + at, p1);
+        const GridVectorField& field = fields[f];
+        HodgeDecomposition& parts = out[f];
+        for (int i = 0; i < n1; ++i) {
+          const int k = j * n1 + i;
+          const std::complex<double> sum_1 = lines.out[0][static_cast<std::size_t>(i)];
+          const std::complex<double> sum_2 = lines.out[1][static_cast<std::size_t>(i)];
+          const auto [own_1, own_2] =
+              own_cell_[static_cast<std::size_t>(3 * edge_side(j, n2) + edge_side(i, n1))];
+          const double d1 = sum_1.real() + own_1 * divergence(k);
+          const double d2 = sum_2.real() + own_2 * divergence(k);
+          const double q1 = sum_1.imag() + own_1 * curl(k);
+          const double q2 = sum_2.imag() + own_2 * curl(k);
+          // r = (∂ψ/∂r₂, −∂ψ/∂r₁) with ψ = −G ∗ curl, so r = (−q₂, q₁), q = ∇(G ∗ curl).
+          const double r1 = -q2;
+          const double r2 = q1;
+          parts.curl_free.u(k) = d1;
+          parts.curl_free.v(k) = d2;
+          parts.divergence_free.u(k) = r1;
+          parts.divergence_free.v(k) = r2;
+          parts.harmonic.u(k) = field.u(k) - d1 - r1;
+          parts.harmonic.v(k) = field.v(k) - d2 - r2;
+        }
+      }
+    }
   }
-  transform(sums_1.data(), p1_, p2_, n2, true);
-  transform(sums_2.data(), p1_, p2_, n2, true);
-
-  HodgeDecomposition out;
-  for (GridVectorField* part : {&out.curl_free, &out.divergence_free, &out.harmonic}) {
-    part->u.resize(grid.size());
-    part->v.resize(grid.size());
-  }
-#pragma omp parallel for schedule(static)
-  for (int k = 0; k < grid.size(); ++k) {
-    const int i = k % n1;
-    const int j = k / n1;
-    const Eigen::Index at = static_cast<Eigen::Index>(j) * p1_ + i;
-    const std::complex<double> sum_1 = sums_1(at);
-    const std::complex<double> sum_2 = sums_2(at);
-    double d1 = sum_1.real();
-    double d2 = sum_2.real();
-    double q1 = sum_1.imag();
-    double q2 = sum_2.imag();
-    const auto [own_1, own_2] =
-        own_cell_[static_cast<std::size_t>(3 * edge_side(j, n2) + edge_side(i, n1))];
-    d1 += own_1 * divergence(k);
-    d2 += own_2 * divergence(k);
-    q1 += own_1 * curl(k);
-    q2 += own_2 * curl(k);
-    out.curl_free.u(k) = d1;
-    out.curl_free.v(k) = d2;
-    // r = (∂ψ/∂r₂, −∂ψ/∂r₁) with ψ = −G ∗ curl, so r = (−q₂, q₁), q = ∇(G ∗ curl).
-    out.divergence_free.u(k) = -q2;
-    out.divergence_free.v(k) = q1;
-  }
-  out.harmonic.u = field.u - out.curl_free.u - out.divergence_free.u;
-  out.harmonic.v = field.v - out.curl_free.v - out.divergence_free.v;
   return out;
 }
 
@@ -413,16 +485,22 @@ ConnectionRows connection_rows(const Field& field) {
 
 std::array<DecompositionShares, 3> connection_shares(const Field& field) {
   const ConnectionRows rows = connection_rows(field);
-  const NaturalHodge decomposition(field.grid);
   std::array<DecompositionShares, 3> shares;
+  std::vector<GridVectorField> nonzero;
+  std::vector<std::size_t> which;
   for (std::size_t c = 0; c < 3; ++c) {
-    const double norm = grid_l2_norm(field.grid, rows[c]);
-    shares[c].norm = norm;
-    if (!(norm > 0.0)) continue;
-    const HodgeDecomposition parts = decomposition.decompose(rows[c]);
-    shares[c].curl_free = grid_l2_norm(field.grid, parts.curl_free) / norm;
-    shares[c].divergence_free = grid_l2_norm(field.grid, parts.divergence_free) / norm;
-    shares[c].harmonic = grid_l2_norm(field.grid, parts.harmonic) / norm;
+    shares[c].norm = grid_l2_norm(field.grid, rows[c]);
+    if (!(shares[c].norm > 0.0)) continue;
+    nonzero.push_back(rows[c]);
+    which.push_back(c);
+  }
+  if (nonzero.empty()) return shares;
+  const std::vector<HodgeDecomposition> parts = NaturalHodge(field.grid).decompose(nonzero);
+  for (std::size_t at = 0; at < which.size(); ++at) {
+    DecompositionShares& share = shares[which[at]];
+    share.curl_free = grid_l2_norm(field.grid, parts[at].curl_free) / share.norm;
+    share.divergence_free = grid_l2_norm(field.grid, parts[at].divergence_free) / share.norm;
+    share.harmonic = grid_l2_norm(field.grid, parts[at].harmonic) / share.norm;
   }
   return shares;
 }

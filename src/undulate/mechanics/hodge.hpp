@@ -60,10 +60,14 @@ class NaturalHodge {
   explicit NaturalHodge(const FieldGrid& grid);
   /// InputError for a field of the wrong size.
   HodgeDecomposition decompose(const GridVectorField& field) const;
+  /// Each of `fields` decomposed, their transforms in one parallel pass (the same numbers as
+  /// one at a time).
+  std::vector<HodgeDecomposition> decompose(const std::vector<GridVectorField>& fields) const;
 
  private:
   FieldGrid grid_;
   int p1_ = 0, p2_ = 0;
+  // The transformed kernels, column by column (frequency k₂ fastest).
   Eigen::VectorXcd kernel_1_, kernel_2_;
   // The own cell's ∇G integrals (each over −2π) by the edges a node lies on, 3 · side_j + side_i
   // (side 0: first node of the axis, 1: inside, 2: last).
