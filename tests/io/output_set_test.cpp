@@ -213,6 +213,36 @@ TEST(OutputSet, TheFilesystemRootIsRefused) {
 }
 
 // What a journal resumes from: the set as committed, every listed entry there with its bytes.
+// The manifest's digests: of the bytes as an AtomicFile wrote them (in pieces below and beyond
+// its 64 KiB buffer), and read back for a file written some other way or changed since.
+TEST(OutputSet, ManifestDigestsAreOfTheCommittedBytes) {
+  const fs::path root = fresh_root("digests");
+  const fs::path out = root / "out";
+  const std::string big(std::size_t{200} << 10, 'x');
+  std::string expected;
+  {
+    OutputSet set(out);
+    {
+      AtomicFile file(set.folder() / "a.csv");
+      for (int k = 0; k < 5000; ++k) file.stream() << k << ',';
+      file.stream() << big << '\n';
+      file.commit();
+    }
+    const std::string a = read(set.folder() / "a.csv");
+    EXPECT_EQ(written_file_digest(set.folder() / "a.csv"), digest(a));
+    std::ofstream(set.folder() / "b.txt") << "plain";
+    EXPECT_EQ(written_file_digest(set.folder() / "b.txt"), std::nullopt);
+    write_file_atomically(set.folder() / "c.json", "{}\n");
+    std::ofstream(set.folder() / "c.json", std::ios::app) << "edited";
+    EXPECT_EQ(written_file_digest(set.folder() / "c.json"), std::nullopt);
+    expected = "a.csv\t" + digest(a) + "\nb.txt\t" + digest("plain") + "\nc.json\t" +
+               digest("{}\nedited") + "\n";
+    set.commit();
+  }
+  EXPECT_EQ(read(out / OutputSet::kManifest), expected);
+  EXPECT_TRUE(output_set_intact(out));
+}
+
 TEST(OutputSet, IntactOnlyAsCommitted) {
   const fs::path root = fresh_root("intact");
   const fs::path out = root / "out";

@@ -56,6 +56,40 @@ TEST(Results, CsvFromARowFillerMatchesTheTable) {
   EXPECT_NE(slurp(folder / "filled.csv").find("\n3,"), std::string::npos);  // rows past a block
 }
 
+// Blocks of rows are formatted in parallel and written in order: a table of many blocks comes
+// out row by row as written one at a time.
+TEST(Results, CsvOfManyBlocksIsInRowOrder) {
+  const auto folder = fresh_folder("order");
+  std::string expected = "t,x\n";
+  for (int r = 0; r < 10000; ++r) {
+    expected += format_double(r) + "," + format_double(r / 3.0) + "\n";
+  }
+  write_csv(folder / "t.csv", {{"t", "s"}, {"x", "1"}}, 10000,
+            [](std::size_t r, std::span<double> row) {
+              row[0] = static_cast<double>(r);
+              row[1] = static_cast<double>(r) / 3.0;
+            },
+            {"c", {}});
+  const std::string text = slurp(folder / "t.csv");
+  EXPECT_EQ(text.substr(text.find("t,x\n")), expected);
+}
+
+// A row that cannot be filled: the first such row's error, as when written serially, and no file.
+TEST(Results, CsvFillerFailureRethrowsTheFirstRowsErrorAndWritesNothing) {
+  const auto folder = fresh_folder("fails");
+  const auto fill = [](std::size_t r, std::span<double> row) {
+    if (r == 300 || r == 900 || r == 5000) throw ComputationError("row " + std::to_string(r));
+    row[0] = static_cast<double>(r);
+  };
+  try {
+    write_csv(folder / "t.csv", {{"t", "s"}}, 6000, fill, {"c", {}});
+    ADD_FAILURE() << "no error";
+  } catch (const ComputationError& error) {
+    EXPECT_STREQ(error.what(), "row 300");
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(folder));
+}
+
 TEST(Results, JsonCarriesVersionCommandAndParameters) {
   const auto folder = fresh_folder("json");
   RunInfo run{"undulate gait m", {{"body", {{"elements", 64}}}}};

@@ -1,12 +1,16 @@
 #include "undulate/io/atomic_file.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <csignal>
 #include <cstring>
+#include <map>
 #include <mutex>
+#include <utility>
 
 #include "undulate/core/error.hpp"
 
@@ -45,14 +49,75 @@ extern "C" void remove_temporaries_and_reraise(int signal_number) {
   std::raise(signal_number);
 }
 
+// What this process wrote through AtomicFiles: by (device, inode), the size, modification time
+// and digest of each file when it was committed.
+struct WrittenFile {
+  off_t size;
+  timespec modified;
+  std::string digest;
+};
+using FileIdentity = std::pair<dev_t, ino_t>;
+std::mutex g_written_mutex;
+std::map<FileIdentity, WrittenFile> g_written;
+
+bool same_time(const timespec& a, const timespec& b) {
+  return a.tv_sec == b.tv_sec && a.tv_nsec == b.tv_nsec;
+}
+
 }  // namespace
+
+AtomicFile::DigestingBuffer::DigestingBuffer() : area_(std::size_t{64} << 10) {
+  setp(area_.data(), area_.data() + area_.size());
+}
+
+bool AtomicFile::DigestingBuffer::open(const std::filesystem::path& path) {
+  file_.pubsetbuf(nullptr, 0);  // the put area here is the only buffer
+  return file_.open(path, std::ios::binary | std::ios::out | std::ios::trunc) != nullptr;
+}
+
+bool AtomicFile::DigestingBuffer::write(const char* bytes, std::streamsize count) {
+  if (count == 0) return !failed_;
+  digest_.update(std::string_view(bytes, static_cast<std::size_t>(count)));
+  if (file_.sputn(bytes, count) != count) failed_ = true;
+  return !failed_;
+}
+
+int AtomicFile::DigestingBuffer::sync() {
+  const bool written = write(pbase(), pptr() - pbase());
+  setp(area_.data(), area_.data() + area_.size());
+  return written ? 0 : -1;
+}
+
+AtomicFile::DigestingBuffer::int_type AtomicFile::DigestingBuffer::overflow(int_type c) {
+  if (sync() != 0) return traits_type::eof();
+  if (!traits_type::eq_int_type(c, traits_type::eof())) {
+    *pptr() = traits_type::to_char_type(c);
+    pbump(1);
+  }
+  return traits_type::not_eof(c);
+}
+
+std::streamsize AtomicFile::DigestingBuffer::xsputn(const char* bytes, std::streamsize count) {
+  if (count <= epptr() - pptr()) {
+    std::copy_n(bytes, count, pptr());
+    pbump(static_cast<int>(count));
+    return count;
+  }
+  // Past the area: what is pending, then the bytes themselves.
+  if (sync() != 0 || !write(bytes, count)) return 0;
+  return count;
+}
+
+bool AtomicFile::DigestingBuffer::close() {
+  const bool written = sync() == 0;
+  return file_.close() != nullptr && written;
+}
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   const auto folder = target_.has_parent_path() ? target_.parent_path() : ".";
   temporary_ = folder / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()));
   slot_ = claim_slot(temporary_.string());
-  out_.open(temporary_, std::ios::binary | std::ios::trunc);
-  if (!out_) {
+  if (!buffer_.open(temporary_)) {
     release_slot(slot_);
     throw InputError(target_.string() +
                      ": cannot create the file (folder missing or not writable)");
@@ -61,7 +126,7 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
 
 AtomicFile::~AtomicFile() {
   if (!committed_) {
-    out_.close();
+    buffer_.close();
     std::error_code ignored;
     std::filesystem::remove(temporary_, ignored);
   }
@@ -69,13 +134,31 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::commit() {
-  out_.flush();
-  out_.close();
-  if (!out_) throw InputError(target_.string() + ": writing failed (disk full?)");
+  if (!buffer_.close() || !out_)
+    throw InputError(target_.string() + ": writing failed (disk full?)");
+  struct stat status {};
+  const bool known = ::stat(temporary_.c_str(), &status) == 0;
   std::error_code error;
   std::filesystem::rename(temporary_, target_, error);
   if (error) throw InputError(target_.string() + ": cannot rename into place: " + error.message());
   committed_ = true;
+  if (known) {
+    std::lock_guard lock(g_written_mutex);
+    g_written[{status.st_dev, status.st_ino}] = {status.st_size, status.st_mtim,
+                                                 buffer_.digest().hex()};
+  }
+}
+
+std::optional<std::string> written_file_digest(const std::filesystem::path& path) {
+  struct stat status {};
+  if (::stat(path.c_str(), &status) != 0) return std::nullopt;
+  std::lock_guard lock(g_written_mutex);
+  const auto found = g_written.find({status.st_dev, status.st_ino});
+  if (found == g_written.end() || found->second.size != status.st_size ||
+      !same_time(found->second.modified, status.st_mtim)) {
+    return std::nullopt;
+  }
+  return found->second.digest;
 }
 
 void write_file_atomically(const std::filesystem::path& target, const std::string& content) {

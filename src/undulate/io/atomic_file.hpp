@@ -2,13 +2,19 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "undulate/io/bytes.hpp"
 
 namespace undulate::io {
 
 /// A result file written atomically: the content goes to a hidden temporary file in the target's
 /// folder, renamed into place by commit(). Destroyed without commit(), or interrupted by SIGINT or
 /// SIGTERM (see install_cleanup_handlers), it deletes the temporary, so no partial result remains.
+/// The bytes are digested (io/bytes.hpp) on their way to the file: written_file_digest gives an
+/// output set's manifest the digest of a committed file without reading it back.
 class AtomicFile {
  public:
   explicit AtomicFile(std::filesystem::path target);
@@ -21,12 +27,40 @@ class AtomicFile {
   void commit();
 
  private:
+  // A put area in front of the file whose contents are digested as they are written out.
+  class DigestingBuffer : public std::streambuf {
+   public:
+    DigestingBuffer();
+    bool open(const std::filesystem::path& path);
+    /// Writes out what is pending and closes the file; false when any write failed.
+    bool close();
+    const Digest& digest() const { return digest_; }
+
+   protected:
+    int_type overflow(int_type c) override;
+    std::streamsize xsputn(const char* bytes, std::streamsize count) override;
+    int sync() override;
+
+   private:
+    bool write(const char* bytes, std::streamsize count);
+    std::filebuf file_;
+    Digest digest_;
+    std::vector<char> area_;
+    bool failed_ = false;
+  };
+
   std::filesystem::path target_;
   std::filesystem::path temporary_;
-  std::ofstream out_;
+  DigestingBuffer buffer_;
+  std::ostream out_{&buffer_};
   int slot_ = -1;
   bool committed_ = false;
 };
+
+/// The digest of `path`'s bytes if this process wrote it through an AtomicFile and it is still
+/// that file (the same inode, size and modification time, wherever it was renamed to since);
+/// nothing otherwise.
+std::optional<std::string> written_file_digest(const std::filesystem::path& path);
 
 /// Writes `content` to `target` through an AtomicFile.
 void write_file_atomically(const std::filesystem::path& target, const std::string& content);

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string_view>
 #include <vector>
@@ -239,8 +240,11 @@ void OutputSet::put_in_place(const char* listing) {
     std::error_code ignored;
     for (const auto& name : fresh) {
       manifest += name;
-      if (fs::is_regular_file(staging_ / name, ignored)) {
-        manifest += '\t' + file_digest(staging_ / name);
+      const fs::path path = staging_ / name;
+      if (fs::is_regular_file(path, ignored)) {
+        // A file written through an AtomicFile was digested as it was written.
+        const std::optional<std::string> written = written_file_digest(path);
+        manifest += '\t' + (written ? *written : file_digest(path));
       }
       manifest += '\n';
     }

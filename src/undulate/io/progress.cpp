@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace undulate::io {
@@ -14,6 +15,7 @@ Progress::Progress(std::string label, std::size_t total, bool enabled)
     : label_(std::move(label)),
       total_(total),
       enabled_(enabled && total > 0),
+      stride_(std::max<std::size_t>(1, total / 1000)),
       terminal_(::isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
@@ -23,12 +25,14 @@ Progress::~Progress() {
 }
 
 void Progress::advance(std::size_t count) {
-  const std::size_t done = done_.fetch_add(count) + count;
   if (!enabled_) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_draw_ < (terminal_ ? kTerminalInterval : kLogInterval)) return;
+  const std::size_t done = done_.fetch_add(count, std::memory_order_relaxed) + count;
+  // The clock only each time another thousandth of the work is done.
+  if (done / stride_ == (done - count) / stride_) return;
   std::unique_lock lock(mutex_, std::try_to_lock);
   if (!lock.owns_lock() || finished_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_draw_ < (terminal_ ? kTerminalInterval : kLogInterval)) return;
   last_draw_ = now;
   draw(done, false);
 }

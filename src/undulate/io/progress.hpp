@@ -9,8 +9,8 @@
 namespace undulate::io {
 
 /// Progress of long work with the estimated time left, on stderr only: a redrawn bar when stderr
-/// is a terminal, otherwise a plain line every few seconds. Thread-safe; silent when disabled
-/// (--quiet).
+/// is a terminal, otherwise a plain line every few seconds. Thread-safe; silent, and not even
+/// counting, when disabled (--quiet).
 class Progress {
  public:
   Progress(std::string label, std::size_t total, bool enabled);
@@ -27,6 +27,7 @@ class Progress {
   std::string label_;
   std::size_t total_;
   bool enabled_;
+  std::size_t stride_;
   bool terminal_;
   bool finished_ = false;
   std::atomic<std::size_t> done_{0};

@@ -1,6 +1,9 @@
 #include "undulate/io/results.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <exception>
@@ -108,50 +111,61 @@ void write_csv_text(const std::filesystem::path& target, const std::vector<Colum
 
 void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
                std::size_t rows, const CsvRowFiller& fill_row, const RunInfo& run) {
-  // Numbers never need quotes: blocks of rows are formatted straight into buffers, a group of
-  // blocks in parallel, and written in order.
+  // Numbers never need quotes: blocks of rows are formatted straight into each thread's buffer,
+  // in parallel, and each is written as soon as the blocks before it are, in order.
   constexpr std::size_t kBlockRows = 256;
-  constexpr std::size_t kGroupBlocks = 16;
   const std::size_t width = 33 * columns.size() + 1;
-  // Room for the longest rows, reserved here and touched only as far as the threads write.
-  std::vector<std::string> blocks(kGroupBlocks);
-  for (std::string& block : blocks) block.reserve(kBlockRows * width);
-  // Each block's failure, so that the first row's is the one rethrown, as when written serially.
-  std::vector<std::exception_ptr> failures(kGroupBlocks);
+  const auto blocks = static_cast<long>((rows + kBlockRows - 1) / kBlockRows);
   AtomicFile file(target);
   std::ostream& out = file.stream();
   write_csv_header(out, columns, run);
-  for (std::size_t group = 0; group < rows; group += kGroupBlocks * kBlockRows) {
-    const auto count =
-        static_cast<int>(std::min(kGroupBlocks, (rows - group + kBlockRows - 1) / kBlockRows));
-#pragma omp parallel for schedule(static)
-    for (int b = 0; b < count; ++b) {
-      const std::size_t first = group + static_cast<std::size_t>(b) * kBlockRows;
+  // The first failure in row order is the one rethrown, as when written serially; the blocks
+  // after it are neither formatted (once it is known) nor written.
+  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
+  // A block's room for the longest rows, for each thread: reserved by this thread (whose heap a
+  // process may back with huge pages, cli's grow_heap_in_huge_pages) and touched only as far as
+  // the rows take.
+  std::vector<std::string> buffers(static_cast<std::size_t>(omp_get_max_threads()));
+  for (std::string& buffer : buffers) buffer.reserve(kBlockRows * width);
+#pragma omp parallel num_threads(static_cast <int>(buffers.size()))
+  {
+    std::string& block = buffers[static_cast<std::size_t>(omp_get_thread_num())];
+    std::vector<double> values(columns.size());
+    std::vector<char> line(width);
+#pragma omp for ordered schedule(dynamic, 1)
+    for (long b = 0; b < blocks; ++b) {
+      const std::size_t first = static_cast<std::size_t>(b) * kBlockRows;
       const std::size_t last = std::min(rows, first + kBlockRows);
-      std::string& block = blocks[static_cast<std::size_t>(b)];
-      try {
-        std::vector<double> values(columns.size());
-        std::vector<char> line(width);
-        block.clear();
-        for (std::size_t r = first; r < last; ++r) {
-          fill_row(r, values);
-          char* p = line.data();
-          for (std::size_t j = 0; j < values.size(); ++j) {
-            if (j > 0) *p++ = ',';
-            p = put_double(p, values[j]);
+      std::exception_ptr own;
+      block.clear();
+      if (!failed.load(std::memory_order_relaxed)) {
+        try {
+          for (std::size_t r = first; r < last; ++r) {
+            fill_row(r, values);
+            char* p = line.data();
+            for (std::size_t j = 0; j < values.size(); ++j) {
+              if (j > 0) *p++ = ',';
+              p = put_double(p, values[j]);
+            }
+            *p++ = '\n';
+            block.append(line.data(), p);
           }
-          *p++ = '\n';
-          block.append(line.data(), p);
+        } catch (...) {
+          own = std::current_exception();
         }
-      } catch (...) {
-        failures[static_cast<std::size_t>(b)] = std::current_exception();
+      }
+#pragma omp ordered
+      {
+        if (own && !failure) {
+          failure = own;
+          failed.store(true, std::memory_order_relaxed);
+        }
+        if (!failure) out << block;
       }
     }
-    for (auto& failure : failures) {
-      if (failure) std::rethrow_exception(failure);
-    }
-    for (int b = 0; b < count; ++b) out << blocks[static_cast<std::size_t>(b)];
   }
+  if (failure) std::rethrow_exception(failure);
   file.commit();
 }
 
