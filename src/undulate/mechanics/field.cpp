@@ -8,6 +8,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -149,11 +150,43 @@ Model field_model(const Model& described, const FieldGrid& grid) {
   return model;
 }
 
+// A row's solver counts and its first failed point (FieldRow less its points).
+struct RowOutcome {
+  SolverStats stats;
+  int failed_point = -1;
+  std::string failure;
+};
+
+// The checks and summaries of a field whose points are in place, its rows' outcomes in row
+// order: assemble_field's.
+void finish_field(const Model& model, Field& field, const std::vector<RowOutcome>& rows) {
+  for (const RowOutcome& row : rows) {
+    if (row.failed_point >= 0) throw ComputationError(row.failure);
+  }
+  for (const RowOutcome& row : rows) field.stats.merge(row.stats);
+  for (const auto& point : field.points) {
+    if (!point.connection.allFinite() || !point.height.total.allFinite()) {
+      throw ComputationError(model.name +
+                             ": the connection or height function is not finite at "
+                             "shape r = (" +
+                             format_number(point.shape.x()) + ", " +
+                             format_number(point.shape.y()) + ")");
+    }
+  }
+  for (const auto& point : field.points) {
+    if (point.linearity_error > field.worst_linearity_error) {
+      field.worst_linearity_error = point.linearity_error;
+      field.worst_linearity_shape = point.shape;
+    }
+  }
+}
+
 // Row `row` of the field of a model LinearConnection evaluates: the points field_row's loop would
 // give (its connection solves and height function are exact linear algebra, its linearity
 // diagnostic zero), counted as one linear solve each.
 void linear_field_row(const Model& model, const FieldGrid& grid, int row,
-                      const std::function<void()>& on_point, FieldRow& out) {
+                      const std::function<void()>& on_point, std::span<FieldPoint> points,
+                      RowOutcome& out) {
   const LinearConnection connection(model);
   LinearConnection::Workspace scratch;
   SolverSummary solve;
@@ -162,7 +195,7 @@ void linear_field_row(const Model& model, const FieldGrid& grid, int row,
   // Kept here until the row is done: the rows sit side by side, filled by different threads.
   SolverStats stats;
   for (int i = 0; i < grid.points1; ++i) {
-    FieldPoint& point = out.points[static_cast<std::size_t>(i)];
+    FieldPoint& point = points[static_cast<std::size_t>(i)];
     point.shape = grid.shape(row * grid.points1 + i);
     try {
       connection.evaluate(point.shape, scratch, point.connection, point.height);
@@ -182,16 +215,15 @@ void linear_field_row(const Model& model, const FieldGrid& grid, int row,
   out.stats = stats;
 }
 
-// Row `row` of the field of field_model's model into `out`.
+// Row `row` of the field of field_model's model into `points` (grid.points1 of them).
 void field_row(const Model& model, const FieldGrid& grid, int row, const ConnectionOptions& options,
                MechanicsWorkspace& workspace, const std::function<void()>& on_point,
-               FieldRow& out) {
-  out.points.resize(static_cast<std::size_t>(grid.points1));
-  out.failed_point = -1;
-  out.failure.clear();
-  out.stats = SolverStats{};
+               std::span<FieldPoint> points, RowOutcome& out) {
+  UNDULATE_ASSERT(points.size() == static_cast<std::size_t>(grid.points1),
+                  "field_row: a row's points are not the grid's row");
+  out = RowOutcome{};
   if (LinearConnection::supports(model)) {
-    linear_field_row(model, grid, row, on_point, out);
+    linear_field_row(model, grid, row, on_point, points, out);
     return;
   }
   const bool exact_height = model.is_linear() && model.limbs.empty();
@@ -202,7 +234,7 @@ void field_row(const Model& model, const FieldGrid& grid, int row, const Connect
   ConnectionStart start;
   LinearityWarmStart directions;
   for (int i = 0; i < grid.points1; ++i) {
-    FieldPoint& point = out.points[static_cast<std::size_t>(i)];
+    FieldPoint& point = points[static_cast<std::size_t>(i)];
     point.shape = grid.shape(row * grid.points1 + i);
     try {
       const Eigen::Matrix3Xd a = row_connection(model, point.shape, workspace, start);
@@ -239,10 +271,14 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
                     const std::function<void()>& on_point) {
   const Model model = field_model(described, grid);
   vector_isa();  // InputError for an unusable UNDULATE_VECTOR_ISA, before the threads start
-  std::vector<FieldRow> rows(static_cast<std::size_t>(grid.points2));
-  // The rows' points from this thread's heap, which a process may back with huge pages (cli's
-  // grow_heap_in_huge_pages) where the threads' own heaps fault in page by page.
-  for (FieldRow& row : rows) row.points.resize(static_cast<std::size_t>(grid.points1));
+  // Each row computed into its place among the field's points, allocated from this thread's heap,
+  // which a process may back with huge pages (cli's grow_heap_in_huge_pages) where the threads'
+  // own heaps fault in page by page.
+  Field field;
+  field.grid = grid;
+  field.points.resize(static_cast<std::size_t>(grid.size()));
+  std::vector<RowOutcome> rows(static_cast<std::size_t>(grid.points2));
+  const auto n1 = static_cast<std::size_t>(grid.points1);
   // An exception thrown by `on_point` (a caller's cancellation) stops the field: the remaining
   // points are skipped and it is rethrown once the threads have joined.
   std::mutex mutex;
@@ -261,6 +297,7 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
       if (stopping.load(std::memory_order_relaxed)) continue;
       try {
         field_row(model, grid, row, options, workspace, point_done,
+                  std::span(field.points).subspan(static_cast<std::size_t>(row) * n1, n1),
                   rows[static_cast<std::size_t>(row)]);
       } catch (const Stopping&) {
       } catch (...) {
@@ -271,7 +308,8 @@ Field compute_field(const Model& described, const FieldGrid& grid, const Connect
     }
   }
   if (stopped) std::rethrow_exception(stopped);
-  return assemble_field(model, grid, std::move(rows));
+  finish_field(model, field, rows);
+  return field;
 }
 
 void check_field(const Model& model, const FieldGrid& grid) {
@@ -287,7 +325,12 @@ FieldRow compute_field_row(const Model& described, const FieldGrid& grid, int ro
                                 " is outside the grid's " + std::to_string(grid.points2) + " rows");
   }
   FieldRow out;
-  field_row(model, grid, row, options, workspace, on_point, out);
+  out.points.resize(static_cast<std::size_t>(grid.points1));
+  RowOutcome outcome;
+  field_row(model, grid, row, options, workspace, on_point, out.points, outcome);
+  out.stats = outcome.stats;
+  out.failed_point = outcome.failed_point;
+  out.failure = std::move(outcome.failure);
   return out;
 }
 
@@ -300,31 +343,16 @@ Field assemble_field(const Model& model, const FieldGrid& grid, std::vector<Fiel
                                 std::to_string(grid.points1) + " x " +
                                 std::to_string(grid.points2) + " grid");
   }
-  for (const FieldRow& row : rows) {
-    if (row.failed_point >= 0) throw ComputationError(row.failure);
-  }
   Field field;
   field.grid = grid;
   field.points.reserve(static_cast<std::size_t>(grid.size()));
+  std::vector<RowOutcome> outcomes;
+  outcomes.reserve(rows.size());
   for (FieldRow& row : rows) {
-    field.stats.merge(row.stats);
     for (FieldPoint& point : row.points) field.points.push_back(std::move(point));
+    outcomes.push_back({row.stats, row.failed_point, std::move(row.failure)});
   }
-  for (const auto& point : field.points) {
-    if (!point.connection.allFinite() || !point.height.total.allFinite()) {
-      throw ComputationError(model.name +
-                             ": the connection or height function is not finite at "
-                             "shape r = (" +
-                             format_number(point.shape.x()) + ", " +
-                             format_number(point.shape.y()) + ")");
-    }
-  }
-  for (const auto& point : field.points) {
-    if (point.linearity_error > field.worst_linearity_error) {
-      field.worst_linearity_error = point.linearity_error;
-      field.worst_linearity_shape = point.shape;
-    }
-  }
+  finish_field(model, field, outcomes);
   return field;
 }
 
