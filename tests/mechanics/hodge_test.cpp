@@ -16,12 +16,12 @@ namespace {
 using VectorFunction = std::function<Eigen::Vector2d(const Eigen::Vector2d&)>;
 
 FieldGrid square(int points) {
-  FieldGrid grid;
-  grid.r1 = {-1.0, 1.0};
-  grid.r2 = {-1.0, 1.0};
-  grid.points1 = points;
-  grid.points2 = points;
-  return grid;
+  return {{-1.0, 1.0}, {-1.0, 1.0}, points, points};
+}
+
+// [−1, 2] × [−0.5, 0.5] on points1 × points2 nodes: unequal spacings along the axes.
+FieldGrid oblong(int points1, int points2) {
+  return {{-1.0, 2.0}, {-0.5, 0.5}, points1, points2};
 }
 
 GridVectorField sample(const FieldGrid& grid, const VectorFunction& f) {
@@ -124,11 +124,7 @@ TEST(Hodge, NaturalDecompositionRecoversAnalyticParts) {
 class HodgeOnGrid : public ::testing::TestWithParam<std::array<int, 2>> {};
 
 TEST_P(HodgeOnGrid, TheConvolutionByFftEqualsTheSumOverEveryNode) {
-  FieldGrid grid;
-  grid.r1 = {-1.0, 2.0};
-  grid.r2 = {-0.5, 0.5};
-  grid.points1 = GetParam()[0];
-  grid.points2 = GetParam()[1];
+  const FieldGrid grid = oblong(GetParam()[0], GetParam()[1]);
   const GridVectorField field = sample(grid, [](const Eigen::Vector2d& r) {
     return Eigen::Vector2d(std::sin(2.0 * r.x() + r.y()), r.x() * r.y() * r.y() - std::cos(r.y()));
   });
@@ -180,11 +176,7 @@ INSTANTIATE_TEST_SUITE_P(Grids, HodgeOnGrid,
 // Several fields decomposed in one call (as connection_shares does the three rows) give each
 // field's decomposition alone, to the bit.
 TEST(Hodge, SeveralFieldsAtOnceAreDecomposedAsEachAlone) {
-  FieldGrid grid;
-  grid.r1 = {-1.0, 2.0};
-  grid.r2 = {-0.5, 0.5};
-  grid.points1 = 13;
-  grid.points2 = 8;
+  const FieldGrid grid = oblong(13, 8);
   std::vector<GridVectorField> fields;
   for (double a : {0.3, -1.1, 2.0}) {
     fields.push_back(sample(grid, [a](const Eigen::Vector2d& r) {
@@ -208,11 +200,7 @@ TEST(Hodge, SeveralFieldsAtOnceAreDecomposedAsEachAlone) {
 // The trapezoid rule is exact where |V|² is linear: V = (√(x + 1), 2) over [−1, 2] × [−0.5, 0.5]
 // has ‖V‖² = ∫(x + 1) dx + 4 · 3 = 4.5 + 12.
 TEST(Hodge, TheL2NormIsExactWhereTheSquaredLengthIsLinear) {
-  FieldGrid grid;
-  grid.r1 = {-1.0, 2.0};
-  grid.r2 = {-0.5, 0.5};
-  grid.points1 = 13;
-  grid.points2 = 8;
+  const FieldGrid grid = oblong(13, 8);
   const GridVectorField field = sample(
       grid, [](const Eigen::Vector2d& r) { return Eigen::Vector2d(std::sqrt(r.x() + 1.0), 2.0); });
   EXPECT_NEAR(grid_l2_norm(grid, field), std::sqrt(16.5), 1e-13);
