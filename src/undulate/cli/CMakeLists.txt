@@ -26,15 +26,5 @@ endif()
 add_executable(undulate main.cpp)
 target_link_libraries(undulate PRIVATE ${thread_placement} undulate::cli undulate::parallel
                                        undulate_options)
-# The C++ runtime (libstdc++, libgcc) linked in with GCC: loading libstdc++.so and binding its
-# symbols took 0.9 ms of every process's start (docs/performance.md). The MPI plugin keeps the
-# shared one; what crosses between them is the TaskRunner interface of one compiler's build.
-# Not under the sanitizers, which interpose the runtime's allocation functions.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT UNDULATE_SANITIZE)
-  target_link_options(undulate PRIVATE -static-libstdc++ -static-libgcc)
-  if(TARGET undulate_thread_placement)
-    target_link_options(undulate_thread_placement PRIVATE -static-libstdc++ -static-libgcc)
-  endif()
-endif()
 set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
                       INSTALL_RPATH "$ORIGIN/${UNDULATE_PRIVATE_LIBDIR_FROM_BIN}")

@@ -16,8 +16,3 @@ target_compile_definitions(undulate_mechanics PRIVATE
 # Vector square roots in the segment integrals' SIMD lanes need sqrt free of errno (nothing reads
 # it).
 set_source_files_properties(segment_integral.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
-# The decomposition's complex products (its kernels' and kissfft's butterflies) without C99's
-# recovery of infinities from a NaN result, a test and a branch per product: its fields are
-# finite (compute_field refuses others), where the products are the same. 6.13 -> 5.39 ms on one
-# thread (benchmark connection_shares_101).
-set_source_files_properties(hodge.cpp PROPERTIES COMPILE_OPTIONS -fcx-limited-range)
