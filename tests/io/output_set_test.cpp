@@ -219,24 +219,32 @@ TEST(OutputSet, ManifestDigestsAreOfTheCommittedBytes) {
   const fs::path root = fresh_root("digests");
   const fs::path out = root / "out";
   const std::string big(std::size_t{200} << 10, 'x');
+  const auto write_pieces = [&big](const fs::path& path) {
+    AtomicFile file(path);
+    for (int k = 0; k < 5000; ++k) file.stream() << k << ',';
+    file.stream() << big << '\n';
+    file.commit();
+  };
   std::string expected;
   {
     OutputSet set(out);
-    {
-      AtomicFile file(set.folder() / "a.csv");
-      for (int k = 0; k < 5000; ++k) file.stream() << k << ',';
-      file.stream() << big << '\n';
-      file.commit();
-    }
-    const std::string a = read(set.folder() / "a.csv");
-    EXPECT_EQ(written_file_digest(set.folder() / "a.csv"), digest(a));
+    // Given once, as the digest of the bytes read back.
+    write_pieces(set.folder() / "probe.csv");
+    const std::string pieces = read(set.folder() / "probe.csv");
+    EXPECT_EQ(written_file_digest(set.folder() / "probe.csv"), digest(pieces));
+    EXPECT_EQ(written_file_digest(set.folder() / "probe.csv"), std::nullopt);
+    fs::remove(set.folder() / "probe.csv");
+    write_pieces(set.folder() / "a.csv");
     std::ofstream(set.folder() / "b.txt") << "plain";
     EXPECT_EQ(written_file_digest(set.folder() / "b.txt"), std::nullopt);
     write_file_atomically(set.folder() / "c.json", "{}\n");
     std::ofstream(set.folder() / "c.json", std::ios::app) << "edited";
-    EXPECT_EQ(written_file_digest(set.folder() / "c.json"), std::nullopt);
-    expected = "a.csv\t" + digest(a) + "\nb.txt\t" + digest("plain") + "\nc.json\t" +
-               digest("{}\nedited") + "\n";
+    // Replaced by another file under its name.
+    write_file_atomically(root / "d.json", "{\"d\": 1}\n");
+    write_file_atomically(set.folder() / "d.json", "{\"d\": 2}\n");
+    fs::rename(root / "d.json", set.folder() / "d.json");
+    expected = "a.csv\t" + digest(pieces) + "\nb.txt\t" + digest("plain") + "\nc.json\t" +
+               digest("{}\nedited") + "\nd.json\t" + digest("{\"d\": 1}\n") + "\n";
     set.commit();
   }
   EXPECT_EQ(read(out / OutputSet::kManifest), expected);

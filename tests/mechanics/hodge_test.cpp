@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <functional>
 #include <numbers>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -194,6 +195,44 @@ TEST(Hodge, SeveralFieldsAtOnceAreDecomposedAsEachAlone) {
     EXPECT_EQ(together[f].divergence_free.v, alone.divergence_free.v);
     EXPECT_EQ(together[f].harmonic.u, alone.harmonic.u);
     EXPECT_EQ(together[f].harmonic.v, alone.harmonic.v);
+  }
+}
+
+// No fields, none decomposed; a field of the wrong size among them is refused before any work.
+TEST(Hodge, SeveralFieldsAtOnceAreCheckedFirst) {
+  const FieldGrid grid = oblong(13, 8);
+  const NaturalHodge hodge(grid);
+  EXPECT_TRUE(hodge.decompose(std::vector<GridVectorField>{}).empty());
+  std::vector<GridVectorField> fields(
+      2, sample(grid, [](const Eigen::Vector2d& r) { return Eigen::Vector2d(r.y(), -r.x()); }));
+  fields[1].v.resize(grid.size() - 1);
+  EXPECT_THROW(hodge.decompose(fields), InputError);
+}
+
+// connection_shares decomposes the rows of A that are not zero everywhere (here x and θ, in one
+// call) and gives the zero row zero shares.
+TEST(Hodge, ConnectionSharesSkipAZeroRow) {
+  const FieldGrid grid = oblong(13, 8);
+  Field field;
+  field.grid = grid;
+  field.points.resize(static_cast<std::size_t>(grid.size()));
+  for (int k = 0; k < grid.size(); ++k) {
+    const Eigen::Vector2d r = grid.shape(k);
+    auto& a = field.points[static_cast<std::size_t>(k)].connection;
+    a << std::sin(r.x()) + r.y(), r.x() * r.y(), 0.0, 0.0, r.y() * r.y(), std::cos(r.x() - r.y());
+  }
+  const std::array<DecompositionShares, 3> shares = connection_shares(field);
+  EXPECT_EQ(shares[1].norm, 0.0);
+  EXPECT_EQ(shares[1].curl_free + shares[1].divergence_free + shares[1].harmonic, 0.0);
+  const ConnectionRows rows = connection_rows(field);
+  const NaturalHodge hodge(grid);
+  for (std::size_t c : {std::size_t{0}, std::size_t{2}}) {
+    const double norm = grid_l2_norm(grid, rows[c]);
+    const HodgeDecomposition parts = hodge.decompose(rows[c]);
+    EXPECT_EQ(shares[c].norm, norm);
+    EXPECT_EQ(shares[c].curl_free, grid_l2_norm(grid, parts.curl_free) / norm);
+    EXPECT_EQ(shares[c].divergence_free, grid_l2_norm(grid, parts.divergence_free) / norm);
+    EXPECT_EQ(shares[c].harmonic, grid_l2_norm(grid, parts.harmonic) / norm);
   }
 }
 

@@ -10,7 +10,6 @@
 #include <cstring>
 #include <map>
 #include <mutex>
-#include <utility>
 
 #include "undulate/core/error.hpp"
 
@@ -49,19 +48,28 @@ extern "C" void remove_temporaries_and_reraise(int signal_number) {
   std::raise(signal_number);
 }
 
-// What this process wrote through AtomicFiles: by (device, inode), the size, modification time
-// and digest of each file when it was committed.
+// What this process committed through AtomicFiles and has not been asked for yet: by path, the
+// file's identity and times as committed, and the digest of its bytes. Only a cache (the manifest
+// reads a file whose entry is missing or stale), so it is simply emptied should it ever grow past
+// kMaxWritten entries nobody asked for.
 struct WrittenFile {
+  dev_t device;
+  ino_t inode;
   off_t size;
   timespec modified;
+  timespec changed;
   std::string digest;
 };
-using FileIdentity = std::pair<dev_t, ino_t>;
+constexpr std::size_t kMaxWritten = 4096;
 std::mutex g_written_mutex;
-std::map<FileIdentity, WrittenFile> g_written;
+std::map<std::string, WrittenFile> g_written;
 
 bool same_time(const timespec& a, const timespec& b) {
   return a.tv_sec == b.tv_sec && a.tv_nsec == b.tv_nsec;
+}
+
+std::string written_key(const std::filesystem::path& path) {
+  return path.lexically_normal().string();
 }
 
 }  // namespace
@@ -108,6 +116,11 @@ std::streamsize AtomicFile::DigestingBuffer::xsputn(const char* bytes, std::stre
   return count;
 }
 
+void AtomicFile::DigestingBuffer::discard() {
+  setp(area_.data(), area_.data() + area_.size());
+  file_.close();
+}
+
 bool AtomicFile::DigestingBuffer::close() {
   const bool written = sync() == 0;
   return file_.close() != nullptr && written;
@@ -126,7 +139,7 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
 
 AtomicFile::~AtomicFile() {
   if (!committed_) {
-    buffer_.close();
+    buffer_.discard();
     std::error_code ignored;
     std::filesystem::remove(temporary_, ignored);
   }
@@ -136,29 +149,35 @@ AtomicFile::~AtomicFile() {
 void AtomicFile::commit() {
   if (!buffer_.close() || !out_)
     throw InputError(target_.string() + ": writing failed (disk full?)");
-  struct stat status {};
-  const bool known = ::stat(temporary_.c_str(), &status) == 0;
   std::error_code error;
   std::filesystem::rename(temporary_, target_, error);
   if (error) throw InputError(target_.string() + ": cannot rename into place: " + error.message());
   committed_ = true;
-  if (known) {
-    std::lock_guard lock(g_written_mutex);
-    g_written[{status.st_dev, status.st_ino}] = {status.st_size, status.st_mtim,
-                                                 buffer_.digest().hex()};
+  struct stat status {};
+  std::lock_guard lock(g_written_mutex);
+  const std::string key = written_key(target_);
+  if (::stat(target_.c_str(), &status) != 0) {
+    g_written.erase(key);
+    return;
   }
+  if (g_written.size() >= kMaxWritten) g_written.clear();
+  g_written[key] = {status.st_dev,  status.st_ino,  status.st_size,
+                    status.st_mtim, status.st_ctim, buffer_.digest().hex()};
 }
 
 std::optional<std::string> written_file_digest(const std::filesystem::path& path) {
-  struct stat status {};
-  if (::stat(path.c_str(), &status) != 0) return std::nullopt;
   std::lock_guard lock(g_written_mutex);
-  const auto found = g_written.find({status.st_dev, status.st_ino});
-  if (found == g_written.end() || found->second.size != status.st_size ||
-      !same_time(found->second.modified, status.st_mtim)) {
+  const auto found = g_written.find(written_key(path));
+  if (found == g_written.end()) return std::nullopt;
+  const WrittenFile written = std::move(found->second);
+  g_written.erase(found);
+  struct stat status {};
+  if (::stat(path.c_str(), &status) != 0 || status.st_dev != written.device ||
+      status.st_ino != written.inode || status.st_size != written.size ||
+      !same_time(status.st_mtim, written.modified) || !same_time(status.st_ctim, written.changed)) {
     return std::nullopt;
   }
-  return found->second.digest;
+  return written.digest;
 }
 
 void write_file_atomically(const std::filesystem::path& target, const std::string& content) {

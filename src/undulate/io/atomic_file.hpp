@@ -34,6 +34,8 @@ class AtomicFile {
     bool open(const std::filesystem::path& path);
     /// Writes out what is pending and closes the file; false when any write failed.
     bool close();
+    /// Closes the file without writing what is pending.
+    void discard();
     const Digest& digest() const { return digest_; }
 
    protected:
@@ -57,9 +59,11 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-/// The digest of `path`'s bytes if this process wrote it through an AtomicFile and it is still
-/// that file (the same inode, size and modification time, wherever it was renamed to since);
-/// nothing otherwise.
+/// The digest of `path`'s bytes if this process committed an AtomicFile to that path and it is
+/// still the file committed (the same inode, size, modification and change times); nothing
+/// otherwise. Given once: the entry is forgotten when asked for, as by OutputSet's manifest. A
+/// rewrite in place to the same size within one tick of the file system's clock goes unseen;
+/// undulate writes its results only through AtomicFiles.
 std::optional<std::string> written_file_digest(const std::filesystem::path& path);
 
 /// Writes `content` to `target` through an AtomicFile.

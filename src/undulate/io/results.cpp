@@ -128,11 +128,10 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
   // the rows take.
   std::vector<std::string> buffers(static_cast<std::size_t>(omp_get_max_threads()));
   for (std::string& buffer : buffers) buffer.reserve(kBlockRows * width);
-#pragma omp parallel num_threads(static_cast <int>(buffers.size()))
+  const int threads = static_cast<int>(buffers.size());
+#pragma omp parallel num_threads(threads)
   {
     std::string& block = buffers[static_cast<std::size_t>(omp_get_thread_num())];
-    std::vector<double> values(columns.size());
-    std::vector<char> line(width);
 #pragma omp for ordered schedule(dynamic, 1)
     for (long b = 0; b < blocks; ++b) {
       const std::size_t first = static_cast<std::size_t>(b) * kBlockRows;
@@ -141,6 +140,8 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
       block.clear();
       if (!failed.load(std::memory_order_relaxed)) {
         try {
+          std::vector<double> values(columns.size());
+          std::vector<char> line(width);
           for (std::size_t r = first; r < last; ++r) {
             fill_row(r, values);
             char* p = line.data();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -299,13 +300,21 @@ HodgeDecomposition natural_hodge_decomposition(const FieldGrid& grid,
 }
 
 HodgeDecomposition NaturalHodge::decompose(const GridVectorField& field) const {
-  return std::move(decompose(std::vector<GridVectorField>{field}).front());
+  const GridVectorField* const one = &field;
+  return std::move(decompose_each({&one, 1}).front());
 }
 
 std::vector<HodgeDecomposition> NaturalHodge::decompose(
     const std::vector<GridVectorField>& fields) const {
+  std::vector<const GridVectorField*> each;
+  for (const auto& field : fields) each.push_back(&field);
+  return decompose_each(each);
+}
+
+std::vector<HodgeDecomposition> NaturalHodge::decompose_each(
+    std::span<const GridVectorField* const> fields) const {
   const FieldGrid& grid = grid_;
-  for (const auto& field : fields) check(grid, &field, nullptr);
+  for (const GridVectorField* field : fields) check(grid, field, nullptr);
   const int n1 = grid.points1;
   const int n2 = grid.points2;
   const int p1 = p1_;
@@ -340,8 +349,8 @@ std::vector<HodgeDecomposition> NaturalHodge::decompose(
       for (int j = 0; j < n2; ++j) {
         double* row_divergence = divergence.data() + j * n1;
         double* row_curl = curl.data() + j * n1;
-        divergence_row(grid, fields[f], j, row_divergence);
-        curl_row(grid, fields[f], j, row_curl);
+        divergence_row(grid, *fields[f], j, row_divergence);
+        curl_row(grid, *fields[f], j, row_curl);
         std::vector<std::complex<double>>& row = lines.in[0];
         for (int i = 0; i < n1; ++i) {
           const double weight = trapezoid(i, n1, h1) * trapezoid(j, n2, h2);
@@ -378,7 +387,7 @@ std::vector<HodgeDecomposition> NaturalHodge::decompose(
         const Eigen::Index at = static_cast<Eigen::Index>(j) * p1;
         lines.fft.inv(lines.out[0].data(), sums_1.data() + at, p1);
         lines.fft.inv(lines.out[1].data(), sums_2.data() + at, p1);
-        const GridVectorField& field = fields[f];
+        const GridVectorField& field = *fields[f];
         HodgeDecomposition& parts = out[f];
         for (int i = 0; i < n1; ++i) {
           const int k = j * n1 + i;
@@ -484,14 +493,14 @@ ConnectionRows connection_rows(const Field& field) {
 }
 
 std::array<DecompositionShares, 3> connection_shares(const Field& field) {
-  const ConnectionRows rows = connection_rows(field);
+  ConnectionRows rows = connection_rows(field);
   std::array<DecompositionShares, 3> shares;
   std::vector<GridVectorField> nonzero;
   std::vector<std::size_t> which;
   for (std::size_t c = 0; c < 3; ++c) {
     shares[c].norm = grid_l2_norm(field.grid, rows[c]);
     if (!(shares[c].norm > 0.0)) continue;
-    nonzero.push_back(rows[c]);
+    nonzero.push_back(std::move(rows[c]));
     which.push_back(c);
   }
   if (nonzero.empty()) return shares;

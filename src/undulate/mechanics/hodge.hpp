@@ -2,6 +2,7 @@
 
 #include <array>
 #include <complex>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -65,6 +66,9 @@ class NaturalHodge {
   std::vector<HodgeDecomposition> decompose(const std::vector<GridVectorField>& fields) const;
 
  private:
+  std::vector<HodgeDecomposition> decompose_each(
+      std::span<const GridVectorField* const> fields) const;
+
   FieldGrid grid_;
   int p1_ = 0, p2_ = 0;
   // The transformed kernels, column by column (frequency k₂ fastest).
