@@ -2,6 +2,7 @@
 // and one exact gait integration of 1000 steps on a nonlinear law.
 #include <benchmark/benchmark.h>
 
+#include "undulate/cli/command.hpp"
 #include "undulate/mechanics/connection.hpp"
 #include "undulate/mechanics/displacement.hpp"
 #include "undulate/mechanics/field.hpp"
@@ -169,4 +170,15 @@ BENCHMARK(interpolated_stokes)->Unit(benchmark::kMicrosecond);
 }  // namespace
 }  // namespace undulate::mechanics
 
-BENCHMARK_MAIN();
+// The benchmarks run under the allocator settings `undulate`'s commands use
+// (cli::grow_heap_in_huge_pages): with glibc's defaults, the decomposition's arrays, freed after
+// each call, are returned to the system and faulted in again by the next (connection_shares_101
+// 9.8 against 3.9 ms on two threads; docs/performance.md ¹⁷).
+int main(int argc, char** argv) {
+  undulate::cli::grow_heap_in_huge_pages();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
