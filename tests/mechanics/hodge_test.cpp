@@ -1,5 +1,7 @@
 #include "undulate/mechanics/hodge.hpp"
 
+#include <omp.h>
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -174,6 +176,14 @@ INSTANTIATE_TEST_SUITE_P(Grids, HodgeOnGrid,
                          ::testing::Values(std::array<int, 2>{13, 8}, std::array<int, 2>{12, 11},
                                            std::array<int, 2>{9, 9}));
 
+void expect_same_bits(const HodgeDecomposition& a, const HodgeDecomposition& b) {
+  for (auto part : {&HodgeDecomposition::curl_free, &HodgeDecomposition::divergence_free,
+                    &HodgeDecomposition::harmonic}) {
+    EXPECT_EQ((a.*part).u, (b.*part).u);
+    EXPECT_EQ((a.*part).v, (b.*part).v);
+  }
+}
+
 // Several fields decomposed in one call (as connection_shares does the three rows) give each
 // field's decomposition alone, to the bit.
 TEST(Hodge, SeveralFieldsAtOnceAreDecomposedAsEachAlone) {
@@ -189,13 +199,25 @@ TEST(Hodge, SeveralFieldsAtOnceAreDecomposedAsEachAlone) {
   ASSERT_EQ(together.size(), fields.size());
   for (std::size_t f = 0; f < fields.size(); ++f) {
     const HodgeDecomposition alone = hodge.decompose(fields[f]);
-    EXPECT_EQ(together[f].curl_free.u, alone.curl_free.u);
-    EXPECT_EQ(together[f].curl_free.v, alone.curl_free.v);
-    EXPECT_EQ(together[f].divergence_free.u, alone.divergence_free.u);
-    EXPECT_EQ(together[f].divergence_free.v, alone.divergence_free.v);
-    EXPECT_EQ(together[f].harmonic.u, alone.harmonic.u);
-    EXPECT_EQ(together[f].harmonic.v, alone.harmonic.v);
+    expect_same_bits(together[f], alone);
   }
+}
+
+// The decomposition's loops split its rows and columns over the threads, each computed alone:
+// the same bits on one thread as on three.
+TEST(Hodge, TheDecompositionIsTheSameOnAnyNumberOfThreads) {
+  const FieldGrid grid = oblong(13, 8);
+  const GridVectorField field = sample(grid, [](const Eigen::Vector2d& r) {
+    return Eigen::Vector2d(std::sin(2.0 * r.x()) * r.y(), std::cos(r.x() + r.y()));
+  });
+  const NaturalHodge hodge(grid);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const HodgeDecomposition one = hodge.decompose(field);
+  omp_set_num_threads(3);
+  const HodgeDecomposition three = hodge.decompose(field);
+  omp_set_num_threads(threads);
+  expect_same_bits(one, three);
 }
 
 // No fields, none decomposed; a field of the wrong size among them is refused before any work.
