@@ -61,8 +61,8 @@ class NaturalHodge {
   explicit NaturalHodge(const FieldGrid& grid);
   /// InputError for a field of the wrong size.
   HodgeDecomposition decompose(const GridVectorField& field) const;
-  /// Each of `fields` decomposed, their transforms in one parallel pass (the same numbers as
-  /// one at a time).
+  /// Each of `fields` decomposed, in turn within one parallel region (the same numbers as one
+  /// at a time).
   std::vector<HodgeDecomposition> decompose(const std::vector<GridVectorField>& fields) const;
 
  private:
