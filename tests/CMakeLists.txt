@@ -17,7 +17,7 @@ undulate_test(core_test core/se2_test.cpp core/lie_integrator_test.cpp core/erro
               core/runtime_library_test.cpp)
 undulate_test(io_test io/config_test.cpp io/results_test.cpp io/csv_reader_test.cpp io/tracks_test.cpp
               io/hostile_input_test.cpp io/output_set_test.cpp io/task_runner_test.cpp)
-target_link_libraries(io_test PRIVATE HDF5::HDF5)
+target_link_libraries(io_test PRIVATE HDF5::HDF5 OpenMP::OpenMP_CXX)
 undulate_test(stats_test stats/hypothesis_test.cpp)
 undulate_test(fuzz_test io/fuzz_test.cpp)
 undulate_test(kinematics_test kinematics/analysis_test.cpp kinematics/estimators_test.cpp

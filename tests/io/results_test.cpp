@@ -1,10 +1,13 @@
 #include "undulate/io/results.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -86,6 +89,53 @@ TEST(Results, CsvFillerFailureRethrowsTheFirstRowsErrorAndWritesNothing) {
     ADD_FAILURE() << "no error";
   } catch (const ComputationError& error) {
     EXPECT_STREQ(error.what(), "row 300");
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(folder));
+}
+
+// The caller's work alongside: on the calling thread, its OpenMP regions on that thread alone,
+// while the rows are formatted; the file is the same as without it.
+TEST(Results, CsvAlongsideRunsOnTheCallingThreadWhileTheRowsAreWritten) {
+  const auto folder = fresh_folder("alongside");
+  const auto fill = [](std::size_t r, std::span<double> row) {
+    row[0] = static_cast<double>(r) / 7.0;
+  };
+  write_csv(folder / "plain.csv", {{"t", "s"}}, 20000, fill, {"c", {}});
+  const auto caller = std::this_thread::get_id();
+  bool on_caller = false;
+  int nested_team = 0;
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(2);  // nested regions may have teams: its own must not
+  write_csv(folder / "t.csv", {{"t", "s"}}, 20000, fill, {"c", {}}, [&] {
+    on_caller = std::this_thread::get_id() == caller;
+#pragma omp parallel
+#pragma omp masked
+    nested_team = omp_get_num_threads();
+  });
+  omp_set_max_active_levels(levels);
+  EXPECT_TRUE(on_caller);
+  EXPECT_EQ(nested_team, 1);
+  EXPECT_EQ(slurp(folder / "t.csv"), slurp(folder / "plain.csv"));
+  int team = 0;
+#pragma omp parallel
+#pragma omp masked
+  team = omp_get_num_threads();
+  EXPECT_EQ(team, omp_get_max_threads());  // the caller's own regions after it: a whole team
+}
+
+// Work alongside that fails: its error, even where a row fails too, and no file.
+TEST(Results, CsvAlongsideFailureRethrowsItsErrorAndWritesNothing) {
+  const auto folder = fresh_folder("alongside_fails");
+  const auto fill = [](std::size_t r, std::span<double> row) {
+    if (r == 0) throw ComputationError("row");
+    row[0] = static_cast<double>(r);
+  };
+  try {
+    write_csv(folder / "t.csv", {{"t", "s"}}, 60000, fill, {"c", {}},
+              [] { throw InputError("alongside"); });
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(), "alongside");
   }
   EXPECT_TRUE(std::filesystem::is_empty(folder));
 }

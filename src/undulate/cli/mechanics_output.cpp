@@ -38,10 +38,15 @@ mechanics::Field run_field(const mechanics::Model& model,
       mechanics_io::compute_field(model, grid, mechanics::ConnectionOptions{}, *global.tasks,
                                   [&progress] { progress.advance(); });
   progress.finish();
+  // The summary (its Helmholtz-Hodge decomposition) and the discretisation check are computed by
+  // this thread while the others format the CSV's rows.
   nlohmann::json document = io::provenance(run);
-  document.update(mechanics_io::field_summary(model, field));
   std::optional<mechanics::DiscretisationError> error;
-  if (refined) error = mechanics::discretisation_error(model, *refined, grid);
+  io::write_csv(out / "field.csv", mechanics_io::field_columns(model), field.points.size(),
+                mechanics_io::field_row_filler(model, field), run, [&] {
+                  document.update(mechanics_io::field_summary(model, field));
+                  if (refined) error = mechanics::discretisation_error(model, *refined, grid);
+                });
   document["discretisation"] = mechanics_io::discretisation_summary(error);
   // Printed even with --quiet: maps that are not converged are a result.
   if (error && error->height.maxCoeff() > mechanics_io::kDiscretisationTolerance) {
@@ -51,8 +56,6 @@ mechanics::Field run_field(const mechanics::Model& model,
               << error->refined_elements
               << " body elements: the maps may show discretisation (raise --set body.elements)\n";
   }
-  io::write_csv(out / "field.csv", mechanics_io::field_columns(model), field.points.size(),
-                mechanics_io::field_row_filler(model, field), run);
   io::write_json(out / "field.json", document);
   return field;
 }

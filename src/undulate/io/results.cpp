@@ -110,7 +110,8 @@ void write_csv_text(const std::filesystem::path& target, const std::vector<Colum
 }
 
 void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
-               std::size_t rows, const CsvRowFiller& fill_row, const RunInfo& run) {
+               std::size_t rows, const CsvRowFiller& fill_row, const RunInfo& run,
+               const std::function<void()>& alongside) {
   // Numbers never need quotes: blocks of rows are formatted straight into each thread's buffer,
   // in parallel, and each is written as soon as the blocks before it are, in order.
   constexpr std::size_t kBlockRows = 256;
@@ -122,6 +123,7 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
   // The first failure in row order is the one rethrown, as when written serially; the blocks
   // after it are neither formatted (once it is known) nor written.
   std::exception_ptr failure;
+  std::exception_ptr alongside_failure;
   std::atomic<bool> failed{false};
   // A block's room for the longest rows, for each thread: reserved by this thread (whose heap a
   // process may back with huge pages, cli's grow_heap_in_huge_pages) and touched only as far as
@@ -131,6 +133,19 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
   const int threads = static_cast<int>(buffers.size());
 #pragma omp parallel num_threads(threads)
   {
+    // On the calling thread: its heap, not a worker's, serves what `alongside` allocates.
+    if (alongside) {
+#pragma omp masked
+      {
+        omp_set_num_threads(1);  // this implicit task's regions only
+        try {
+          alongside();
+        } catch (...) {
+          alongside_failure = std::current_exception();
+          failed.store(true, std::memory_order_relaxed);
+        }
+      }
+    }
     std::string& block = buffers[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for ordered schedule(dynamic, 1)
     for (long b = 0; b < blocks; ++b) {
@@ -166,6 +181,7 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
       }
     }
   }
+  if (alongside_failure) std::rethrow_exception(alongside_failure);
   if (failure) std::rethrow_exception(failure);
   file.commit();
 }

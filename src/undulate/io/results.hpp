@@ -40,8 +40,13 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
 using CsvRowFiller = std::function<void(std::size_t r, std::span<double> values)>;
 
 /// The same for `rows` rows filled one at a time by `fill_row`, without the table in memory.
+/// `alongside`, if given, is the caller's own work overlapped with the formatting: the calling
+/// thread runs it while the process's other OpenMP threads start on the rows, then joins them. Its
+/// own OpenMP regions run on the calling thread alone; it may read what `fill_row` reads, not
+/// change it. If it throws, no file is written and its exception is rethrown (before any row's).
 void write_csv(const std::filesystem::path& target, const std::vector<Column>& columns,
-               std::size_t rows, const CsvRowFiller& fill_row, const RunInfo& run);
+               std::size_t rows, const CsvRowFiller& fill_row, const RunInfo& run,
+               const std::function<void()>& alongside = {});
 
 /// The same for a table of text cells (quoted where they hold commas or quotes).
 void write_csv_text(const std::filesystem::path& target, const std::vector<Column>& columns,
