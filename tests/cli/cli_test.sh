@@ -42,6 +42,14 @@ inits=$(LD_DEBUG=files "$undulate" --version 2>&1 | sed -n 's/.*calling init: //
         grep "libundulate_thread_placement\|libgomp" | xargs -n1 basename | tr '\n' ' ')
 if [ "$inits" = "libundulate_thread_placement.so libgomp.so.1 " ]; then passed=$((passed + 1)); else
   echo "FAIL thread-placement: initialisation order '$inits'"; failed=$((failed + 1)); fi
+# One C++ runtime: an executable that links its own (src/undulate/cli/CMakeLists.txt) loads no
+# library at its start that needs libstdc++.so; and the thread placement library never does.
+placement=$(ldd "$undulate" | awk '/libundulate_thread_placement/ {print $3}')
+if ! objdump -p "$undulate" | grep -q 'NEEDED *libstdc++' && ldd "$undulate" | grep -q 'libstdc++'; then
+  echo "FAIL one-runtime: a library the executable loads needs libstdc++.so"; failed=$((failed + 1))
+elif [ -n "$placement" ] && objdump -p "$placement" | grep -q 'NEEDED *libstdc++'; then
+  echo "FAIL one-runtime: the thread placement library needs libstdc++.so"; failed=$((failed + 1))
+else passed=$((passed + 1)); fi
 sleap_h5=$shared_data/sleap_formats/predictions.analysis.h5
 if [ -f "$sleap_h5" ]; then
   check sleap-h5 0 '"xi"' -- "$undulate" -q analyze "$sleap_h5" --fps 30 --out sleap-h5

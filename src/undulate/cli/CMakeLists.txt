@@ -15,6 +15,9 @@ target_link_libraries(undulate_cli PUBLIC undulate::mechanics_io undulate::kinem
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_library(undulate_thread_placement SHARED thread_placement.cpp)
   target_link_libraries(undulate_thread_placement PRIVATE undulate_options)
+  # Without the C++ runtime (thread_placement.cpp): nothing of it needed, and no libstdc++.so.
+  target_compile_options(undulate_thread_placement PRIVATE -fno-exceptions -fno-rtti)
+  target_link_options(undulate_thread_placement PRIVATE LINKER:--as-needed)
   target_include_directories(undulate_thread_placement PRIVATE ${PROJECT_SOURCE_DIR}/src)
   set_target_properties(undulate_thread_placement PROPERTIES
                         LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -26,5 +29,15 @@ endif()
 add_executable(undulate main.cpp)
 target_link_libraries(undulate PRIVATE ${thread_placement} undulate::cli undulate::parallel
                                        undulate_options)
+# The C++ runtime (libstdc++, libgcc) linked in with GCC: loading libstdc++.so and binding its
+# symbols takes about 0.9 ms of every process's start (docs/performance.md). No library the
+# executable loads at its start needs the shared runtime (toml++ is compiled into undulate_io,
+# the thread placement library uses the C library alone); the MPI plugin, opened under mpirun,
+# keeps libstdc++.so, and its interface is C (parallel/detail/mpi_job.hpp): no C++ object or
+# exception crosses between the two runtimes. Not under the sanitizers, which interpose the
+# runtime's allocation and exception functions.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT UNDULATE_SANITIZE)
+  target_link_options(undulate PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
                       INSTALL_RPATH "$ORIGIN/${UNDULATE_PRIVATE_LIBDIR_FROM_BIN}")

@@ -1,9 +1,14 @@
 add_library(undulate_io config.cpp atomic_file.cpp results.cpp progress.cpp csv_reader.cpp
                         hdf5_file.cpp tracks.cpp output_set.cpp bytes.cpp task_runner.cpp)
 add_library(undulate::io ALIAS undulate_io)
-target_link_libraries(undulate_io PUBLIC undulate::core tomlplusplus::tomlplusplus
-                                         nlohmann_json::nlohmann_json PRIVATE undulate_options
-                                         OpenMP::OpenMP_CXX)
+target_link_libraries(undulate_io PUBLIC undulate::core nlohmann_json::nlohmann_json
+                                  PRIVATE undulate_options OpenMP::OpenMP_CXX)
+# toml++ is compiled into undulate_io (config.cpp defines TOML_IMPLEMENTATION) rather than linked
+# as Debian's libtomlplusplus.so, which needs libstdc++.so: the executable links the C++ runtime
+# in (cli/CMakeLists.txt), and no library it loads at its start may need the shared one.
+target_compile_definitions(undulate_io PUBLIC TOML_HEADER_ONLY=0)
+target_include_directories(
+  undulate_io SYSTEM PUBLIC $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # HDF5 is loaded when a tracker's .h5 file is first read (hdf5_file.cpp), not linked: the build
 # compiles against the headers of the HDF5 it found and loads that library by its soname.

@@ -1,3 +1,5 @@
+// toml++'s implementation is compiled here, once (io/CMakeLists.txt).
+#define TOML_IMPLEMENTATION
 #include "undulate/io/config.hpp"
 
 #include <cmath>

@@ -9,7 +9,7 @@
 namespace undulate::parallel {
 
 namespace detail {
-class MpiJob;
+class MpiTasks;
 }
 
 /// This process's place in an MPI job. Started by mpirun or srun (an OpenMPI, PMIx or PMI
@@ -42,7 +42,7 @@ class Job {
  private:
   int rank_ = 0;
   int size_ = 1;
-  std::unique_ptr<detail::MpiJob> mpi_;
+  std::unique_ptr<detail::MpiTasks> mpi_;
 };
 
 }  // namespace undulate::parallel

@@ -1,4 +1,5 @@
-// The MPI plugin of undulate::parallel (detail/mpi_job.hpp): the only code that calls MPI.
+// The MPI plugin of undulate::parallel (detail/mpi_job.hpp): the only code that calls MPI. Its C
+// interface lends bytes and returns codes; no exception leaves it.
 #include "undulate/parallel/detail/mpi_job.hpp"
 
 #include <mpi.h>
@@ -16,7 +17,6 @@
 #include <utility>
 #include <vector>
 
-#include "undulate/core/error.hpp"
 #include "undulate/io/bytes.hpp"
 
 namespace undulate::parallel {
@@ -61,42 +61,47 @@ std::string word(std::uint64_t value) {
   return out.take();
 }
 
+// The executable's side of a run, called through the C interface.
+struct Callbacks {
+  UndulateMpiEvaluate* evaluate;
+  UndulateMpiDeliver* deliver;
+  void* context;
+};
+
 // One rank of the job. The first rank knows of the others which have ended (kFinished), with
 // their codes.
-class Ranks final : public detail::MpiJob {
+class Ranks final {
  public:
   Ranks();
-  ~Ranks() override { MPI_Finalize(); }
+  ~Ranks() { MPI_Finalize(); }
   Ranks(const Ranks&) = delete;
   Ranks& operator=(const Ranks&) = delete;
 
-  int rank() const override { return rank_; }
-  int size() const override { return size_; }
   bool root() const { return rank_ == 0; }
-  int finish(int code, const std::string& error) override;
+  int finish(int code, const std::string& error);
 
-  bool collects() const override { return root(); }
-
-  void run(std::size_t count, const std::vector<bool>& skip, const Evaluate& evaluate,
-           const Deliver& deliver) const override {
-    if (root()) {
-      hand_out(count, skip, evaluate, deliver);
-    } else {
-      ask(evaluate);
-    }
+  // A run's end, and for kUndulateMpiRunFailed the message (kept until the next run).
+  UndulateMpiRunEnd run(std::size_t count, const unsigned char* skip, const Callbacks& callbacks,
+                        UndulateMpiBytes* message) {
+    message_.clear();
+    const UndulateMpiRunEnd end = root() ? hand_out(count, skip, callbacks) : ask(callbacks);
+    *message = {message_.data(), message_.size()};
+    return end;
   }
+
+  UndulateMpiJob table{};
 
  private:
   int rank_ = 0;
   int size_ = 1;
-  // Written by run() too, which a TaskRunner offers as const.
-  mutable std::vector<bool> finished;
-  mutable std::vector<int> codes;
-  mutable std::vector<std::string> errors;
+  std::vector<bool> finished;
+  std::vector<int> codes;
+  std::vector<std::string> errors;
   // Requests from threads of the next run, received while this run waited for a slower rank.
-  mutable std::deque<Message> next_run;
+  std::deque<Message> next_run;
+  std::string message_;
 
-  void record_finished(const Message& message) const {
+  void record_finished(const Message& message) {
     io::ByteReader in(message.bytes);
     const auto r = static_cast<std::size_t>(message.source);
     codes[r] = static_cast<int>(in.count());
@@ -105,31 +110,33 @@ class Ranks final : public detail::MpiJob {
   }
 
   // The first rank: a service thread answers the other ranks' threads while this rank's own
-  // OpenMP threads take tasks from the same counter.
-  void hand_out(std::size_t count, const std::vector<bool>& skip, const Evaluate& evaluate,
-                const Deliver& deliver) const {
+  // OpenMP threads take tasks from the same counter. The first failure ends the run: this
+  // executable's own (kUndulateMpiRunStopped) or another rank's (kUndulateMpiRunFailed).
+  UndulateMpiRunEnd hand_out(std::size_t count, const unsigned char* skip,
+                             const Callbacks& callbacks) {
     std::mutex mutex;
     std::size_t next = 0;
     bool stopping = false;
-    std::exception_ptr error;
+    UndulateMpiRunEnd end = kUndulateMpiRunDone;
     const auto take = [&]() -> std::optional<std::size_t> {
       std::lock_guard lock(mutex);
-      while (next < count && !skip.empty() && skip[next]) ++next;
+      while (next < count && skip != nullptr && skip[next] != 0) ++next;
       if (stopping || next == count) return std::nullopt;
       return next++;
     };
-    const auto fail = [&](std::exception_ptr e) {
+    const auto fail = [&](UndulateMpiRunEnd why, std::string message) {
       std::lock_guard lock(mutex);
-      if (!error) error = e;
+      if (end == kUndulateMpiRunDone) {
+        end = why;
+        message_ = std::move(message);
+      }
       stopping = true;
     };
-    const auto hand = [&](std::size_t index, std::string bytes) {
+    const auto hand = [&](std::size_t index, const std::string& bytes) {
       std::lock_guard lock(mutex);
-      if (error) return;
-      try {
-        deliver(index, std::move(bytes));
-      } catch (...) {
-        error = std::current_exception();
+      if (end != kUndulateMpiRunDone) return;
+      if (callbacks.deliver(callbacks.context, index, bytes.data(), bytes.size()) != 0) {
+        end = kUndulateMpiRunStopped;
         stopping = true;
       }
     };
@@ -170,9 +177,8 @@ class Ranks final : public detail::MpiJob {
           hand(index, in.text());
         } else if (message.tag == kFailed) {
           const std::size_t index = in.count();
-          fail(std::make_exception_ptr(ComputationError("rank " + std::to_string(source) +
-                                                        ", task " + std::to_string(index) + ": " +
-                                                        in.text())));
+          fail(kUndulateMpiRunFailed, "rank " + std::to_string(source) + ", task " +
+                                          std::to_string(index) + ": " + in.text());
         }
         if (const auto task = take()) {
           send(message.source, kTask, word(*task));
@@ -184,21 +190,19 @@ class Ranks final : public detail::MpiJob {
     });
 #pragma omp parallel
     while (const auto task = take()) {
-      std::string bytes;
-      try {
-        bytes = evaluate(*task);
-      } catch (...) {
-        fail(std::current_exception());
+      UndulateMpiBytes result{};
+      if (callbacks.evaluate(callbacks.context, *task, &result) != 0) {
+        fail(kUndulateMpiRunStopped, {});
         break;
       }
-      hand(*task, std::move(bytes));
+      hand(*task, std::string(result.data, result.size));
     }
     service.join();
-    if (error) std::rethrow_exception(error);
+    return end;
   }
 
   // Another rank: each OpenMP thread asks for a task, sending its last result, until stopped.
-  static void ask(const Evaluate& evaluate) {
+  static UndulateMpiRunEnd ask(const Callbacks& callbacks) {
     std::mutex mutex;  // MPI_THREAD_SERIALIZED: one thread at a time in MPI
 #pragma omp parallel
     {
@@ -218,19 +222,13 @@ class Ranks final : public detail::MpiJob {
         io::ByteWriter out;
         out.count(threads);
         out.count(index);
-        try {
-          out.text(evaluate(index));
-          tag = kResult;
-        } catch (const std::exception& e) {
-          out.text(e.what());
-          tag = kFailed;
-        } catch (...) {
-          out.text("unknown exception");
-          tag = kFailed;
-        }
+        UndulateMpiBytes result{};
+        tag = callbacks.evaluate(callbacks.context, index, &result) == 0 ? kResult : kFailed;
+        out.text(std::string(result.data, result.size));
         message = out.take();
       }
     }
+    return kUndulateMpiRunDone;
   }
 };
 
@@ -239,6 +237,8 @@ Ranks::Ranks() {
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  table.rank = rank_;
+  table.size = size_;
   const auto size = static_cast<std::size_t>(size_);
   finished.assign(size, false);
   codes.assign(size, 0);
@@ -289,6 +289,57 @@ int Ranks::finish(int code, const std::string& error) {
 }  // namespace
 }  // namespace undulate::parallel
 
-extern "C" undulate::parallel::detail::MpiJob* UNDULATE_MPI_JOIN() {
-  return new undulate::parallel::Ranks();
+namespace {
+
+using undulate::parallel::Ranks;
+
+// The C interface: what the plugin's own code throws is its message.
+UndulateMpiBytes lent(const std::string& text) {
+  return {text.data(), text.size()};
+}
+
+UndulateMpiRunEnd run_job(void* job, std::size_t count, const unsigned char* skip,
+                          UndulateMpiEvaluate* evaluate, UndulateMpiDeliver* deliver, void* context,
+                          UndulateMpiBytes* message) {
+  thread_local std::string failure;
+  try {
+    return static_cast<Ranks*>(job)->run(count, skip, {evaluate, deliver, context}, message);
+  } catch (const std::exception& error) {
+    failure = error.what();
+  } catch (...) {
+    failure = "unknown exception";
+  }
+  *message = lent(failure);
+  return kUndulateMpiRunFailed;
+}
+
+int finish_job(void* job, int code, const char* error) {
+  try {
+    return static_cast<Ranks*>(job)->finish(code, error);
+  } catch (const std::exception& failure) {
+    std::cerr << "undulate: error: " << failure.what() << '\n';
+    return code == 0 ? 1 : code;
+  }
+}
+
+void leave_job(void* job) {
+  delete static_cast<Ranks*>(job);
+}
+
+}  // namespace
+
+extern "C" UndulateMpiJob* UNDULATE_MPI_JOIN(UndulateMpiBytes* message) {
+  thread_local std::string failure;
+  try {
+    auto* ranks = new Ranks();
+    ranks->table.job = ranks;
+    ranks->table.run = run_job;
+    ranks->table.finish = finish_job;
+    ranks->table.leave = leave_job;
+    return &ranks->table;
+  } catch (const std::exception& error) {
+    failure = error.what();
+  }
+  *message = lent(failure);
+  return nullptr;
 }
