@@ -14,7 +14,9 @@
 #include <iterator>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "support/expectations.hpp"
@@ -78,7 +80,9 @@ int main(int argc, char** argv) {
       expect(before == environment.end() ? now == nullptr : now != nullptr && before->second == now,
              std::string(name) + " changed though nothing was placed");
     }
-    undulate::cli::release_thread_team();
+    bool ran = false;
+    undulate::cli::release_thread_team([&ran] { ran = true; });
+    expect(ran, "release_thread_team did not run its work");
     return expect.failures() > 0 ? 1 : 0;
   }
   expect(omp_get_proc_bind() != omp_proc_bind_false,
@@ -101,7 +105,18 @@ int main(int argc, char** argv) {
   expect(static_cast<int>(distinct.size()) == std::min(others, CPU_COUNT(&process)),
          "the other threads started on " + std::to_string(distinct.size()) + " CPUs");
 
-  undulate::cli::release_thread_team();
+  // The calling thread's work runs while the team starts, on that thread; what it throws comes
+  // back once the team has started.
+  const auto caller = std::this_thread::get_id();
+  bool on_caller = false;
+  undulate::cli::release_thread_team([&] { on_caller = std::this_thread::get_id() == caller; });
+  expect(on_caller, "release_thread_team ran its work off the calling thread");
+  try {
+    undulate::cli::release_thread_team([] { throw std::runtime_error("meanwhile"); });
+    expect(false, "release_thread_team swallowed its work's exception");
+  } catch (const std::runtime_error& error) {
+    expect(std::string(error.what()) == "meanwhile", "another exception came back");
+  }
   for (int round = 0; round < 2; ++round) {
     for (const cpu_set_t& cpus : team_cpus()) {
       expect(CPU_EQUAL(&cpus, &process), "a thread is still bound after the release");

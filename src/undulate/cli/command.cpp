@@ -122,9 +122,12 @@ int run(int argc, char** argv, const Context& context) {
   };
   CLI::App app;
   std::function<void()> action;
-  build_app(app, global, action);
   try {
-    app.parse(argc, argv);
+    // The OpenMP team starts meanwhile (thread_placement.hpp).
+    release_thread_team([&] {
+      build_app(app, global, action);
+      app.parse(argc, argv);
+    });
   } catch (const CLI::ParseError& e) {
     const bool usage = dynamic_cast<const CLI::CallForHelp*>(&e) != nullptr ||
                        dynamic_cast<const CLI::CallForAllHelp*>(&e) != nullptr ||
@@ -140,7 +143,6 @@ int run(int argc, char** argv, const Context& context) {
     }
   }
   io::install_cleanup_handlers();
-  release_thread_team();
   try {
     // An unusable UNDULATE_VECTOR_ISA is named before any work starts.
     mechanics::vector_isa();

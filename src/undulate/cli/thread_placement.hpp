@@ -2,6 +2,8 @@
 
 #include <sched.h>
 
+#include <functional>
+
 // Where the OpenMP team of the undulate executable starts (docs/performance.md, ¹⁶). On some
 // machines (the development VM, a paravirtualised guest: most likely its kernel takes the halted
 // vCPU for busy) a new thread is placed on its creator's CPU and waits there, often for
@@ -19,8 +21,8 @@
 //  2. release_main_thread(), first thing in main() while the process has one thread (before
 //     MPI starts its own), unsets both and gives the main thread, which libgomp bound to the
 //     first place, the CPUs the process had;
-//  3. release_thread_team(), before a command's work (not for --help or --version), starts the
-//     team and gives each of its threads the same.
+//  3. release_thread_team(), while the main thread reads the command line, starts the team and
+//     gives each of its threads the same.
 // libgomp keeps its places for the process's life: a thread it creates after the release, for a
 // team larger than any before, starts bound and stays so. Hence no code of the executable may
 // grow the team after the release (no OpenMP dynamic adjustment, no num_threads above the
@@ -39,7 +41,10 @@ namespace undulate::cli {
 void release_main_thread();
 
 /// Starts the OpenMP team and frees each of its threads to run on any of the process's CPUs,
-/// where the initialiser placed it; nothing where it did not.
-void release_thread_team();
+/// where the initialiser placed it, while the calling thread runs `meanwhile` (so that the
+/// threads' start, a few tenths of a millisecond, costs no time of its own); where it did not,
+/// only runs `meanwhile`. `meanwhile` runs inside the team's region: OpenMP in it would run on
+/// its thread alone. What it throws is rethrown once the team has started.
+void release_thread_team(const std::function<void()>& meanwhile);
 
 }  // namespace undulate::cli

@@ -1,6 +1,7 @@
 #include <omp.h>
 
 #include <cstdlib>
+#include <exception>
 
 #include "undulate/cli/thread_placement.hpp"
 
@@ -21,11 +22,26 @@ void release_main_thread() {
   sched_setaffinity(0, sizeof cpus, &cpus);  // 0: the calling thread
 }
 
-void release_thread_team() {
+void release_thread_team(const std::function<void()>& meanwhile) {
   cpu_set_t cpus;
-  if (!placed(cpus)) return;
+  if (!placed(cpus)) {
+    meanwhile();
+    return;
+  }
+  std::exception_ptr failure;
 #pragma omp parallel
-  if (omp_get_thread_num() > 0) sched_setaffinity(0, sizeof cpus, &cpus);
+  {
+    if (omp_get_thread_num() > 0) {
+      sched_setaffinity(0, sizeof cpus, &cpus);
+    } else {
+      try {
+        meanwhile();
+      } catch (...) {
+        failure = std::current_exception();
+      }
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace undulate::cli
