@@ -19,6 +19,8 @@ undulate_test(io_test io/config_test.cpp io/results_test.cpp io/csv_reader_test.
               io/hostile_input_test.cpp io/output_set_test.cpp io/task_runner_test.cpp)
 target_link_libraries(io_test PRIVATE HDF5::HDF5 OpenMP::OpenMP_CXX)
 undulate_test(stats_test stats/hypothesis_test.cpp)
+undulate_test(cli_unit_test cli/command_test.cpp)
+target_link_libraries(cli_unit_test PRIVATE OpenMP::OpenMP_CXX)
 undulate_test(fuzz_test io/fuzz_test.cpp)
 undulate_test(kinematics_test kinematics/analysis_test.cpp kinematics/estimators_test.cpp
               kinematics/coordination_test.cpp kinematics/phase_test.cpp kinematics/batch_test.cpp

@@ -1,8 +1,11 @@
 #include "undulate/cli/command.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <exception>
 #include <iostream>
 #include <new>
 
@@ -91,6 +94,29 @@ void grow_heap_in_huge_pages() {
   if (boundary + kHugePage < end)
     g_below_boundary = std::malloc(boundary - top() - sizeof(std::size_t));
 #endif
+}
+
+void run_beside(const std::function<void()>& work, const std::function<void()>& beside) {
+  std::exception_ptr failures[2];
+  const auto attempt = [&failures](int which, const std::function<void()>& task) {
+    try {
+      task();
+    } catch (...) {
+      failures[which] = std::current_exception();
+    }
+  };
+#pragma omp parallel num_threads(std::min(2, omp_get_max_threads()))
+  {
+    if (omp_get_thread_num() == 0) {
+      attempt(0, work);
+      if (omp_get_num_threads() == 1) attempt(1, beside);
+    } else {
+      attempt(1, beside);
+    }
+  }
+  for (const auto& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
+  }
 }
 
 std::string name_set_flags(std::string message, const std::vector<std::string>& overrides) {

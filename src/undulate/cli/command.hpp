@@ -64,6 +64,12 @@ std::string name_set_flags(std::string message, const std::vector<std::string>& 
 /// top pad; it changes no result. Where the kernel gives no huge pages, madvise does nothing.
 void grow_heap_in_huge_pages();
 
+/// Runs `work` on this thread while another thread of the OpenMP team runs `beside` (after `work`,
+/// on this thread, where the team has one): a command's serial steps beside its preparation of
+/// what comes next. Both run inside the team's region, where OpenMP would run on one thread. The
+/// first exception, `work`'s before `beside`'s, is rethrown once both have ended.
+void run_beside(const std::function<void()>& work, const std::function<void()>& beside);
+
 /// Options every model-taking subcommand shares: MODEL, --set, --out.
 struct ModelArguments {
   std::string model;
