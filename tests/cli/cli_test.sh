@@ -43,10 +43,20 @@ inits=$(LD_DEBUG=files "$undulate" --version 2>&1 | sed -n 's/.*calling init: //
 if [ "$inits" = "libundulate_thread_placement.so libgomp.so.1 " ]; then passed=$((passed + 1)); else
   echo "FAIL thread-placement: initialisation order '$inits'"; failed=$((failed + 1)); fi
 # One C++ runtime: an executable that links its own (src/undulate/cli/CMakeLists.txt) loads no
-# library at its start that needs libstdc++.so; and the thread placement library never does.
+# library at its start that needs libstdc++.so or libgcc_s, and exports none of the runtime's
+# symbols (a library opened later, the MPI plugin, would bind to them); the thread placement
+# library never needs libstdc++.so.
 placement=$(ldd "$undulate" | awk '/libundulate_thread_placement/ {print $3}')
-if ! objdump -p "$undulate" | grep -q 'NEEDED *libstdc++' && ldd "$undulate" | grep -q 'libstdc++'; then
-  echo "FAIL one-runtime: a library the executable loads needs libstdc++.so"; failed=$((failed + 1))
+if objdump -p "$undulate" | grep -q 'NEEDED *libstdc++'; then
+  own_runtime=false
+else
+  own_runtime=true
+fi
+if $own_runtime && ldd "$undulate" | grep -q 'libstdc++\|libgcc_s'; then
+  echo "FAIL one-runtime: a library the executable loads needs libstdc++.so or libgcc_s"
+  failed=$((failed + 1))
+elif $own_runtime && nm -D --defined-only "$undulate" | grep -q '_Z\|__cxa\|_Unwind\|__gxx'; then
+  echo "FAIL one-runtime: the executable exports its C++ runtime"; failed=$((failed + 1))
 elif [ -n "$placement" ] && objdump -p "$placement" | grep -q 'NEEDED *libstdc++'; then
   echo "FAIL one-runtime: the thread placement library needs libstdc++.so"; failed=$((failed + 1))
 else passed=$((passed + 1)); fi

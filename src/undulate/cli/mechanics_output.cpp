@@ -1,5 +1,8 @@
 #include "undulate/cli/mechanics_output.hpp"
 
+#include <omp.h>
+
+#include <functional>
 #include <iomanip>
 #include <iostream>
 
@@ -38,15 +41,18 @@ mechanics::Field run_field(const mechanics::Model& model,
       mechanics_io::compute_field(model, grid, mechanics::ConnectionOptions{}, *global.tasks,
                                   [&progress] { progress.advance(); });
   progress.finish();
-  // The summary (its Helmholtz-Hodge decomposition) and the discretisation check are computed by
-  // this thread while the others format the CSV's rows.
   nlohmann::json document = io::provenance(run);
-  std::optional<mechanics::DiscretisationError> error;
+  const auto summarise = [&] { document.update(mechanics_io::field_summary(model, field)); };
+  // On two threads the summary (its Helmholtz-Hodge decomposition, then on one) is computed by
+  // this one while the other formats the CSV's rows; on more, where the rows take less than the
+  // decomposition on one thread, each in turn on all of them (docs/performance.md ¹⁸).
+  const bool beside = omp_get_max_threads() <= 2;
+  if (!beside) summarise();
   io::write_csv(out / "field.csv", mechanics_io::field_columns(model), field.points.size(),
-                mechanics_io::field_row_filler(model, field), run, [&] {
-                  document.update(mechanics_io::field_summary(model, field));
-                  if (refined) error = mechanics::discretisation_error(model, *refined, grid);
-                });
+                mechanics_io::field_row_filler(model, field), run,
+                beside ? std::function<void()>(summarise) : nullptr);
+  std::optional<mechanics::DiscretisationError> error;
+  if (refined) error = mechanics::discretisation_error(model, *refined, grid);
   document["discretisation"] = mechanics_io::discretisation_summary(error);
   // Printed even with --quiet: maps that are not converged are a result.
   if (error && error->height.maxCoeff() > mechanics_io::kDiscretisationTolerance) {

@@ -65,25 +65,35 @@ class MpiTasks final : public io::TaskRunner {
     }
   };
 
-  static int evaluate_task(void* context, std::size_t index, UndulateMpiBytes* result) {
+  // The callbacks let nothing through the C interface (noexcept: a failure to report one is
+  // std::terminate here, not in the plugin).
+  static int evaluate_task(void* context, std::size_t index, UndulateMpiBytes* result) noexcept {
     Run& run = *static_cast<Run*>(context);
     thread_local std::string bytes;  // lent until this thread's next call
     int failed = 1;
+    const auto lend = [](const char* text) {
+      try {
+        bytes = text;
+      } catch (...) {
+        bytes.clear();
+      }
+    };
     try {
       bytes = run.evaluate(index);
       failed = 0;
     } catch (const std::exception& error) {
       run.keep(std::current_exception());
-      bytes = error.what();
+      lend(error.what());
     } catch (...) {
       run.keep(std::current_exception());
-      bytes = "unknown exception";
+      lend("unknown exception");
     }
     *result = {bytes.data(), bytes.size()};
     return failed;
   }
 
-  static int deliver_task(void* context, std::size_t index, const char* data, std::size_t size) {
+  static int deliver_task(void* context, std::size_t index, const char* data,
+                          std::size_t size) noexcept {
     Run& run = *static_cast<Run*>(context);
     try {
       run.deliver(index, std::string(data, size));

@@ -132,10 +132,10 @@ class Ranks final {
       }
       stopping = true;
     };
-    const auto hand = [&](std::size_t index, const std::string& bytes) {
+    const auto hand = [&](std::size_t index, const char* data, std::size_t size) {
       std::lock_guard lock(mutex);
       if (end != kUndulateMpiRunDone) return;
-      if (callbacks.deliver(callbacks.context, index, bytes.data(), bytes.size()) != 0) {
+      if (callbacks.deliver(callbacks.context, index, data, size) != 0) {
         end = kUndulateMpiRunStopped;
         stopping = true;
       }
@@ -174,7 +174,8 @@ class Ranks final {
         threads[source] = in.count();
         if (message.tag == kResult) {
           const std::size_t index = in.count();
-          hand(index, in.text());
+          const std::string text = in.text();
+          hand(index, text.data(), text.size());
         } else if (message.tag == kFailed) {
           const std::size_t index = in.count();
           fail(kUndulateMpiRunFailed, "rank " + std::to_string(source) + ", task " +
@@ -195,7 +196,7 @@ class Ranks final {
         fail(kUndulateMpiRunStopped, {});
         break;
       }
-      hand(*task, std::string(result.data, result.size));
+      hand(*task, result.data, result.size);  // lent until this thread's next evaluation
     }
     service.join();
     return end;
@@ -318,8 +319,10 @@ int finish_job(void* job, int code, const char* error) {
     return static_cast<Ranks*>(job)->finish(code, error);
   } catch (const std::exception& failure) {
     std::cerr << "undulate: error: " << failure.what() << '\n';
-    return code == 0 ? 1 : code;
+  } catch (...) {
+    std::cerr << "undulate: error: leaving the MPI job failed\n";
   }
+  return code == 0 ? 1 : code;
 }
 
 void leave_job(void* job) {
@@ -339,6 +342,8 @@ extern "C" UndulateMpiJob* UNDULATE_MPI_JOIN(UndulateMpiBytes* message) {
     return &ranks->table;
   } catch (const std::exception& error) {
     failure = error.what();
+  } catch (...) {
+    failure = "unknown exception";
   }
   *message = lent(failure);
   return nullptr;

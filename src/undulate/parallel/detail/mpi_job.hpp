@@ -5,9 +5,10 @@
 // The MPI side of parallel::Job. Only the plugin libundulate_mpi.so (mpi_job.cpp) links MPI; a
 // Job loads it when mpirun or srun started the process (docs/parallel.md). Not installed.
 //
-// The interface is C: the executable links its C++ runtime in (docs/performance.md) and the
-// plugin uses libstdc++.so, so no C++ object, allocation or exception crosses it. Each side
-// catches its own exceptions and reports them by return value; bytes are lent, never handed over.
+// The interface is C linkage over standard-layout types and function pointers: the executable
+// links its C++ runtime in (docs/performance.md ¹⁸) and the plugin uses libstdc++.so, so no C++
+// object, allocation or exception crosses it. Each side catches its own exceptions and reports
+// them by return value; bytes are lent, never handed over.
 extern "C" {
 
 /// Bytes lent by the side that returns them, valid until that side's next call on the thread.
