@@ -3,6 +3,7 @@ add_library(undulate_cli command.cpp analyze_command.cpp batch_command.cpp field
                          demo_command.cpp figures.cpp
                          mechanics_output.cpp thread_release.cpp)
 add_library(undulate::cli ALIAS undulate_cli)
+set_target_properties(undulate_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_link_libraries(undulate_cli PUBLIC undulate::mechanics_io undulate::kinematics undulate::stats undulate::io
                                           CLI11::CLI11
                                    PRIVATE undulate_options OpenMP::OpenMP_CXX)
