@@ -54,6 +54,17 @@ TEST(Config, SyntaxErrorNamesLine) {
               HasSubstr("bad.toml:2: TOML syntax error"));
 }
 
+// Non-ASCII code points where toml++ 3.3.0 asks whether a character is whitespace (its upstream
+// issues 190 and 295; io/CMakeLists.txt): parsed, or refused with a line, as any other text.
+TEST(Config, NonAsciiTextWhereTomlLooksForWhitespace) {
+  auto doc = ConfigDocument::parse("s = \"\"\"\\\n\xc2\xa7\"\"\"\n", "m.toml");  // U+00A7
+  EXPECT_EQ(error_of([&] { ConfigTable::root(doc).finish(); }), "m.toml:1: s: unknown key");
+  EXPECT_THAT(error_of([] { ConfigDocument::parse("\xcc\xaa", "m.toml"); }),
+              HasSubstr("m.toml:1: TOML syntax error"));
+  EXPECT_THAT(error_of([] { ConfigDocument::parse("a\xc2\xa7 = 1\n", "m.toml"); }),
+              HasSubstr("m.toml:1: TOML syntax error"));
+}
+
 TEST(Config, SetOverridesCreateTablesAndAcceptBareStrings) {
   auto doc = ConfigDocument::parse("[substrate]\nlaw = \"viscous\"\n", "m.toml");
   doc.set("substrate.law=granular");

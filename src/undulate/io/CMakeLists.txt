@@ -9,6 +9,15 @@ target_link_libraries(undulate_io PUBLIC undulate::core nlohmann_json::nlohmann_
 target_compile_definitions(undulate_io PUBLIC TOML_HEADER_ONLY=0)
 target_include_directories(
   undulate_io SYSTEM PUBLIC $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+# toml++ 3.3.0 (Debian bookworm) reaches its TOML_UNREACHABLE (__builtin_unreachable) when it asks
+# whether some non-ASCII code points are whitespace (is_non_ascii_horizontal_whitespace's switch
+# lacks their cases; upstream issues 190 and 295, fixed after 3.3.0 by answering "no"). The built
+# code answers "no" for them (tests/io/config_test.cpp: NonAsciiTextWhereTomlLooksForWhitespace).
+# Compiled into undulate_io, the library is under the sanitizers too: all of their checks but that
+# one, which would stop the fuzz test inside it.
+if(UNDULATE_SANITIZE)
+  set_source_files_properties(config.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=unreachable)
+endif()
 
 # HDF5 is loaded when a tracker's .h5 file is first read (hdf5_file.cpp), not linked: the build
 # compiles against the headers of the HDF5 it found and loads that library by its soname.
