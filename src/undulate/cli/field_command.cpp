@@ -37,30 +37,28 @@ Command field_command() {
             return;
           }
           io::RunInfo run{global.command_line, {}};
-          std::optional<mechanics::Model> model, refined;
-          std::optional<io::OutputSet> output;
-          // A linear connection's vector cos and sin (libmvec, a few tenths of a millisecond to
-          // load) are loaded beside the model and the output folder.
-          run_beside(
-              [&] {
-                model.emplace(mechanics_io::load_model(args->model.model, args->model.overrides,
-                                                       &run.parameters));
-                output.emplace(args->model.out);
-                refined = mechanics_io::load_refined_model(args->model.model, args->model.overrides,
-                                                           *model);
-              },
-              [] { mechanics::LinearConnection::has_vector_functions(); });
-          const auto grid = default_grid(*model, args->grid);
+          const auto model =
+              mechanics_io::load_model(args->model.model, args->model.overrides, &run.parameters);
+          const auto grid = default_grid(model, args->grid);
           run.parameters["grid"] = {{"r1", grid.r1}, {"r2", grid.r2}, {"points", grid.points1}};
+          // A linear connection's vector cos and sin (libmvec, a few tenths of a millisecond to
+          // load) are loaded beside the opening of the output folder. Not beside the model's
+          // reading: a computed frame (minimum perturbation) runs on the whole team.
+          std::optional<io::OutputSet> output;
+          run_beside([&] { output.emplace(args->model.out); },
+                     [] { mechanics::LinearConnection::has_vector_functions(); });
           const std::filesystem::path out = output->folder();
           std::vector<std::string> plot_args = {out.string()};
           if (!args->gait.empty()) {
             const auto gait = parse_gait_flag(args->gait);
-            io::write_csv(out / "gait_loop.csv", mechanics_io::loop_columns(*model),
-                          mechanics_io::loop_rows(*model, gait, 200), run);
+            io::write_csv(out / "gait_loop.csv", mechanics_io::loop_columns(model),
+                          mechanics_io::loop_rows(model, gait, 200), run);
             plot_args.push_back((out / "gait_loop.csv").string());
           }
-          run_field(*model, refined, grid, out, run, global);
+          run_field(
+              model,
+              mechanics_io::load_refined_model(args->model.model, args->model.overrides, model),
+              grid, out, run, global);
           commit_with_figures(*output, args->figures, "plot_field.py", plot_args);
         };
       },
