@@ -224,12 +224,17 @@ Command analyze_command() {
           // machine, threads that wait for a core slow the frames' parallel loops;
           // docs/performance.md). Fixed rather than OpenMP's dynamic adjustment, whose growing
           // team would start new threads bound by the start's placement (thread_placement.hpp).
-          // The output is the same for any thread count.
+          // The output is the same for any thread count. The count is restored after the trial:
+          // `paper` runs several commands in one process, each from the whole team.
+          struct RestoreThreads {
+            int threads = omp_get_max_threads();
+            ~RestoreThreads() { omp_set_num_threads(threads); }
+          } restore_threads;
           if (std::getenv("OMP_NUM_THREADS") == nullptr && std::getenv("OMP_DYNAMIC") == nullptr) {
             std::array<double, 3> load{};
             if (getloadavg(load.data(), 3) == 3) {
               const int busy = static_cast<int>(std::floor(load[2]));
-              omp_set_num_threads(std::max(1, omp_get_max_threads() - busy));
+              omp_set_num_threads(std::max(1, restore_threads.threads - busy));
             }
           }
           grow_heap_in_huge_pages();

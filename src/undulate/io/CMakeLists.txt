@@ -13,8 +13,9 @@ target_include_directories(
 # whether some non-ASCII code points are whitespace (is_non_ascii_horizontal_whitespace's switch
 # lacks their cases; upstream issues 190 and 295, fixed after 3.3.0 by answering "no"). The built
 # code answers "no" for them (tests/io/config_test.cpp: NonAsciiTextWhereTomlLooksForWhitespace).
-# Compiled into undulate_io, the library is under the sanitizers too: all of their checks but that
-# one, which would stop the fuzz test inside it.
+# Compiled into undulate_io, the library is under the sanitizers too; config.cpp (toml++'s
+# implementation and the configuration reader) without the unreachable check, which would stop
+# the fuzz test inside the library.
 if(UNDULATE_SANITIZE)
   set_source_files_properties(config.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=unreachable)
 endif()
