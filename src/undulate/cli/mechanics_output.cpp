@@ -43,9 +43,9 @@ mechanics::Field run_field(const mechanics::Model& model,
   progress.finish();
   nlohmann::json document = io::provenance(run);
   const auto summarise = [&] { document.update(mechanics_io::field_summary(model, field)); };
-  // On two threads the summary (its Helmholtz-Hodge decomposition, then on one) is computed by
-  // this one while the other formats the CSV's rows; on more, where the rows take less than the
-  // decomposition on one thread, each in turn on all of them (docs/performance.md ¹⁸).
+  // On two threads the summary (its Helmholtz-Hodge decomposition, on this thread alone) is
+  // computed while the other thread formats the CSV's rows; on more, where the rows take less than
+  // the decomposition on one thread, each in turn on all of them (docs/performance.md ¹⁸).
   const bool beside = omp_get_max_threads() <= 2;
   if (!beside) summarise();
   io::write_csv(out / "field.csv", mechanics_io::field_columns(model), field.points.size(),

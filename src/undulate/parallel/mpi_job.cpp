@@ -77,6 +77,8 @@ class Ranks final {
   Ranks(const Ranks&) = delete;
   Ranks& operator=(const Ranks&) = delete;
 
+  int rank() const { return rank_; }
+  int size() const { return size_; }
   bool root() const { return rank_ == 0; }
   int finish(int code, const std::string& error);
 
@@ -89,6 +91,7 @@ class Ranks final {
     return end;
   }
 
+  // What the entry point hands the executable: this rank and its functions (filled there).
   UndulateMpiJob table{};
 
  private:
@@ -225,7 +228,7 @@ class Ranks final {
         out.count(index);
         UndulateMpiBytes result{};
         tag = callbacks.evaluate(callbacks.context, index, &result) == 0 ? kResult : kFailed;
-        out.text(std::string(result.data, result.size));
+        out.text({result.data, result.size});
         message = out.take();
       }
     }
@@ -238,8 +241,6 @@ Ranks::Ranks() {
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  table.rank = rank_;
-  table.size = size_;
   const auto size = static_cast<std::size_t>(size_);
   finished.assign(size, false);
   codes.assign(size, 0);
@@ -335,10 +336,7 @@ extern "C" UndulateMpiJob* UNDULATE_MPI_JOIN(UndulateMpiBytes* message) {
   thread_local std::string failure;
   try {
     auto* ranks = new Ranks();
-    ranks->table.job = ranks;
-    ranks->table.run = run_job;
-    ranks->table.finish = finish_job;
-    ranks->table.leave = leave_job;
+    ranks->table = {ranks, ranks->rank(), ranks->size(), run_job, finish_job, leave_job};
     return &ranks->table;
   } catch (const std::exception& error) {
     failure = error.what();
