@@ -1,8 +1,14 @@
 // Benchmarks for the performance targets (docs/performance.md): fields on 101×101 grids
 // and one exact gait integration of 1000 steps on a nonlinear law.
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
 #include <benchmark/benchmark.h>
 
 #include "undulate/cli/command.hpp"
+#include "undulate/io/results.hpp"
 #include "undulate/mechanics/connection.hpp"
 #include "undulate/mechanics/displacement.hpp"
 #include "undulate/mechanics/field.hpp"
@@ -11,6 +17,7 @@
 #include "undulate/mechanics/solver.hpp"
 #include "undulate/mechanics_io/gait_spec.hpp"
 #include "undulate/mechanics_io/model_file.hpp"
+#include "undulate/mechanics_io/report.hpp"
 #include "undulate/mechanics_io/sweep.hpp"
 
 namespace undulate::mechanics {
@@ -49,6 +56,23 @@ void connection_shares_101(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(connection_shares(field));
 }
 BENCHMARK(connection_shares_101)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// field.csv of the serpenoid-viscous field on 101 x 101 (183,618 numbers in their shortest
+// round-trip form), formatted on all threads and written to a temporary folder.
+void field_csv_101(benchmark::State& state) {
+  const Model model = load_model("serpenoid-viscous", {});
+  const Field field = compute_field(model, FieldGrid{model.field.r1, model.field.r2, 101, 101},
+                                    ConnectionOptions{});
+  const std::filesystem::path folder =
+      std::filesystem::temp_directory_path() / ("undulate-bench-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  for (auto _ : state) {
+    io::write_csv(folder / "field.csv", mechanics_io::field_columns(model), field.points.size(),
+                  mechanics_io::field_row_filler(model, field), io::RunInfo{});
+  }
+  std::filesystem::remove_all(folder);
+}
+BENCHMARK(field_csv_101)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 mechanics::GaitOptions sweep_options() {
   mechanics::GaitOptions options;

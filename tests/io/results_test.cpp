@@ -3,9 +3,14 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -177,6 +182,65 @@ TEST(Results, FormatDouble) {
   EXPECT_EQ(format_double(0.25), "0.25");
   EXPECT_EQ(format_double(std::nan("")), "nan");
   EXPECT_EQ(format_double(-1.0 / 0.0), "-inf");
+}
+
+// The digits come from Dragonbox, the layout is undulate's own: the text must be std::to_chars's
+// shortest form, byte for byte, for every kind of double.
+TEST(Results, FormatDoubleIsToCharsShortestForm) {
+  const auto to_chars = [](double value) {
+    char text[64];
+    return std::string(text, std::to_chars(text, text + sizeof text, value).ptr);
+  };
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1.0,
+                                -8.0,
+                                0.1,
+                                1e-5,
+                                1e-4,
+                                123456.0,
+                                1e15,
+                                1e16,
+                                1e21,
+                                1e22,
+                                1e23,
+                                9007199254740993.0,
+                                123456789012345680000.0,
+                                5e-324,
+                                -2.2250738585072014e-308,
+                                2.2250738585072009e-308,
+                                std::numeric_limits<double>::max(),
+                                std::numeric_limits<double>::lowest(),
+                                -0.00012393031897096437,
+                                7.322942840884998e-06};
+  for (int p = -330; p <= 310; ++p) {
+    for (const double mantissa : {1.0, 2.5, 9.999999999999999, 1.2345678901234567}) {
+      values.push_back(mantissa * std::pow(10.0, p));
+    }
+    values.push_back(std::ldexp(1.0, p));
+  }
+  std::mt19937_64 random(12);
+  std::uniform_real_distribution<double> decade(-30.0, 30.0);
+  for (int i = 0; i < 200000; ++i) {
+    double bits_value;
+    const std::uint64_t bits = random();
+    std::memcpy(&bits_value, &bits, sizeof bits);
+    if (std::isfinite(bits_value)) values.push_back(bits_value);
+    const double value = std::pow(10.0, decade(random)) * (i % 2 == 0 ? 1.0 : -1.0);
+    values.push_back(value);
+    values.push_back(std::round(value));
+    values.push_back(static_cast<float>(value));
+    values.push_back(std::round(value * 1000.0) / 1000.0);
+  }
+  std::size_t mismatches = 0;
+  for (const double value : values) {
+    const std::string expected = to_chars(value);
+    const std::string got = format_double(value);
+    if (got != expected && ++mismatches <= 5) {
+      ADD_FAILURE() << "format_double gives " << got << ", to_chars " << expected;
+    }
+  }
+  EXPECT_EQ(mismatches, 0u) << "of " << values.size() << " values";
 }
 
 }  // namespace

@@ -16,6 +16,10 @@ target_include_directories(
 # Compiled into undulate_io, the library is under the sanitizers too; config.cpp (toml++'s
 # implementation and the configuration reader) without the unreachable check, which would stop
 # the fuzz test inside the library.
+# Dragonbox's header-only to_decimal gives the CSV numbers' digits (results.cpp); its headers only,
+# not its target, so the installed package needs no Dragonbox.
+target_include_directories(
+  undulate_io SYSTEM PRIVATE $<TARGET_PROPERTY:dragonbox::dragonbox,INTERFACE_INCLUDE_DIRECTORIES>)
 if(UNDULATE_SANITIZE)
   set_source_files_properties(config.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=unreachable)
 endif()

@@ -3,11 +3,17 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <exception>
 #include <sstream>
+
+#include <dragonbox/dragonbox.h>
 
 #include "undulate/core/error.hpp"
 #include "undulate/core/version.hpp"
@@ -50,14 +56,99 @@ std::string first_non_finite(const nlohmann::json& document, const std::string& 
 
 namespace {
 
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// memcpy, not std::copy_n: GCC calls memmove for copy_n of two chars (a third of the time).
+void put_pair(char* at, std::uint32_t pair) { std::memcpy(at, kDigitPairs + 2 * pair, 2); }
+
+// The decimal digits of `number`, the last one just before `end`.
+void put_digits(char* end, std::uint64_t number) {
+  for (; number >= 100'000'000; number /= 100'000'000, end -= 8) {
+    const auto eight = static_cast<std::uint32_t>(number % 100'000'000);
+    put_pair(end - 8, eight / 10000 / 100);
+    put_pair(end - 6, eight / 10000 % 100);
+    put_pair(end - 4, eight % 10000 / 100);
+    put_pair(end - 2, eight % 100);
+  }
+  auto rest = static_cast<std::uint32_t>(number);
+  for (; rest >= 100; rest /= 100, end -= 2) put_pair(end - 2, rest % 100);
+  if (rest >= 10) {
+    put_pair(end - 2, rest);
+  } else {
+    end[-1] = static_cast<char>('0' + rest);
+  }
+}
+
+int digit_count(std::uint64_t number) {
+  static constexpr auto kPowers = [] {
+    std::array<std::uint64_t, 20> powers{};
+    std::uint64_t power = 1;
+    for (auto& p : powers) {
+      p = power;
+      power *= 10;  // past 10¹⁹ it wraps, unused
+    }
+    return powers;
+  }();
+  // bits · log₁₀ 2, low by at most 1
+  const int estimate = (static_cast<int>(std::bit_width(number)) * 1233) >> 12;
+  return estimate + (number >= kPowers[static_cast<std::size_t>(estimate)] ? 1 : 0);
+}
+
 // Writes the shortest round-trip form of `value` at `out` (room for 32 chars); returns the end.
+// The text is std::to_chars's (the shorter of the fixed and scientific forms, fixed on a tie), its
+// digits from Dragonbox's to_decimal, which takes three quarters of to_chars's time
+// (docs/performance.md ¹⁹; tests/io/results_test.cpp compares the two).
 char* put_double(char* out, double value) {
   const auto put = [out](const char* text, std::size_t n) { return std::copy_n(text, n, out); };
   if (std::isnan(value)) return put("nan", 3);
   if (std::isinf(value)) return value > 0 ? put("inf", 3) : put("-inf", 4);
-  const auto result = std::to_chars(out, out + 32, value);
-  UNDULATE_ASSERT(result.ec == std::errc(), "to_chars failed");
-  return result.ptr;
+  const auto shortest = [out, value] {
+    const auto result = std::to_chars(out, out + 32, value);
+    UNDULATE_ASSERT(result.ec == std::errc(), "to_chars failed");
+    return result.ptr;
+  };
+  if (value == 0.0) return shortest();
+  // value = ±significand · 10^exponent, the significand without trailing zeros.
+  const auto decimal = jkj::dragonbox::to_decimal(value, jkj::dragonbox::policy::sign::ignore);
+  if (decimal.exponent > 0) return shortest();  // integers ending in zeros, rare in results
+  if (std::signbit(value)) *out++ = '-';
+  const std::uint64_t significand = decimal.significand;
+  const int digits = digit_count(significand);
+  const int point = digits + decimal.exponent;  // value = ±0.d₁d₂… · 10^point
+  const int power = point - 1;                  // value = ±d₁.d₂… · 10^power
+  const int power_digits = std::abs(power) >= 100 ? 3 : 2;
+  const int scientific_length = digits + (digits > 1 ? 1 : 0) + 2 + power_digits;
+  const int fixed_length =
+      decimal.exponent == 0 ? digits : (point > 0 ? digits + 1 : 2 - decimal.exponent);
+  if (fixed_length <= scientific_length) {
+    if (decimal.exponent == 0) {
+      put_digits(out + digits, significand);
+    } else if (point > 0) {  // ddd.ddd: the digits one place on, then the integer part back
+      put_digits(out + digits + 1, significand);
+      for (int i = 0; i < point; ++i) out[i] = out[i + 1];
+      out[point] = '.';
+    } else {  // 0.000ddd, with at most 4 zeros (with more the scientific form is shorter)
+      std::memcpy(out, "0.0000", 6);
+      put_digits(out + fixed_length, significand);
+    }
+    return out + fixed_length;
+  }
+  put_digits(out + digits + 1, significand);  // d.ddde±pp: the digits one place on, d back
+  out[0] = out[1];
+  char* end = out + 1;
+  if (digits > 1) {
+    *end = '.';
+    end += digits;
+  }
+  *end++ = 'e';
+  *end++ = power < 0 ? '-' : '+';
+  const int magnitude = std::abs(power);
+  if (magnitude >= 100) *end++ = static_cast<char>('0' + magnitude / 100);
+  put_pair(end, static_cast<std::uint32_t>(magnitude % 100));
+  return end + 2;
 }
 
 }  // namespace
