@@ -36,9 +36,13 @@ target_link_libraries(undulate PRIVATE ${thread_placement} undulate::cli undulat
 # the thread placement library uses the C library alone); the MPI plugin, opened under mpirun,
 # keeps libstdc++.so, and its interface is C (parallel/detail/mpi_job.hpp): no C++ object or
 # exception crosses between the two runtimes. Not under the sanitizers, which interpose the
-# runtime's allocation and exception functions.
+# runtime's allocation and exception functions. With it, the executable is not position-
+# independent (-no-pie): its code and tables have addresses fixed when it is linked, so the
+# dynamic loader has none of its 4,500 relative relocations to apply and no pages of its tables
+# to copy (0.2 ms of every start, 0.98x the viscous field's whole process, docs/performance.md
+# ¹⁹). The libraries, heap and stack are still placed at random addresses.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT UNDULATE_SANITIZE)
-  target_link_options(undulate PRIVATE -static-libstdc++ -static-libgcc)
+  target_link_options(undulate PRIVATE -static-libstdc++ -static-libgcc -no-pie)
 endif()
 set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
                       INSTALL_RPATH "$ORIGIN/${UNDULATE_PRIVATE_LIBDIR_FROM_BIN}")
