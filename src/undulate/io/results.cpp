@@ -110,7 +110,7 @@ char* put_double(char* out, double value) {
     UNDULATE_ASSERT(result.ec == std::errc(), "to_chars failed");
     return result.ptr;
   };
-  if (value == 0.0) return shortest();
+  if (value == 0.0) return std::signbit(value) ? put("-0", 2) : put("0", 1);
   // value = ±significand · 10^exponent, the significand without trailing zeros.
   const auto decimal = jkj::dragonbox::to_decimal(value, jkj::dragonbox::policy::sign::ignore);
   if (decimal.exponent > 0) return shortest();  // integers ending in zeros, rare in results
