@@ -32,6 +32,13 @@ target_compile_options(undulate_options INTERFACE -Wall -Wextra -Wpedantic -Wsha
                                                   -Wno-sign-conversion
                                                   # GCC 12 false positive in std::string (GCC bug 105329)
                                                   -Wno-restrict)
+# Complex products inline, without C99's recovery of an infinite result from NaN parts (a call
+# to __muldc3 for each product that comes out NaN, checked on every one): the FFTs of the field's
+# Helmholtz-Hodge decomposition, whose inputs are finite, 0.95x the time; the same bits for finite
+# numbers. Fortran's rules rather than -fcx-limited-range: a complex division keeps its range
+# reduction. Every file, because kissfft's template functions are one copy for the whole program
+# (docs/performance.md ¹⁹).
+target_compile_options(undulate_options INTERFACE -fcx-fortran-rules)
 if(UNDULATE_WERROR)
   target_compile_options(undulate_options INTERFACE -Werror)
 endif()
