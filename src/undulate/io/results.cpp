@@ -61,8 +61,10 @@ constexpr char kDigitPairs[] =
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-// memcpy, not std::copy_n: GCC calls memmove for copy_n of two chars (a third of the time).
-void put_pair(char* at, std::uint32_t pair) { std::memcpy(at, kDigitPairs + 2 * pair, 2); }
+// memcpy, not std::copy_n: GCC called memmove for copy_n of two chars (a quarter of the time).
+void put_pair(char* at, std::uint32_t pair) {
+  std::memcpy(at, kDigitPairs + 2 * pair, 2);
+}
 
 // The decimal digits of `number`, the last one just before `end`.
 void put_digits(char* end, std::uint64_t number) {
