@@ -36,9 +36,9 @@ target_compile_options(undulate_options INTERFACE -Wall -Wextra -Wpedantic -Wsha
 # to __muldc3 for each product that comes out NaN, checked on every one): the FFTs of the field's
 # Helmholtz-Hodge decomposition, whose inputs are finite, 0.95x the time; the same bits for finite
 # numbers. Fortran's rules rather than -fcx-limited-range: a complex division keeps its range
-# reduction. Every file, because kissfft's template functions are one copy for the whole program
-# (docs/performance.md ¹⁹).
-target_compile_options(undulate_options INTERFACE -fcx-fortran-rules)
+# reduction. GCC only (Clang has no such flag). Every file, because kissfft's template functions
+# are one copy for the whole program (docs/performance.md ¹⁹).
+target_compile_options(undulate_options INTERFACE $<$<CXX_COMPILER_ID:GNU>:-fcx-fortran-rules>)
 if(UNDULATE_WERROR)
   target_compile_options(undulate_options INTERFACE -Werror)
 endif()

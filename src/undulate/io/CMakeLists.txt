@@ -3,6 +3,10 @@ add_library(undulate_io config.cpp atomic_file.cpp results.cpp progress.cpp csv_
 add_library(undulate::io ALIAS undulate_io)
 target_link_libraries(undulate_io PUBLIC undulate::core nlohmann_json::nlohmann_json
                                   PRIVATE undulate_options OpenMP::OpenMP_CXX)
+# Dragonbox's header-only to_decimal gives the CSV numbers' digits (results.cpp); its headers only,
+# not its target, so the installed package needs no Dragonbox.
+target_include_directories(
+  undulate_io SYSTEM PRIVATE $<TARGET_PROPERTY:dragonbox::dragonbox,INTERFACE_INCLUDE_DIRECTORIES>)
 # toml++ is compiled into undulate_io (config.cpp defines TOML_IMPLEMENTATION) rather than linked
 # as Debian's libtomlplusplus.so, which needs libstdc++.so: the executable links the C++ runtime
 # in (cli/CMakeLists.txt), and no library it loads at its start may need the shared one.
@@ -16,10 +20,6 @@ target_include_directories(
 # Compiled into undulate_io, the library is under the sanitizers too; config.cpp (toml++'s
 # implementation and the configuration reader) without the unreachable check, which would stop
 # the fuzz test inside the library.
-# Dragonbox's header-only to_decimal gives the CSV numbers' digits (results.cpp); its headers only,
-# not its target, so the installed package needs no Dragonbox.
-target_include_directories(
-  undulate_io SYSTEM PRIVATE $<TARGET_PROPERTY:dragonbox::dragonbox,INTERFACE_INCLUDE_DIRECTORIES>)
 if(UNDULATE_SANITIZE)
   set_source_files_properties(config.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=unreachable)
 endif()

@@ -101,8 +101,8 @@ int digit_count(std::uint64_t number) {
 
 // Writes the shortest round-trip form of `value` at `out` (room for 32 chars); returns the end.
 // The text is std::to_chars's (the shorter of the fixed and scientific forms, fixed on a tie), its
-// digits from Dragonbox's to_decimal, which takes three quarters of to_chars's time
-// (docs/performance.md ¹⁹; tests/io/results_test.cpp compares the two).
+// digits from Dragonbox's to_decimal: 0.7x to_chars's time a number (docs/performance.md ¹⁹;
+// tests/io/results_test.cpp compares the two).
 char* put_double(char* out, double value) {
   const auto put = [out](const char* text, std::size_t n) { return std::copy_n(text, n, out); };
   if (std::isnan(value)) return put("nan", 3);
@@ -132,8 +132,8 @@ char* put_double(char* out, double value) {
       put_digits(out + digits + 1, significand);
       for (int i = 0; i < point; ++i) out[i] = out[i + 1];
       out[point] = '.';
-    } else {  // 0.000ddd, with at most 4 zeros (with more the scientific form is shorter)
-      std::memcpy(out, "0.0000", 6);
+    } else {  // 0.000ddd, with at most 3 zeros (with more the scientific form is shorter)
+      std::memcpy(out, "0.000", 5);
       put_digits(out + fixed_length, significand);
     }
     return out + fixed_length;
