@@ -29,8 +29,7 @@ undulate_test(mechanics_test mechanics/body_test.cpp mechanics/force_law_test.cp
               mechanics/solver_test.cpp mechanics/connection_test.cpp mechanics/gait_test.cpp
               mechanics/displacement_test.cpp mechanics/rft_test.cpp mechanics/contact_test.cpp
               mechanics/hodge_test.cpp mechanics/optimal_frame_test.cpp
-              mechanics/entry_points_test.cpp mechanics/linear_connection_test.cpp
-              mechanics/lu3_test.cpp)
+              mechanics/entry_points_test.cpp mechanics/linear_connection_test.cpp)
 # The optimiser's tests share one 101 x 101 field (GranularSerpenoid::SetUpTestSuite), so they run
 # as one process: one field computed instead of one per test (minutes under the sanitizers).
 undulate_test_executable(optimize_test mechanics/optimize_test.cpp)

@@ -6,9 +6,10 @@
 #include <type_traits>
 #include <variant>
 
+#include <Eigen/LU>
+
 #include "undulate/core/runtime_library.hpp"
 #include "undulate/core/se2.hpp"
-#include "undulate/mechanics/detail/lu3.hpp"
 #include "undulate/mechanics/detail/vector_copies.hpp"
 
 #if defined(__x86_64__) && defined(__GLIBC__)
@@ -551,7 +552,7 @@ void LinearConnection::evaluate(const Eigen::Vector2d& r, Workspace& workspace,
   for (int j = 0; j < 2; ++j) {
     coupling.col(j) = Eigen::Vector3d(sums.c[j][0], sums.c[j][1], sums.c[j][2]);
   }
-  const detail::Lu3 lu(stiffness);
+  const Eigen::PartialPivLU<Eigen::Matrix3d> lu(stiffness);
   connection = -lu.solve(coupling);
   Eigen::Vector3d curl;
   detail::run_on<&curl_lanes<4>, &curl_lanes<4>, &curl_lanes<8>>(isa_, l, a, connection, curl);
