@@ -7,12 +7,13 @@ target_link_libraries(undulate_io PUBLIC undulate::core nlohmann_json::nlohmann_
 # not its target, so the installed package needs no Dragonbox.
 target_include_directories(
   undulate_io SYSTEM PRIVATE $<TARGET_PROPERTY:dragonbox::dragonbox,INTERFACE_INCLUDE_DIRECTORIES>)
-# toml++ is compiled into undulate_io (config.cpp defines TOML_IMPLEMENTATION) rather than linked
-# as Debian's libtomlplusplus.so, which needs libstdc++.so: the executable links the C++ runtime
-# in (cli/CMakeLists.txt), and no library it loads at its start may need the shared one.
-target_compile_definitions(undulate_io PUBLIC TOML_HEADER_ONLY=0)
+# toml++ is compiled into undulate_io, header-only in config.cpp, rather than linked as Debian's
+# libtomlplusplus.so, which needs libstdc++.so: the executable links the C++ runtime in
+# (cli/CMakeLists.txt), and no library it loads at its start may need the shared one. Only
+# config.cpp includes it (config.hpp keeps the tables opaque): toml++ is not part of the
+# library's headers, nor a dependency of the installed package.
 target_include_directories(
-  undulate_io SYSTEM PUBLIC $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
+  undulate_io SYSTEM PRIVATE $<TARGET_PROPERTY:tomlplusplus::tomlplusplus,INTERFACE_INCLUDE_DIRECTORIES>)
 # toml++ 3.3.0 (Debian bookworm) reaches its TOML_UNREACHABLE (__builtin_unreachable) when it asks
 # whether some non-ASCII code points are whitespace (is_non_ascii_horizontal_whitespace's switch
 # lacks their cases; upstream issues 190 and 295, fixed after 3.3.0 by answering "no"). The built

@@ -1,6 +1,6 @@
-// toml++'s implementation is compiled here, once (io/CMakeLists.txt).
-#define TOML_IMPLEMENTATION
 #include "undulate/io/config.hpp"
+
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <fstream>
@@ -58,6 +58,24 @@ std::optional<double> as_number(const toml::node& node) {
 
 }  // namespace
 
+struct ConfigTable::Toml {
+  static const toml::table& table(const ConfigTable& t) {
+    return *static_cast<const toml::table*>(t.table_);
+  }
+  static const toml::node* lookup(const ConfigTable& t, std::string_view key) {
+    return table(t).get(key);
+  }
+  // "SOURCE:LINE" of `key` (its node, or the table's line when absent), or the override.
+  static std::string location(const ConfigTable& t, std::string_view key, const toml::node* node) {
+    const auto override = t.document_->overrides_.find(t.key_path(key));
+    if (override != t.document_->overrides_.end()) return override->second;
+    const toml::source_region& region = node != nullptr ? node->source() : table(t).source();
+    std::string where = t.document_->source();
+    if (region.begin.line > 0) where += ":" + std::to_string(region.begin.line);
+    return where;
+  }
+};
+
 ConfigDocument ConfigDocument::parse(std::string_view text, std::string source) {
   ConfigDocument doc;
   doc.source_ = std::move(source);
@@ -98,7 +116,7 @@ void ConfigDocument::set(std::string_view assignment) {
     quoted.insert("value", value);
     parsed = std::move(quoted);
   }
-  toml::table* table = root_.get();
+  auto* table = static_cast<toml::table*>(root_.get());
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* child = table->get(parts[i]);
     if (child == nullptr) {
@@ -132,29 +150,20 @@ std::string Bounds::describe() const {
   return "must be finite";
 }
 
-ConfigTable::ConfigTable(ConfigDocument& document, const toml::table& table, std::string path,
+ConfigTable::ConfigTable(ConfigDocument& document, const void* table, std::string path,
                          nlohmann::json* resolved)
-    : document_(&document), table_(&table), path_(std::move(path)), resolved_(resolved) {}
+    : document_(&document), table_(table), path_(std::move(path)), resolved_(resolved) {}
 
 ConfigTable ConfigTable::root(ConfigDocument& document) {
-  return ConfigTable(document, *document.root_, "", document.resolved_.get());
+  return ConfigTable(document, document.root_.get(), "", document.resolved_.get());
 }
 
 std::string ConfigTable::key_path(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
 }
 
-std::string ConfigTable::location(std::string_view key, const toml::node* node) const {
-  const auto override = document_->overrides_.find(key_path(key));
-  if (override != document_->overrides_.end()) return override->second;
-  const toml::source_region& region = node != nullptr ? node->source() : table_->source();
-  std::string where = document_->source();
-  if (region.begin.line > 0) where += ":" + std::to_string(region.begin.line);
-  return where;
-}
-
 std::string ConfigTable::where(std::string_view key) const {
-  return location(key, lookup(key)) + ": " + key_path(key);
+  return Toml::location(*this, key, Toml::lookup(*this, key)) + ": " + key_path(key);
 }
 
 bool ConfigTable::overridden(std::string_view key) const {
@@ -166,15 +175,12 @@ void ConfigTable::ignore(std::string_view key) const {
 }
 
 void ConfigTable::fail(std::string_view key, const std::string& reason) const {
-  throw InputError(location(key, lookup(key)) + ": " + key_path(key) + ": " + reason);
-}
-
-const toml::node* ConfigTable::lookup(std::string_view key) const {
-  return table_->get(key);
+  throw InputError(Toml::location(*this, key, Toml::lookup(*this, key)) + ": " + key_path(key) +
+                   ": " + reason);
 }
 
 bool ConfigTable::has(std::string_view key) const {
-  return lookup(key) != nullptr;
+  return Toml::lookup(*this, key) != nullptr;
 }
 
 void ConfigTable::record(std::string_view key, nlohmann::json value) const {
@@ -183,7 +189,7 @@ void ConfigTable::record(std::string_view key, nlohmann::json value) const {
 }
 
 double ConfigTable::number(std::string_view key, double fallback, Bounds bounds) const {
-  const toml::node* node = lookup(key);
+  const toml::node* node = Toml::lookup(*this, key);
   double v = fallback;
   if (node != nullptr) {
     const auto parsed = as_number(*node);
@@ -201,7 +207,7 @@ double ConfigTable::required_number(std::string_view key, Bounds bounds) const {
 }
 
 int ConfigTable::integer(std::string_view key, int fallback, int lower, int upper) const {
-  const toml::node* node = lookup(key);
+  const toml::node* node = Toml::lookup(*this, key);
   int v = fallback;
   if (node != nullptr) {
     const auto* parsed = node->as_integer();
@@ -218,7 +224,7 @@ int ConfigTable::integer(std::string_view key, int fallback, int lower, int uppe
 }
 
 bool ConfigTable::boolean(std::string_view key, bool fallback) const {
-  const toml::node* node = lookup(key);
+  const toml::node* node = Toml::lookup(*this, key);
   bool v = fallback;
   if (node != nullptr) {
     const auto* parsed = node->as_boolean();
@@ -232,7 +238,7 @@ bool ConfigTable::boolean(std::string_view key, bool fallback) const {
 
 std::string ConfigTable::string(std::string_view key, std::string_view fallback,
                                 const std::vector<std::string>& allowed) const {
-  const toml::node* node = lookup(key);
+  const toml::node* node = Toml::lookup(*this, key);
   std::string v(fallback);
   if (node != nullptr) {
     const auto* parsed = node->as_string();
@@ -250,7 +256,7 @@ std::string ConfigTable::string(std::string_view key, std::string_view fallback,
 
 std::vector<double> ConfigTable::numbers(std::string_view key, const std::vector<double>& fallback,
                                          Bounds bounds) const {
-  const toml::node* node = lookup(key);
+  const toml::node* node = Toml::lookup(*this, key);
   std::vector<double> v = fallback;
   if (node != nullptr) {
     const auto* array = node->as_array();
@@ -272,7 +278,7 @@ std::vector<double> ConfigTable::numbers(std::string_view key, const std::vector
 
 std::vector<std::string> ConfigTable::strings(std::string_view key,
                                               const std::vector<std::string>& fallback) const {
-  const toml::node* node = lookup(key);
+  const toml::node* node = Toml::lookup(*this, key);
   std::vector<std::string> v = fallback;
   if (node != nullptr) {
     const auto* array = node->as_array();
@@ -290,7 +296,7 @@ std::vector<std::string> ConfigTable::strings(std::string_view key,
 }
 
 std::vector<std::vector<double>> ConfigTable::matrix(std::string_view key) const {
-  const toml::node* node = lookup(key);
+  const toml::node* node = Toml::lookup(*this, key);
   std::vector<std::vector<double>> rows;
   if (node == nullptr) return rows;
   const auto* array = node->as_array();
@@ -319,7 +325,7 @@ std::vector<std::vector<double>> ConfigTable::matrix(std::string_view key) const
 }
 
 ConfigTable ConfigTable::table(std::string_view key) const {
-  const toml::node* node = lookup(key);
+  const toml::node* node = Toml::lookup(*this, key);
   used_.emplace(key);
   nlohmann::json* child_resolved = nullptr;
   if (resolved_ != nullptr) {
@@ -328,18 +334,18 @@ ConfigTable ConfigTable::table(std::string_view key) const {
     child_resolved = &slot;
   }
   if (node == nullptr) {
-    auto empty = std::make_shared<toml::table>();
-    ConfigTable child(*document_, *empty, key_path(key), child_resolved);
+    auto empty = std::make_shared<const toml::table>();
+    ConfigTable child(*document_, empty.get(), key_path(key), child_resolved);
     child.empty_ = std::move(empty);
     return child;
   }
   const auto* t = node->as_table();
   if (t == nullptr) fail(key, std::string("expected a table, got ") + type_name(*node));
-  return ConfigTable(*document_, *t, key_path(key), child_resolved);
+  return ConfigTable(*document_, t, key_path(key), child_resolved);
 }
 
 std::vector<ConfigTable> ConfigTable::tables(std::string_view key) const {
-  const toml::node* node = lookup(key);
+  const toml::node* node = Toml::lookup(*this, key);
   used_.emplace(key);
   std::vector<ConfigTable> result;
   if (node == nullptr) return result;
@@ -355,17 +361,18 @@ std::vector<ConfigTable> ConfigTable::tables(std::string_view key) const {
     for (std::size_t i = 0; i < array->size(); ++i) slot->push_back(nlohmann::json::object());
   }
   for (std::size_t i = 0; i < array->size(); ++i) {
-    result.emplace_back(*document_, *array->get(i)->as_table(),
-                        key_path(key) + "[" + std::to_string(i) + "]",
-                        slot != nullptr ? &(*slot)[i] : nullptr);
+    result.push_back(ConfigTable(*document_, array->get(i)->as_table(),
+                                 key_path(key) + "[" + std::to_string(i) + "]",
+                                 slot != nullptr ? &(*slot)[i] : nullptr));
   }
   return result;
 }
 
 void ConfigTable::finish() const {
-  for (const auto& [key, node] : *table_) {
+  for (const auto& [key, node] : Toml::table(*this)) {
     if (used_.find(key.str()) == used_.end()) {
-      throw InputError(location(key.str(), &node) + ": " + key_path(key.str()) + ": unknown key");
+      throw InputError(Toml::location(*this, key.str(), &node) + ": " + key_path(key.str()) +
+                       ": unknown key");
     }
   }
 }

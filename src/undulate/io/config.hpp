@@ -9,7 +9,6 @@
 #include <string_view>
 #include <vector>
 
-#include <toml++/toml.h>
 #include <nlohmann/json.hpp>
 
 namespace undulate::io {
@@ -30,14 +29,14 @@ class ConfigDocument {
   /// key.path=value"), never a CLI flag: the CLI renames its own `--set` values (cli::run).
   void set(std::string_view assignment);
 
-  const toml::table& root() const { return *root_; }
   const std::string& source() const { return source_; }
   nlohmann::json& resolved() { return *resolved_; }
   const nlohmann::json& resolved() const { return *resolved_; }
 
  private:
   std::string source_;
-  std::shared_ptr<toml::table> root_;
+  // The parsed toml::table (config.cpp; toml++ is not part of this header).
+  std::shared_ptr<void> root_;
   std::shared_ptr<nlohmann::json> resolved_;
   /// Key path → "override key=value", so errors in overridden values name the override.
   std::map<std::string, std::string> overrides_;
@@ -64,8 +63,6 @@ struct Bounds {
 /// that nothing asked for.
 class ConfigTable {
  public:
-  ConfigTable(ConfigDocument& document, const toml::table& table, std::string path,
-              nlohmann::json* resolved);
   static ConfigTable root(ConfigDocument& document);
 
   bool has(std::string_view key) const;
@@ -97,15 +94,17 @@ class ConfigTable {
   void ignore(std::string_view key) const;
 
  private:
-  const toml::node* lookup(std::string_view key) const;
-  std::string location(std::string_view key, const toml::node* node) const;
+  // The toml++ side (config.cpp): the table read, its keys' lookup and source lines.
+  struct Toml;
+  ConfigTable(ConfigDocument& document, const void* table, std::string path,
+              nlohmann::json* resolved);
   void record(std::string_view key, nlohmann::json value) const;
 
   ConfigDocument* document_;
-  const toml::table* table_;
+  const void* table_;  // a toml::table of document_'s tree, or empty_
   std::string path_;
   nlohmann::json* resolved_;
-  std::shared_ptr<toml::table> empty_;
+  std::shared_ptr<const void> empty_;
   mutable std::set<std::string, std::less<>> used_;
 };
 
