@@ -107,15 +107,14 @@ char* put_double(char* out, double value) {
   const auto put = [out](const char* text, std::size_t n) { return std::copy_n(text, n, out); };
   if (std::isnan(value)) return put("nan", 3);
   if (std::isinf(value)) return value > 0 ? put("inf", 3) : put("-inf", 4);
-  const auto shortest = [out, value] {
-    const auto result = std::to_chars(out, out + 32, value);
-    UNDULATE_ASSERT(result.ec == std::errc(), "to_chars failed");
-    return result.ptr;
-  };
   if (value == 0.0) return std::signbit(value) ? put("-0", 2) : put("0", 1);
   // value = ±significand · 10^exponent, the significand without trailing zeros.
   const auto decimal = jkj::dragonbox::to_decimal(value, jkj::dragonbox::policy::sign::ignore);
-  if (decimal.exponent > 0) return shortest();  // integers ending in zeros, rare in results
+  if (decimal.exponent > 0) {  // integers ending in zeros, rare in results: to_chars's own
+    const auto result = std::to_chars(out, out + 32, value);
+    UNDULATE_ASSERT(result.ec == std::errc(), "to_chars failed");
+    return result.ptr;
+  }
   if (std::signbit(value)) *out++ = '-';
   const std::uint64_t significand = decimal.significand;
   const int digits = digit_count(significand);
@@ -138,7 +137,10 @@ char* put_double(char* out, double value) {
     }
     return out + fixed_length;
   }
-  put_digits(out + digits + 1, significand);  // d.ddde±pp: the digits one place on, d back
+  // d.ddde-pp: the digits one place on, d back. Only below 1 (point ≤ 0): with the exponent at
+  // most 0, a larger value's fixed form is never the longer.
+  UNDULATE_ASSERT(power < 0, "the scientific form of a value at or above 1");
+  put_digits(out + digits + 1, significand);
   out[0] = out[1];
   char* end = out + 1;
   if (digits > 1) {
@@ -146,8 +148,8 @@ char* put_double(char* out, double value) {
     end += digits;
   }
   *end++ = 'e';
-  *end++ = power < 0 ? '-' : '+';
-  const int magnitude = std::abs(power);
+  *end++ = '-';
+  const int magnitude = -power;
   if (magnitude >= 100) *end++ = static_cast<char>('0' + magnitude / 100);
   put_pair(end, static_cast<std::uint32_t>(magnitude % 100));
   return end + 2;
