@@ -42,6 +42,13 @@ inits=$(LD_DEBUG=files "$undulate" --version 2>&1 | sed -n 's/.*calling init: //
         grep "libundulate_thread_placement\|libgomp" | xargs -n1 basename | tr '\n' ' ')
 if [ "$inits" = "libundulate_thread_placement.so libgomp.so.1 " ]; then passed=$((passed + 1)); else
   echo "FAIL thread-placement: initialisation order '$inits'"; failed=$((failed + 1)); fi
+# Its run path relative to it: no empty entry, which the dynamic loader would read as the current
+# folder (a library there loaded in place of libgomp, libm or libc), and no absolute path.
+runpath=$(readelf -d "$undulate" | sed -n 's/.*(RUNPATH).*\[\(.*\)\]/\1/p')
+case ":$runpath:" in
+  *::* | *:/*) echo "FAIL run-path: '$runpath'"; failed=$((failed + 1)) ;;
+  *) passed=$((passed + 1)) ;;
+esac
 # One C++ runtime: an executable that links its own (src/undulate/cli/CMakeLists.txt) loads no
 # library at its start that needs libstdc++.so or libgcc_s, and exports none of the runtime's
 # symbols (a library opened later, the MPI plugin, would bind to them); the thread placement

@@ -156,9 +156,11 @@ for ranks in 2 3; do
 done
 
 # Started by mpirun (its environment) but with no plugin where an executable outside the build
-# tree looks for it: one line, exit 2, before any MPI.
+# tree looks for it (beside it, with its other library): one line, exit 2, before any MPI.
 elsewhere=$(mktemp -d)
 cp "$undulate" "$elsewhere/undulate"
+placement=$(dirname "$undulate")/libundulate_thread_placement.so
+[ ! -f "$placement" ] || cp "$placement" "$elsewhere/"
 OMPI_COMM_WORLD_SIZE=2 "$elsewhere/undulate" --version > elsewhere.out 2> elsewhere.err
 status=$?
 [ "$status" -eq 2 ] && [ "$(wc -l < elsewhere.err)" -eq 1 ] &&

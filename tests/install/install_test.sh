@@ -20,6 +20,13 @@ cmake --build "$work/consumer" > "$work/build.log"
 test -f "$work/prefix/lib/undulate/libundulate_mpi.so"
 # The thread placement library beside it, found by the installed executable (its RUNPATH).
 test -f "$work/prefix/lib/undulate/libundulate_thread_placement.so"
+# Run paths without an empty entry (read as the current folder) or the build tree.
+for binary in bin/undulate lib/undulate/libundulate_mpi.so; do
+  runpath=$(readelf -d "$work/prefix/$binary" | sed -n 's/.*(RUNPATH).*\[\(.*\)\]/\1/p')
+  case ":$runpath:" in
+    *::* | *"$build"*) echo "$binary: run path '$runpath'"; exit 1 ;;
+  esac
+done
 ldd "$work/prefix/bin/undulate" > "$work/ldd.log"
 grep -q "libundulate_thread_placement.so => .*/lib/undulate/libundulate_thread_placement.so" "$work/ldd.log"
 if grep -q "not found" "$work/ldd.log"; then cat "$work/ldd.log"; exit 1; fi

@@ -27,9 +27,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
                        "-Wl,--pop-state")
 endif()
 
-add_executable(undulate main.cpp)
-target_link_libraries(undulate PRIVATE ${thread_placement} undulate::cli undulate::parallel
-                                       undulate_options)
+# The executable, linked twice: `undulate` for the build tree, beside its libraries, and
+# `undulate_installed` for `cmake --install` (bin/undulate, its libraries in lib/undulate/). Each
+# has the one run path it needs, set when it is linked: CMake would otherwise edit the build
+# tree's path at the install, and pads it for that with an empty entry, which the dynamic loader
+# reads as the current folder (it searched it for libgomp, libm and libc at every start; a search
+# of both folders costs as much, docs/performance.md ²⁰).
+#
 # The C++ runtime (libstdc++, libgcc) linked in with GCC: loading libstdc++.so and binding its
 # symbols takes about 0.9 ms of every process's start (docs/performance.md). No library the
 # executable loads at its start needs the shared runtime (toml++ is compiled into undulate_io,
@@ -41,8 +45,17 @@ target_link_libraries(undulate PRIVATE ${thread_placement} undulate::cli undulat
 # dynamic loader has none of its 4,500 relative relocations to apply and no pages of its tables
 # to copy (0.2 ms of every start, 0.98x the viscous field's whole process, docs/performance.md
 # ¹⁹). The libraries, heap and stack are still placed at random addresses.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT UNDULATE_SANITIZE)
-  target_link_options(undulate PRIVATE -static-libstdc++ -static-libgcc -no-pie)
-endif()
+foreach(executable undulate undulate_installed)
+  add_executable(${executable} main.cpp)
+  target_link_libraries(${executable} PRIVATE ${thread_placement} undulate::cli
+                                              undulate::parallel undulate_options)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT UNDULATE_SANITIZE)
+    target_link_options(${executable} PRIVATE -static-libstdc++ -static-libgcc -no-pie)
+  endif()
+endforeach()
 set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+                      BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH "$ORIGIN")
+set_target_properties(undulate_installed PROPERTIES OUTPUT_NAME undulate
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/for_install
+                      BUILD_WITH_INSTALL_RPATH ON
                       INSTALL_RPATH "$ORIGIN/${UNDULATE_PRIVATE_LIBDIR_FROM_BIN}")

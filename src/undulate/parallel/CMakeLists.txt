@@ -17,7 +17,10 @@ target_link_libraries(undulate_mpi PRIVATE undulate::io undulate::core undulate_
 # The C API from C++: without OpenMPI's (and MPICH's) deprecated C++ bindings.
 target_compile_definitions(undulate_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX
                                                 UNDULATE_MPI_JOIN=${plugin_join})
-set_target_properties(undulate_mpi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# Its run path, MPI's own folder where that is not a system one, set when it is linked (not
+# edited at the install with an empty entry, the current folder: cli/CMakeLists.txt).
+set_target_properties(undulate_mpi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+                      BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH_USE_LINK_PATH ON)
 install(TARGETS undulate_mpi LIBRARY DESTINATION ${UNDULATE_PRIVATE_LIBDIR})
 
 add_library(undulate_parallel job.cpp)
