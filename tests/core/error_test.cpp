@@ -25,5 +25,26 @@ TEST(FormatNumber, CompactAtAnyMagnitude) {
   EXPECT_LE(format_number(-std::numeric_limits<double>::max()).size(), 13u);
 }
 
+TEST(FailureOf, ReturnsWhatTheWorkThrew) {
+  int runs = 0;
+  EXPECT_EQ(failure_of([&] { ++runs; }), nullptr);
+  const auto failure = failure_of([&] {
+    ++runs;
+    throw InputError("tracks.csv, line 4: no x");
+  });
+  EXPECT_EQ(runs, 2);
+  ASSERT_NE(failure, nullptr);
+  EXPECT_THROW(
+      {
+        try {
+          std::rethrow_exception(failure);
+        } catch (const InputError& error) {
+          EXPECT_STREQ(error.what(), "tracks.csv, line 4: no x");
+          throw;
+        }
+      },
+      InputError);
+}
+
 }  // namespace
 }  // namespace undulate

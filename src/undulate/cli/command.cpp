@@ -98,20 +98,13 @@ void grow_heap_in_huge_pages() {
 
 void run_beside(const std::function<void()>& work, const std::function<void()>& beside) {
   std::exception_ptr failures[2];
-  const auto attempt = [&failures](int which, const std::function<void()>& task) {
-    try {
-      task();
-    } catch (...) {
-      failures[which] = std::current_exception();
-    }
-  };
 #pragma omp parallel num_threads(std::min(2, omp_get_max_threads()))
   {
     if (omp_get_thread_num() == 0) {
-      attempt(0, work);
-      if (omp_get_num_threads() == 1) attempt(1, beside);
+      failures[0] = failure_of(work);
+      if (omp_get_num_threads() == 1) failures[1] = failure_of(beside);
     } else {
-      attempt(1, beside);
+      failures[1] = failure_of(beside);
     }
   }
   for (const auto& failure : failures) {

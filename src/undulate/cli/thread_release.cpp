@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "undulate/cli/thread_placement.hpp"
+#include "undulate/core/error.hpp"
 
 namespace undulate::cli {
 namespace {
@@ -34,11 +35,7 @@ void release_thread_team(const std::function<void()>& meanwhile) {
     if (omp_get_thread_num() > 0) {
       sched_setaffinity(0, sizeof cpus, &cpus);
     } else {
-      try {
-        meanwhile();
-      } catch (...) {
-        failure = std::current_exception();
-      }
+      failure = failure_of(meanwhile);
     }
   }
   if (failure) std::rethrow_exception(failure);

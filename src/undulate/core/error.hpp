@@ -1,7 +1,9 @@
 #pragma once
 
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace undulate {
 
@@ -23,6 +25,18 @@ class ComputationError : public std::runtime_error {
 /// value where that has at most 10 digits (so 8.0000001 is not shown as its bound 8), else 6
 /// significant digits.
 std::string format_number(double value);
+
+/// Runs `work` and returns what it threw, or null: for work on an OpenMP thread, whose exceptions
+/// must not leave its region (the caller rethrows them once the threads have joined).
+template <class Work>
+std::exception_ptr failure_of(Work&& work) noexcept {
+  try {
+    std::forward<Work>(work)();
+  } catch (...) {
+    return std::current_exception();
+  }
+  return nullptr;
+}
 
 [[noreturn]] void assertion_failed(const char* condition, const char* file, int line,
                                    const std::string& message);

@@ -233,12 +233,8 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
 #pragma omp masked
       {
         omp_set_num_threads(1);  // this implicit task's regions only
-        try {
-          alongside();
-        } catch (...) {
-          alongside_failure = std::current_exception();
-          failed.store(true, std::memory_order_relaxed);
-        }
+        alongside_failure = failure_of(alongside);
+        if (alongside_failure) failed.store(true, std::memory_order_relaxed);
       }
     }
     std::string& block = buffers[static_cast<std::size_t>(omp_get_thread_num())];
@@ -249,7 +245,7 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
       std::exception_ptr own;
       block.clear();
       if (!failed.load(std::memory_order_relaxed)) {
-        try {
+        own = failure_of([&] {
           std::vector<double> values(columns.size());
           std::vector<char> line(width);
           for (std::size_t r = first; r < last; ++r) {
@@ -262,9 +258,7 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
             *p++ = '\n';
             block.append(line.data(), p);
           }
-        } catch (...) {
-          own = std::current_exception();
-        }
+        });
       }
 #pragma omp ordered
       {

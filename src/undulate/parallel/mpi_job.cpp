@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "undulate/core/error.hpp"
 #include "undulate/io/bytes.hpp"
 
 namespace undulate::parallel {
@@ -53,6 +54,21 @@ Message receive(int source) {
   MPI_Recv(message.bytes.data(), size, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD,
            MPI_STATUS_IGNORE);
   return message;
+}
+
+// What a thread of the plugin's own throws (a message from another rank that cannot be read: a
+// fault of the job itself) ends the whole job with one line, not this process alone unannounced.
+[[noreturn]] void abort_job(const std::exception_ptr& failure) {
+  std::string what = "unknown exception";
+  try {
+    std::rethrow_exception(failure);
+  } catch (const std::exception& error) {
+    what = error.what();
+  } catch (...) {
+  }
+  std::cerr << "undulate: error: MPI job aborted: " << what << '\n';
+  MPI_Abort(MPI_COMM_WORLD, 1);
+  std::abort();  // MPI_Abort does not return
 }
 
 std::string word(std::uint64_t value) {
@@ -143,7 +159,7 @@ class Ranks final {
         stopping = true;
       }
     };
-    std::thread service([&] {
+    const auto serve = [&] {
       const auto size = static_cast<std::size_t>(size_);
       std::vector<std::uint64_t> threads(size, 0), stopped(size, 0);
       const auto done = [&](std::size_t r) {
@@ -191,6 +207,9 @@ class Ranks final {
           ++stopped[source];
         }
       }
+    };
+    std::thread service([&] {
+      if (const auto failure = failure_of(serve)) abort_job(failure);
     });
 #pragma omp parallel
     while (const auto task = take()) {
@@ -208,8 +227,7 @@ class Ranks final {
   // Another rank: each OpenMP thread asks for a task, sending its last result, until stopped.
   static UndulateMpiRunEnd ask(const Callbacks& callbacks) {
     std::mutex mutex;  // MPI_THREAD_SERIALIZED: one thread at a time in MPI
-#pragma omp parallel
-    {
+    const auto ask_for_tasks = [&] {
       const auto threads = static_cast<std::uint64_t>(omp_get_num_threads());
       int tag = kReady;
       std::string message = word(threads);
@@ -231,7 +249,9 @@ class Ranks final {
         out.text({result.data, result.size});
         message = out.take();
       }
-    }
+    };
+#pragma omp parallel
+    if (const auto failure = failure_of(ask_for_tasks)) abort_job(failure);
     return kUndulateMpiRunDone;
   }
 };
