@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <sstream>
 
 #include <dragonbox/dragonbox.h>
@@ -223,8 +224,8 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
   // A block's room for the longest rows, for each thread: reserved by this thread (whose heap a
   // process may back with huge pages, cli's grow_heap_in_huge_pages) and touched only as far as
   // the rows take.
-  std::vector<std::string> buffers(static_cast<std::size_t>(omp_get_max_threads()));
-  for (std::string& buffer : buffers) buffer.reserve(kBlockRows * width);
+  std::vector<std::unique_ptr<char[]>> buffers(static_cast<std::size_t>(omp_get_max_threads()));
+  for (auto& buffer : buffers) buffer = std::make_unique_for_overwrite<char[]>(kBlockRows * width);
   const int threads = static_cast<int>(buffers.size());
 #pragma omp parallel num_threads(threads)
   {
@@ -237,26 +238,23 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
         if (alongside_failure) failed.store(true, std::memory_order_relaxed);
       }
     }
-    std::string& block = buffers[static_cast<std::size_t>(omp_get_thread_num())];
+    char* const block = buffers[static_cast<std::size_t>(omp_get_thread_num())].get();
 #pragma omp for ordered schedule(dynamic, 1)
     for (long b = 0; b < blocks; ++b) {
       const std::size_t first = static_cast<std::size_t>(b) * kBlockRows;
       const std::size_t last = std::min(rows, first + kBlockRows);
       std::exception_ptr own;
-      block.clear();
+      char* end = block;
       if (!failed.load(std::memory_order_relaxed)) {
         own = failure_of([&] {
           std::vector<double> values(columns.size());
-          std::vector<char> line(width);
           for (std::size_t r = first; r < last; ++r) {
             fill_row(r, values);
-            char* p = line.data();
             for (std::size_t j = 0; j < values.size(); ++j) {
-              if (j > 0) *p++ = ',';
-              p = put_double(p, values[j]);
+              if (j > 0) *end++ = ',';
+              end = put_double(end, values[j]);
             }
-            *p++ = '\n';
-            block.append(line.data(), p);
+            *end++ = '\n';
           }
         });
       }
@@ -266,7 +264,7 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
           failure = own;
           failed.store(true, std::memory_order_relaxed);
         }
-        if (!failure) out << block;
+        if (!failure) out.write(block, end - block);
       }
     }
   }
