@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
@@ -32,6 +34,26 @@ bool process_alive(long pid) {
 }
 
 // The pid at the end of "PREFIX<pid>", or -1 when the name does not have that form.
+// The pid of the process that holds the flock on the open file `fd`, from the kernel's list of
+// locks ("1: FLOCK  ADVISORY  WRITE PID MAJOR:MINOR:INODE 0 EOF", the device in hex), or "?".
+// The pid is not written into the lock file: freeing a data block of a file that is unlinked
+// while open costs its close 0.3 ms on ext4 (docs/performance.md ²⁰).
+std::string lock_holder(int fd) {
+  struct stat held {};
+  std::ifstream locks("/proc/locks");
+  if (::fstat(fd, &held) != 0 || !locks) return "?";
+  char device[32];
+  std::snprintf(device, sizeof device, "%02x:%02x:%llu", major(held.st_dev), minor(held.st_dev),
+                static_cast<unsigned long long>(held.st_ino));
+  for (std::string line; std::getline(locks, line);) {
+    std::istringstream fields(line);
+    std::string id, kind, mode, access, pid, file;
+    fields >> id >> kind >> mode >> access >> pid >> file;
+    if (kind == "FLOCK" && file == device) return pid;  // a waiter's line reads "N: -> FLOCK"
+  }
+  return "?";
+}
+
 long pid_suffix(const std::string& name, const std::string& prefix) {
   if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return -1;
   const std::string digits = name.substr(prefix.size());
@@ -151,13 +173,12 @@ void OutputSet::lock() {
     if (fd < 0) fail(target_, "cannot create the lock file " + lock_path_.string(), errno);
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int error_number = errno;
-      char text[32] = {};
-      const auto got = ::pread(fd, text, sizeof text - 1, 0);
+      const std::string pid = error_number == EWOULDBLOCK ? lock_holder(fd) : "";
       ::close(fd);
-      if (error_number != EWOULDBLOCK) fail(target_, "cannot lock " + lock_path_.string(), errno);
-      const std::string pid = got > 0 ? std::string(text, static_cast<std::size_t>(got)) : "?";
-      throw InputError(target_.string() + ": another undulate run (pid " +
-                       pid.substr(0, pid.find_first_of("\n ")) +
+      if (error_number != EWOULDBLOCK) {
+        fail(target_, "cannot lock " + lock_path_.string(), error_number);
+      }
+      throw InputError(target_.string() + ": another undulate run (pid " + pid +
                        ") is writing to this folder; wait for it or choose another output folder");
     }
     // The holder before us may have unlinked the file after we opened it: lock the live one.
@@ -165,10 +186,6 @@ void OutputSet::lock() {
     }, path_stat{};
     if (::fstat(fd, &open_stat) == 0 && ::stat(lock_path_.c_str(), &path_stat) == 0 &&
         open_stat.st_ino == path_stat.st_ino && open_stat.st_dev == path_stat.st_dev) {
-      const std::string pid = std::to_string(::getpid()) + "\n";
-      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
-        // The pid is only for messages; the lock itself is held.
-      }
       lock_fd_ = fd;
       return;
     }
