@@ -6,6 +6,7 @@ undulate=$1
 work=$2
 # The real tracking files beside the repository (../shared/data/real), when present.
 shared_data=$(cd "$(dirname "$0")/../../.." && pwd)/shared/data/real
+tests=$(cd "$(dirname "$0")/.." && pwd)
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 passed=0
 failed=0
@@ -42,13 +43,13 @@ inits=$(LD_DEBUG=files "$undulate" --version 2>&1 | sed -n 's/.*calling init: //
         grep "libundulate_thread_placement\|libgomp" | xargs -n1 basename | tr '\n' ' ')
 if [ "$inits" = "libundulate_thread_placement.so libgomp.so.1 " ]; then passed=$((passed + 1)); else
   echo "FAIL thread-placement: initialisation order '$inits'"; failed=$((failed + 1)); fi
-# Its run path relative to it: no empty entry, which the dynamic loader would read as the current
-# folder (a library there loaded in place of libgomp, libm or libc), and no absolute path.
-runpath=$(readelf -d "$undulate" | sed -n 's/.*(RUNPATH).*\[\(.*\)\]/\1/p')
-case ":$runpath:" in
-  *::* | *:/*) echo "FAIL run-path: '$runpath'"; failed=$((failed + 1)) ;;
-  *) passed=$((passed + 1)) ;;
-esac
+# Its run paths and the MPI plugin's beside it: no empty entry, which the dynamic loader would read
+# as the current folder (a library there loaded in place of libgomp, libm or libc).
+for binary in "$undulate" "$(dirname "$undulate")/libundulate_mpi.so"; do
+  [ -f "$binary" ] || continue
+  if message=$(bash "$tests/check_run_paths.sh" "$binary"); then passed=$((passed + 1)); else
+    echo "FAIL run-path: $message"; failed=$((failed + 1)); fi
+done
 # One C++ runtime: an executable that links its own (src/undulate/cli/CMakeLists.txt) loads no
 # library at its start that needs libstdc++.so or libgcc_s, and exports none of the runtime's
 # symbols (a library opened later, the MPI plugin, would bind to them); the thread placement

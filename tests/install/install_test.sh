@@ -22,10 +22,7 @@ test -f "$work/prefix/lib/undulate/libundulate_mpi.so"
 test -f "$work/prefix/lib/undulate/libundulate_thread_placement.so"
 # Run paths without an empty entry (read as the current folder) or the build tree.
 for binary in bin/undulate lib/undulate/libundulate_mpi.so; do
-  runpath=$(readelf -d "$work/prefix/$binary" | sed -n 's/.*(RUNPATH).*\[\(.*\)\]/\1/p')
-  case ":$runpath:" in
-    *::* | *"$build"*) echo "$binary: run path '$runpath'"; exit 1 ;;
-  esac
+  bash "$here/../check_run_paths.sh" "$work/prefix/$binary" "$(cd "$build" && pwd)"
 done
 ldd "$work/prefix/bin/undulate" > "$work/ldd.log"
 grep -q "libundulate_thread_placement.so => .*/lib/undulate/libundulate_thread_placement.so" "$work/ldd.log"

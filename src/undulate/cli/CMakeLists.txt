@@ -53,9 +53,12 @@ foreach(executable undulate undulate_installed)
     target_link_options(${executable} PRIVATE -static-libstdc++ -static-libgcc -no-pie)
   endif()
 endforeach()
+# Both keep the folders of libraries they link from outside the system's (none with Debian's).
+# for_install/undulate does not run where it is built: its libraries are not in ../lib/undulate.
+set_target_properties(undulate undulate_installed PROPERTIES BUILD_WITH_INSTALL_RPATH ON
+                      INSTALL_RPATH_USE_LINK_PATH ON)
 set_target_properties(undulate PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
-                      BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH "$ORIGIN")
+                      INSTALL_RPATH "$ORIGIN")
 set_target_properties(undulate_installed PROPERTIES OUTPUT_NAME undulate
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/for_install
-                      BUILD_WITH_INSTALL_RPATH ON
                       INSTALL_RPATH "$ORIGIN/${UNDULATE_PRIVATE_LIBDIR_FROM_BIN}")

@@ -33,27 +33,38 @@ bool process_alive(long pid) {
   return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH;
 }
 
-// The pid at the end of "PREFIX<pid>", or -1 when the name does not have that form.
 // The pid of the process that holds the flock on the open file `fd`, from the kernel's list of
 // locks ("1: FLOCK  ADVISORY  WRITE PID MAJOR:MINOR:INODE 0 EOF", the device in hex), or "?".
-// The pid is not written into the lock file: freeing a data block of a file that is unlinked
-// while open costs its close 0.3 ms on ext4 (docs/performance.md ²⁰).
+// Matched by device and inode; else by the inode alone where one lock has it (btrfs lists the
+// file system's device, stat a subvolume's). The pid is not written into the lock file: freeing
+// a data block of a file unlinked while open costs its close 0.3 ms on ext4 (docs/performance.md
+// ²⁰).
 std::string lock_holder(int fd) {
   struct stat held {};
   std::ifstream locks("/proc/locks");
   if (::fstat(fd, &held) != 0 || !locks) return "?";
-  char device[32];
-  std::snprintf(device, sizeof device, "%02x:%02x:%llu", major(held.st_dev), minor(held.st_dev),
-                static_cast<unsigned long long>(held.st_ino));
+  char device[24];
+  std::snprintf(device, sizeof device, "%02x:%02x:", major(held.st_dev), minor(held.st_dev));
+  const std::string inode = std::to_string(held.st_ino);
+  // 0: a holder the kernel cannot name in this process's pid namespace.
+  const auto known = [](const std::string& pid) { return pid == "0" ? "?" : pid; };
+  std::string by_inode;
+  int inode_matches = 0;
   for (std::string line; std::getline(locks, line);) {
     std::istringstream fields(line);
     std::string id, kind, mode, access, pid, file;
     fields >> id >> kind >> mode >> access >> pid >> file;
-    if (kind == "FLOCK" && file == device) return pid;  // a waiter's line reads "N: -> FLOCK"
+    const auto colon = file.rfind(':');
+    // A waiter's line reads "N: -> FLOCK ...".
+    if (kind != "FLOCK" || colon == std::string::npos || file.substr(colon + 1) != inode) continue;
+    if (file.compare(0, colon + 1, device) == 0) return known(pid);
+    by_inode = pid;
+    ++inode_matches;
   }
-  return "?";
+  return inode_matches == 1 ? known(by_inode) : "?";
 }
 
+// The pid at the end of "PREFIX<pid>", or -1 when the name does not have that form.
 long pid_suffix(const std::string& name, const std::string& prefix) {
   if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return -1;
   const std::string digits = name.substr(prefix.size());

@@ -57,8 +57,11 @@ Message receive(int source) {
 }
 
 // What a thread of the plugin's own throws (a message from another rank that cannot be read: a
-// fault of the job itself) ends the whole job with one line, not this process alone unannounced.
-[[noreturn]] void abort_job(const std::exception_ptr& failure) {
+// fault of the job itself) ends the whole job with undulate's one line (and MPI's own report),
+// not this process alone unannounced. `mpi`, the lock of threads that may be calling MPI, is taken
+// first and kept (MPI_THREAD_SERIALIZED): a second failing thread waits there, unheard.
+[[noreturn]] void abort_job(const std::exception_ptr& failure, std::mutex* mpi) {
+  if (mpi != nullptr) mpi->lock();
   std::string what = "unknown exception";
   try {
     std::rethrow_exception(failure);
@@ -209,7 +212,7 @@ class Ranks final {
       }
     };
     std::thread service([&] {
-      if (const auto failure = failure_of(serve)) abort_job(failure);
+      if (const auto failure = failure_of(serve)) abort_job(failure, nullptr);  // MPI's one caller
     });
 #pragma omp parallel
     while (const auto task = take()) {
@@ -251,7 +254,7 @@ class Ranks final {
       }
     };
 #pragma omp parallel
-    if (const auto failure = failure_of(ask_for_tasks)) abort_job(failure);
+    if (const auto failure = failure_of(ask_for_tasks)) abort_job(failure, &mutex);
     return kUndulateMpiRunDone;
   }
 };
