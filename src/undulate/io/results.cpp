@@ -221,9 +221,9 @@ void write_csv(const std::filesystem::path& target, const std::vector<Column>& c
   std::exception_ptr failure;
   std::exception_ptr alongside_failure;
   std::atomic<bool> failed{false};
-  // A block's room for the longest rows, for each thread: reserved by this thread (whose heap a
-  // process may back with huge pages, cli's grow_heap_in_huge_pages) and touched only as far as
-  // the rows take.
+  // A block's room for the longest rows, for each thread: allocated uninitialised by this thread
+  // (whose heap a process may back with huge pages, cli's grow_heap_in_huge_pages) and touched only
+  // as far as the rows take.
   std::vector<std::unique_ptr<char[]>> buffers(static_cast<std::size_t>(omp_get_max_threads()));
   for (auto& buffer : buffers) buffer = std::make_unique_for_overwrite<char[]>(kBlockRows * width);
   const int threads = static_cast<int>(buffers.size());
